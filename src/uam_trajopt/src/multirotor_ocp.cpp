@@ -74,6 +74,119 @@ PhaseBuild phaseBuild(FlightPhase kind, PhaseShape shape, int intervals)
   return b;
 }
 
+MultirotorPhaseShape reducedShape(PhaseShape shape)
+{
+  switch (shape)
+  {
+    case PhaseShape::Free: return MultirotorPhaseShape::Free;
+    case PhaseShape::LevelFixed:
+    case PhaseShape::Hover: return MultirotorPhaseShape::Steady;
+    case PhaseShape::LevelFree: return MultirotorPhaseShape::Level;
+    case PhaseShape::Vertical: return MultirotorPhaseShape::Vertical;
+  }
+  return MultirotorPhaseShape::Free;
+}
+
+/// Entries `map` (full-model indices minus offset) of a full-model vector.
+Eigen::VectorXd pick(const Eigen::VectorXd& full, const std::vector<int>& map, int offset)
+{
+  Eigen::VectorXd v(map.size());
+  for (size_t i = 0; i < map.size(); ++i)
+    v(i) = full(map[i] - offset);
+  return v;
+}
+
+const ReducedMultirotorDynamics& reducedOf(const PhaseSpec& ph)
+{
+  return static_cast<const ReducedMultirotorDynamics&>(*ph.dynamics);
+}
+
+/// Speed profile from v_start to v_end over `duration` covering `distance`: smoothstep ramps of
+/// length ramp at both ends around a constant middle speed. Returns speed and acceleration at t.
+void rampProfile(double v_start, double v_end, double distance, double duration, double t, double& v, double& a)
+{
+  const double ramp = std::min(0.25 * duration, 60.0);
+  const double v_mid = (distance - 0.5 * (v_start + v_end) * ramp) / std::max(1e-6, duration - ramp);
+  auto smooth = [](double s) { return s * s * (3.0 - 2.0 * s); };
+  auto dsmooth = [](double s) { return 6.0 * s * (1.0 - s); };
+  if (t < ramp)
+  {
+    const double s = t / ramp;
+    v = v_start + (v_mid - v_start) * smooth(s);
+    a = (v_mid - v_start) * dsmooth(s) / ramp;
+  }
+  else if (t > duration - ramp)
+  {
+    const double s = (t - (duration - ramp)) / ramp;
+    v = v_mid + (v_end - v_mid) * smooth(s);
+    a = (v_end - v_mid) * dsmooth(s) / ramp;
+  }
+  else
+  {
+    v = v_mid;
+    a = 0.0;
+  }
+}
+
+/// Position on rampProfile at t (its integral; the middle speed makes it end at `distance`).
+double rampPosition(double v_start, double v_end, double distance, double duration, double t)
+{
+  // Simpson on a fine grid: exact enough for a guess and free of a second formula
+  const int n = 64;
+  double sum = 0.0, v = 0.0, a = 0.0;
+  for (int i = 0; i <= n; ++i)
+  {
+    rampProfile(v_start, v_end, distance, duration, t * i / n, v, a);
+    sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * v;
+  }
+  return sum * t / (3.0 * n);
+}
+
+/// Pitch and thrust that fly acceleration (a_x, a_h) at state y (SPEC 2.1 solved for u).
+Eigen::Vector2d inverseDynamics(const um::MultirotorModel& m, const Eigen::Vector4d& y, double a_x, double a_h)
+{
+  const double mass = m.params().mass_kg;
+  const Eigen::Vector4d f0 = m.dynamics(y, Eigen::Vector2d(0.0, 0.0));  // drag and gravity only
+  const double fx = mass * (a_x - f0(kVx)), fh = mass * (a_h - f0(kVh));
+  return Eigen::Vector2d(std::atan2(fx, fh), std::hypot(fx, fh));
+}
+
+/// Initial-guess point of a phase from s0 to s1 ([x, h, V_x, V_h]) at normalized time tau:
+/// ramp speed profiles in x and h, pitch and thrust by inverse dynamics (clamped to the
+/// bounds), their rates by central differences, v_i solved. Consistent with the dynamics, so
+/// Ipopt starts with small defects.
+void guessPoint(const um::MultirotorModel& m, const Eigen::Vector4d& s0, const Eigen::Vector4d& s1,
+                double duration, double tau, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                Eigen::VectorXd& x, Eigen::VectorXd& u, Eigen::VectorXd& z)
+{
+  auto at = [&](double t, Eigen::Vector4d& y, Eigen::Vector2d& c) {
+    t = std::max(0.0, std::min(duration, t));
+    double ax = 0.0, ah = 0.0;
+    rampProfile(s0(kVx), s1(kVx), s1(kX) - s0(kX), duration, t, y(kVx), ax);
+    rampProfile(s0(kVh), s1(kVh), s1(kH) - s0(kH), duration, t, y(kVh), ah);
+    y(kX) = s0(kX) + rampPosition(s0(kVx), s1(kVx), s1(kX) - s0(kX), duration, t);
+    y(kH) = s0(kH) + rampPosition(s0(kVh), s1(kVh), s1(kH) - s0(kH), duration, t);
+    for (int i = 0; i < 4; ++i)
+      y(i) = std::max(lo(i), std::min(hi(i), y(i)));
+    c = inverseDynamics(m, y, ax, ah);
+    for (int i = 0; i < 2; ++i)
+      c(i) = std::max(lo(4 + i), std::min(hi(4 + i), c(i)));
+  };
+  const double t = tau * duration, dt = std::min(1.0, 0.01 * duration);
+  Eigen::Vector4d y, ya, yb;
+  Eigen::Vector2d c, ca, cb;
+  at(t, y, c);
+  at(t - dt, ya, ca);
+  at(t + dt, yb, cb);
+  x.resize(6);
+  x << y, c;
+  u = (cb - ca) / (std::min(duration, t + dt) - std::max(0.0, t - dt));
+  z.resize(1);
+  z << m.inducedVelocity(c(1), y(kVx), y(kVh), c(0), std::max(0.0, y(kH))).value;
+}
+
+/// Bounds, scales and guess of a phase, written for the full SPEC 2.1 point and then
+/// restricted to the phase's shape.
 PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const PhaseBuild& b, int intervals,
                     double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
 {
@@ -84,63 +197,64 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   const double w_theta = mesh.pitch_rate_weight > 0 ? mesh.pitch_rate_weight : 0.01 * hover_power / (0.02 * 0.02);
   const double w_thrust =
       mesh.thrust_rate_weight > 0 ? mesh.thrust_rate_weight : 0.01 * hover_power / std::pow(0.01 * weight, 2);
-  PhaseSpec ph;
-  ph.initialize(std::make_shared<MultirotorPhaseDynamics>(model, w_theta, w_thrust), phaseName(b.kind), intervals);
+  auto full_dynamics = std::make_shared<MultirotorPhaseDynamics>(model, w_theta, w_thrust);
+  PhaseSpec f;
+  f.initialize(full_dynamics, phaseName(b.kind), intervals);
   const double thrust_min = std::max(p.thrust_min_N, 0.05 * weight);
-  ph.state_lower << 0.0, p.altitude_min_m, p.ground_speed_min_mps, -p.descent_rate_max_mps, -pitch_max_rad,
+  f.state_lower << 0.0, p.altitude_min_m, p.ground_speed_min_mps, -p.descent_rate_max_mps, -pitch_max_rad,
       thrust_min;
-  ph.state_upper << x_max_m, p.altitude_max_m, std::min(p.ground_speed_max_mps, p.vmo_mps), p.climb_rate_max_mps,
+  f.state_upper << x_max_m, p.altitude_max_m, std::min(p.ground_speed_max_mps, p.vmo_mps), p.climb_rate_max_mps,
       pitch_max_rad, p.thrust_max_N;
   const double vh_hover = model->hoverInducedVelocity(weight, b.altitude_m > 0 ? b.altitude_m : 0.0).value;
-  ph.algebraic_lower << 1e-3 * vh_hover;
-  ph.algebraic_upper << 20.0 * vh_hover;
-  ph.path_lower << 0.0, -kInf, p.vrs_ratio_min, -kInf, -kInf;
-  ph.path_upper << 0.0, p.max_power_W, b.kind == FlightPhase::Descent ? 0.0 : kInf, kInf, kInf;
-  // Level / stationary flight: the accelerations are held at zero at every collocation point
-  // (a state merely fixed by bounds would let Hermite-Simpson alternate its derivative between
-  // nodes and midpoints). Starting from the linked state, the defects then keep h, V_h (and V_x)
-  // constant.
-  const int kAx = 3, kAh = 4;
-  switch (b.shape)
-  {
-    case PhaseShape::Free:
-      break;
-    case PhaseShape::LevelFixed:
-      ph.initial_state_lower(kVx) = ph.initial_state_upper(kVx) = b.speed_mps;  // held by dV_x/dt = 0
-      [[fallthrough]];
-    case PhaseShape::Hover:
-    case PhaseShape::Vertical:
-      ph.path_lower(kAx) = ph.path_upper(kAx) = 0.0;
-      if (b.shape == PhaseShape::Vertical)
-        break;
-      [[fallthrough]];
-    case PhaseShape::LevelFree:
-      ph.path_lower(kAh) = ph.path_upper(kAh) = 0.0;
-      break;
-  }
+  f.algebraic_lower << 1e-3 * vh_hover;
+  f.algebraic_upper << 20.0 * vh_hover;
+  f.path_lower << 0.0, -kInf, p.vrs_ratio_min, -kInf, -kInf;
+  f.path_upper << 0.0, p.max_power_W, b.kind == FlightPhase::Descent ? 0.0 : kInf, kInf, kInf;
+  // scaling: typical magnitudes
+  f.state_scale << std::max(1000.0, x_max_m), std::max(10.0, p.altitude_max_m / 5.0),
+      std::max(1.0, p.cruise_speed_mps), std::max(1.0, p.descent_rate_max_mps), 0.3, weight;
+  f.control_scale << 0.02, 0.01 * weight;
+  f.algebraic_scale << vh_hover;
+  f.path_scale << std::pow(vh_hover, 4), hover_power, 0.3, 1.0, 1.0;
+  // initial guess: a smooth kinematic plan flown by inverse dynamics (guessPoint)
+  const Eigen::Vector4d s0 = b.guess_start, s1 = b.guess_end;
+  const double duration = std::max(b.duration_lower, std::min(b.duration_upper, b.guess_duration));
+  std::shared_ptr<const um::MultirotorModel> m = model;
+  const Eigen::VectorXd lo = f.state_lower, hi = f.state_upper;
+  auto full_guess = [m, s0, s1, duration, lo, hi](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
+                                                  Eigen::VectorXd& z) {
+    guessPoint(*m, s0, s1, duration, tau, lo, hi, x, u, z);
+  };
+
+  auto reduced = std::make_shared<ReducedMultirotorDynamics>(full_dynamics, reducedShape(b.shape), b.altitude_m,
+                                                             b.speed_mps, b.x_m);
+  const std::vector<int>&xs = reduced->stateMap(), &us = reduced->controlMap(), &zs = reduced->algebraicMap(),
+                         &gs = reduced->pathMap();
+  PhaseSpec ph;
+  ph.initialize(reduced, phaseName(b.kind), intervals);
+  ph.state_lower = pick(f.state_lower, xs, 0);
+  ph.state_upper = pick(f.state_upper, xs, 0);
+  ph.state_scale = pick(f.state_scale, xs, 0);
+  ph.control_lower = pick(f.control_lower, us, 6);
+  ph.control_upper = pick(f.control_upper, us, 6);
+  ph.control_scale = pick(f.control_scale, us, 6);
+  ph.algebraic_lower = pick(f.algebraic_lower, zs, 8);
+  ph.algebraic_upper = pick(f.algebraic_upper, zs, 8);
+  ph.algebraic_scale = pick(f.algebraic_scale, zs, 8);
+  ph.path_lower = pick(f.path_lower, gs, 0);
+  ph.path_upper = pick(f.path_upper, gs, 0);
+  ph.path_scale = pick(f.path_scale, gs, 0);
   ph.duration_lower = b.duration_lower;
   ph.duration_upper = b.duration_upper;
   ph.guess_duration = std::max(b.duration_lower, std::min(b.duration_upper, b.guess_duration));
-  // scaling: typical magnitudes
-  ph.state_scale << std::max(1000.0, x_max_m), std::max(10.0, p.altitude_max_m / 5.0),
-      std::max(1.0, p.cruise_speed_mps), std::max(1.0, p.descent_rate_max_mps), 0.3, weight;
-  ph.control_scale << 0.02, 0.01 * weight;
-  ph.algebraic_scale << vh_hover;
-  ph.path_scale << std::pow(vh_hover, 4), hover_power, 0.3, 1.0, 1.0;
   ph.duration_scale = std::max(1.0, ph.guess_duration);
-  // initial guess: linear kinematic states, level-trim pitch and thrust, zero rates
-  const Eigen::Vector4d s0 = b.guess_start, s1 = b.guess_end;
-  std::shared_ptr<const um::MultirotorModel> m = model;
-  const double lo_theta = ph.state_lower(4), hi_theta = ph.state_upper(4);
-  ph.guess_function = [m, s0, s1, lo_theta, hi_theta](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
-                                                      Eigen::VectorXd& z) {
-    const Eigen::Vector4d k = (1.0 - tau) * s0 + tau * s1;
-    const um::MultirotorLevelTrim trim = m->levelTrim(std::max(0.0, k(kVx)), std::max(0.0, k(kH)));
-    x.resize(6);
-    x << k, std::max(lo_theta, std::min(hi_theta, trim.theta_rad)), trim.thrust_N;
-    u = Eigen::VectorXd::Zero(2);
-    z.resize(1);
-    z << m->inducedVelocity(x(5), x(kVx), x(kVh), x(4), std::max(0.0, x(kH))).value;
+  ph.guess_function = [full_guess, xs, us, zs](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
+                                               Eigen::VectorXd& z) {
+    Eigen::VectorXd xf, uf, zf;
+    full_guess(tau, xf, uf, zf);
+    x = pick(xf, xs, 0);
+    u = pick(uf, us, 6);
+    z = pick(zf, zs, 8);
   };
   return ph;
 }
@@ -151,7 +265,34 @@ void fix(Eigen::VectorXd& lo, Eigen::VectorXd& hi, int i, double v)
   hi(i) = v;
 }
 
-/// Chain phases: all four states linked, start and end conditions, RTA or min-time.
+/// Value that a phase holds constant for full state q (its shape's constant).
+double constantOf(const ReducedMultirotorDynamics& d, int q)
+{
+  double w[9] = {0.0}, wf[9];
+  d.expand(w, wf);
+  return wf[q];
+}
+
+enum class End
+{
+  Initial,
+  Final
+};
+
+/// Fix quantity q (0 x, 1 h, 2 V_x, 3 V_h) at one end of a phase, if the phase carries it.
+void fixQuantity(PhaseSpec& ph, End end, int q, double value)
+{
+  const int i = reducedOf(ph).stateIndex(q);
+  if (i < 0)
+    return;
+  if (end == End::Initial)
+    fix(ph.initial_state_lower, ph.initial_state_upper, i, value);
+  else
+    fix(ph.final_state_lower, ph.final_state_upper, i, value);
+}
+
+/// Chain phases (x, h, V_x, V_h continuous: linked where both phases carry them, else the
+/// carrying side fixed to the other's constant), start and end conditions, RTA or min-time.
 FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, const std::vector<PhaseBuild>& builds,
                    const Eigen::Vector4d& start, const Eigen::Vector4d& end, bool end_x_free, OcpObjective objective,
                    double time_to_arrival_s, double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
@@ -159,23 +300,40 @@ FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, cons
   FlightOcp f;
   for (size_t i = 0; i < builds.size(); ++i)
   {
-    const int intervals = builds[i].shape == PhaseShape::Hover
-                              ? (i < mesh.fixed.size() ? mesh.fixed[i] : 3)
-                              : mesh.intervalsFor(builds[i].guess_duration, i);
+    const bool steady = builds[i].shape == PhaseShape::Hover || builds[i].shape == PhaseShape::LevelFixed;
+    const int intervals = steady ? (i < mesh.fixed.size() ? mesh.fixed[i] : 1)  // x linear: exact
+                                 : mesh.intervalsFor(builds[i].guess_duration, i);
     f.problem.phases.push_back(makePhase(model, builds[i], intervals, x_max_m, pitch_max_rad, mesh));
     f.kinds.push_back(builds[i].kind);
     if (f.tod_phase < 0 && builds[i].kind == FlightPhase::Descent)
       f.tod_phase = static_cast<int>(i);
-    if (i + 1 < builds.size())
-      f.problem.linkages.push_back({static_cast<int>(i), {kX, kH, kVx, kVh}});  // controls may jump
   }
-  PhaseSpec& first = f.problem.phases.front();
-  PhaseSpec& last = f.problem.phases.back();
-  for (int i = 0; i < 4; ++i)
+  for (size_t i = 0; i + 1 < builds.size(); ++i)
   {
-    fix(first.initial_state_lower, first.initial_state_upper, i, start(i));
-    if (!(i == kX && end_x_free))
-      fix(last.final_state_lower, last.final_state_upper, i, end(i));
+    PhaseSpec &a = f.problem.phases[i], &b = f.problem.phases[i + 1];
+    Linkage link;  // pitch and thrust may jump between phases
+    link.phase = static_cast<int>(i);
+    for (int q = kX; q <= kVh; ++q)
+    {
+      const int ia = reducedOf(a).stateIndex(q), ib = reducedOf(b).stateIndex(q);
+      if (ia >= 0 && ib >= 0)
+      {
+        link.states.push_back(ia);
+        link.next_states.push_back(ib);
+      }
+      else if (ia >= 0)
+        fixQuantity(a, End::Final, q, constantOf(reducedOf(b), q));
+      else if (ib >= 0)
+        fixQuantity(b, End::Initial, q, constantOf(reducedOf(a), q));
+    }
+    if (!link.states.empty())
+      f.problem.linkages.push_back(link);
+  }
+  for (int q = kX; q <= kVh; ++q)
+  {
+    fixQuantity(f.problem.phases.front(), End::Initial, q, start(q));
+    if (!(q == kX && end_x_free))
+      fixQuantity(f.problem.phases.back(), End::Final, q, end(q));
   }
   LinearEventConstraint total;
   for (size_t i = 0; i < builds.size(); ++i)
@@ -275,6 +433,126 @@ void MultirotorPhaseDynamics::alongTrackAltitude(const Eigen::VectorXd& state, d
 {
   x_m = state(0);
   h_m = state(1);
+}
+
+ReducedMultirotorDynamics::ReducedMultirotorDynamics(std::shared_ptr<const MultirotorPhaseDynamics> full,
+                                                     MultirotorPhaseShape shape, double altitude_m,
+                                                     double speed_mps, double x_m)
+  : full_(std::move(full)), shape_(shape)
+{
+  std::fill(constants_, constants_ + 9, 0.0);
+  constants_[0] = x_m;
+  constants_[1] = altitude_m;
+  const um::MultirotorModel& model = full_->model();
+  switch (shape)
+  {
+    case MultirotorPhaseShape::Free:
+      states_ = {0, 1, 2, 3, 4, 5};
+      controls_ = {6, 7};
+      algebraic_ = {8};
+      path_ = {kResidual, kPower, kVrs};
+      num_integrated_ = 4;
+      break;
+    case MultirotorPhaseShape::Steady:
+    {
+      const um::MultirotorLevelTrim trim = model.levelTrim(speed_mps, altitude_m);
+      constants_[2] = speed_mps;
+      constants_[4] = trim.theta_rad;
+      constants_[5] = trim.thrust_N;
+      constants_[8] = trim.induced_velocity_mps;
+      states_ = {0};
+      num_integrated_ = 1;
+      break;
+    }
+    case MultirotorPhaseShape::Level:
+      states_ = {0, 2, 4};
+      controls_ = {6};
+      algebraic_ = {8};
+      path_ = {kResidual, kPower, kVrs};
+      num_integrated_ = 2;
+      break;
+    case MultirotorPhaseShape::Vertical:
+      states_ = {1, 3, 5};
+      controls_ = {7};
+      algebraic_ = {8};
+      path_ = {kResidual, kPower, kVrs};
+      num_integrated_ = 2;
+      break;
+  }
+}
+
+int ReducedMultirotorDynamics::stateIndex(int full_index) const
+{
+  for (size_t i = 0; i < states_.size(); ++i)
+    if (states_[i] == full_index)
+      return static_cast<int>(i);
+  return -1;
+}
+
+void ReducedMultirotorDynamics::expand(const double* w, double* full_point) const
+{
+  std::copy(constants_, constants_ + 9, full_point);
+  int k = 0;
+  for (const std::vector<int>* map : {&states_, &controls_, &algebraic_})
+    for (int j : *map)
+      full_point[j] = w[k++];
+  if (shape_ == MultirotorPhaseShape::Level)
+    full_point[5] = full_->model().weight_N() / std::cos(full_point[4]);  // T cos(theta) = m g
+}
+
+void ReducedMultirotorDynamics::evaluate(const double* w, double* out, double* jacobian) const
+{
+  constexpr int kFullVars = 9, kFullOutputs = 12;
+  double wf[kFullVars], of[kFullOutputs], jf[kFullOutputs * kFullVars];
+  expand(w, wf);
+  full_->evaluate(wf, of, jacobian ? jf : nullptr);
+  // output rows: f of the carried states, the kept path constraints, L
+  std::vector<int> rows(states_);
+  for (int r : path_)
+    rows.push_back(6 + r);
+  rows.push_back(kFullOutputs - 1);
+  for (size_t r = 0; r < rows.size(); ++r)
+    out[r] = of[rows[r]];
+  if (!jacobian)
+    return;
+  // columns: d full point / d w (identity on the mapped entries, plus dT/dtheta in level flight)
+  std::vector<int> cols(states_);
+  cols.insert(cols.end(), controls_.begin(), controls_.end());
+  cols.insert(cols.end(), algebraic_.begin(), algebraic_.end());
+  const int n = numPointVariables();
+  const int theta_col = stateIndex(4);
+  const double dthrust_dtheta = shape_ == MultirotorPhaseShape::Level
+                                    ? full_->model().weight_N() * std::sin(wf[4]) / std::pow(std::cos(wf[4]), 2)
+                                    : 0.0;
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (int c = 0; c < n; ++c)
+    {
+      double d = jf[rows[r] * kFullVars + cols[c]];
+      if (c == theta_col && shape_ == MultirotorPhaseShape::Level)
+        d += jf[rows[r] * kFullVars + 5] * dthrust_dtheta;
+      jacobian[r * n + c] = d;
+    }
+}
+
+void ReducedMultirotorDynamics::toProfile(const double* w, const double*, ProfilePoint& pt) const
+{
+  double wf[9], of[12];
+  expand(w, wf);
+  full_->evaluate(wf, of, nullptr);
+  full_->toProfile(wf, of, pt);
+}
+
+double ReducedMultirotorDynamics::alongTrack(const PhaseSolution& phase, int point) const
+{
+  const int i = stateIndex(0);
+  return i >= 0 ? phase.states(point, i) : constants_[0];
+}
+
+void ReducedMultirotorDynamics::alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const
+{
+  const int ix = stateIndex(0), ih = stateIndex(1);
+  x_m = ix >= 0 ? state(ix) : constants_[0];
+  h_m = ih >= 0 ? state(ih) : constants_[1];
 }
 
 int MeshSizes::intervalsFor(double duration_s, size_t phase) const
@@ -379,16 +657,13 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
   // CONOPs with a fixed TOD: the cruise ends there
   FlightOcp f = assemble(model, b, start, end, false, objective, time_to_arrival_s, D, m.pitch_max_rad, mesh);
   if (conop == Conop::FixedTod || conop == Conop::Split)
-  {
-    PhaseSpec& c = f.problem.phases[0];
-    fix(c.final_state_lower, c.final_state_upper, kX, D - d3);
-  }
+    fixQuantity(f.problem.phases[0], End::Final, kX, D - d3);
   if (conop == Conop::CruiseAbsorbs || conop == Conop::HoverAbsorbs)
   {
     // cruise (CONOP 3) / transition (CONOP 4) ends stopped above the vertiport
     PhaseSpec& c = f.problem.phases[conop == Conop::CruiseAbsorbs ? 0 : 1];
-    fix(c.final_state_lower, c.final_state_upper, kX, D);
-    fix(c.final_state_lower, c.final_state_upper, kVx, 0.0);
+    fixQuantity(c, End::Final, kX, D);
+    fixQuantity(c, End::Final, kVx, 0.0);
   }
   if (conop == Conop::Split)
   {
@@ -459,7 +734,7 @@ FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> m
   FlightOcp f = assemble(model, b, start, end, true, OcpObjective::Energy, duration_s, x_max,
                          p.pitch_max_deg * M_PI / 180.0, mesh);
   for (int i : {0, 2})
-    f.problem.phases[i].state_upper(kVx) = cruise_speed_mps;  // no faster than the cruise
+    f.problem.phases[i].state_upper(reducedOf(f.problem.phases[i]).stateIndex(kVx)) = cruise_speed_mps;  // no faster than the cruise
   return f;
 }
 

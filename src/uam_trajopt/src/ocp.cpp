@@ -58,7 +58,11 @@ struct Layout
   std::vector<PhaseLayout> phases;
   int num_vars = 0, num_cons = 0;
   int linkage_offset = 0, event_offset = 0;
-  std::vector<std::pair<int, int>> linkage_rows;  // (linkage index, state index) per row
+  struct LinkageRow
+  {
+    int linkage, from, to;  // linkage index, state index in its phase and in the next phase
+  };
+  std::vector<LinkageRow> linkage_rows;
 };
 
 Layout buildLayout(const OcpProblem& p)
@@ -90,12 +94,10 @@ Layout buildLayout(const OcpProblem& p)
   for (size_t li = 0; li < p.linkages.size(); ++li)
   {
     const auto& lk = p.linkages[li];
-    if (lk.states.empty())
-      for (int i = 0; i < L.phases[lk.phase].nx; ++i)
-        L.linkage_rows.emplace_back(static_cast<int>(li), i);
-    else
-      for (int i : lk.states)
-        L.linkage_rows.emplace_back(static_cast<int>(li), i);
+    const size_t n = lk.states.empty() ? static_cast<size_t>(L.phases[lk.phase].nx) : lk.states.size();
+    for (size_t k = 0; k < n; ++k)
+      L.linkage_rows.push_back({static_cast<int>(li), lk.states.empty() ? static_cast<int>(k) : lk.states[k],
+                                lk.nextIndex(k)});
   }
   c += static_cast<int>(L.linkage_rows.size());
   L.event_offset = c;
@@ -253,8 +255,8 @@ public:
     }
     for (size_t r = 0; r < L_.linkage_rows.size(); ++r)
     {
-      const auto& lk = p_.linkages[L_.linkage_rows[r].first];
-      g_scaling[L_.linkage_offset + r] = 1.0 / p_.phases[lk.phase].state_scale(L_.linkage_rows[r].second);
+      const auto& lk = p_.linkages[L_.linkage_rows[r].linkage];
+      g_scaling[L_.linkage_offset + r] = 1.0 / p_.phases[lk.phase].state_scale(L_.linkage_rows[r].from);
     }
     for (size_t e = 0; e < p_.events.size(); ++e)
       g_scaling[L_.event_offset + e] = 1.0 / p_.events[e].scale;
@@ -365,11 +367,11 @@ public:
     }
     for (size_t r = 0; r < L_.linkage_rows.size(); ++r)
     {
-      const auto& lk = p_.linkages[L_.linkage_rows[r].first];
-      const int i = L_.linkage_rows[r].second;
+      const auto& row = L_.linkage_rows[r];
+      const auto& lk = p_.linkages[row.linkage];
       const PhaseLayout& from = L_.phases[lk.phase];
       const PhaseLayout& to = L_.phases[lk.phase + 1];
-      g[L_.linkage_offset + r] = x[from.pointVar(from.points - 1) + i] - x[to.pointVar(0) + i];
+      g[L_.linkage_offset + r] = x[from.pointVar(from.points - 1) + row.from] - x[to.pointVar(0) + row.to];
     }
     for (size_t e = 0; e < p_.events.size(); ++e)
     {
@@ -439,12 +441,12 @@ public:
     }
     for (size_t r = 0; r < L_.linkage_rows.size(); ++r)
     {
-      const auto& lk = p_.linkages[L_.linkage_rows[r].first];
-      const int i = L_.linkage_rows[r].second;
+      const auto& row = L_.linkage_rows[r];
+      const auto& lk = p_.linkages[row.linkage];
       const PhaseLayout& from = L_.phases[lk.phase];
       const PhaseLayout& to = L_.phases[lk.phase + 1];
-      put(L_.linkage_offset + r, from.pointVar(from.points - 1) + i, 1.0);
-      put(L_.linkage_offset + r, to.pointVar(0) + i, -1.0);
+      put(L_.linkage_offset + r, from.pointVar(from.points - 1) + row.from, 1.0);
+      put(L_.linkage_offset + r, to.pointVar(0) + row.to, -1.0);
     }
     for (size_t e = 0; e < p_.events.size(); ++e)
       for (const auto& t : p_.events[e].terms)
@@ -855,9 +857,11 @@ std::string validateProblem(const OcpProblem& problem)
       return "linkage refers to phase " + std::to_string(lk.phase) + " without a successor";
     const int nx0 = problem.phases[lk.phase].dynamics->numStates();
     const int nx1 = problem.phases[lk.phase + 1].dynamics->numStates();
-    for (int i : lk.states)
-      if (i < 0 || i >= nx0 || i >= nx1)
-        return "linkage state index " + std::to_string(i) + " out of range";
+    if (!lk.next_states.empty() && lk.next_states.size() != lk.states.size())
+      return "linkage next_states sized unlike states";
+    for (size_t k = 0; k < lk.states.size(); ++k)
+      if (lk.states[k] < 0 || lk.states[k] >= nx0 || lk.nextIndex(k) < 0 || lk.nextIndex(k) >= nx1)
+        return "linkage state index " + std::to_string(lk.states[k]) + " out of range";
     if (lk.states.empty() && nx0 != nx1)
       return "linkage of all states between phases of different state sizes";
   }
@@ -916,7 +920,8 @@ Eigen::VectorXd PhaseSolution::algebraicAt(double tau) const
 namespace
 {
 /// RK4 of every phase from the previous phase's re-integrated end, controls and algebraic
-/// variables interpolated quadratically per interval (the collocation's own control model).
+/// variables interpolated quadratically per interval (the collocation's own control model);
+/// states past numIntegratedStates() follow their collocated cubic.
 void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSolution& sol)
 {
   Eigen::VectorXd x;
@@ -926,36 +931,33 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
     const PhaseDynamics& dyn = *problem.phases[pi].dynamics;
     const int nx = dyn.numStates(), nu = dyn.numControls(), nz = dyn.numAlgebraic();
     const int nout = dyn.numOutputs();
-    if (pi == 0 || x.size() != nx)
-      x = ps.states.row(0).transpose();
-    else
     {
-      // carry linked components from the previous phase, the rest from the collocation
+      // carry linked components from the previous phase's re-integrated end, the rest from the collocation
       Eigen::VectorXd start = ps.states.row(0).transpose();
-      bool linked = false;
       for (const auto& lk : problem.linkages)
-        if (lk.phase + 1 == static_cast<int>(pi))
+        if (pi > 0 && lk.phase + 1 == static_cast<int>(pi))
         {
-          linked = true;
-          if (lk.states.empty())
-            start = x;
-          else
-            for (int i : lk.states)
-              start(i) = x(i);
+          const size_t n = lk.states.empty() ? static_cast<size_t>(x.size()) : lk.states.size();
+          for (size_t k = 0; k < n; ++k)
+            start(lk.nextIndex(k)) = x(lk.states.empty() ? static_cast<int>(k) : lk.states[k]);
         }
-      x = linked ? start : Eigen::VectorXd(ps.states.row(0).transpose());
+      x = start;
     }
     const int intervals = problem.phases[pi].intervals;
     const int steps = intervals * std::max(1, options.rk4_steps_per_interval);
     const double dt = ps.duration / steps;
     Eigen::VectorXd w(nx + nu + nz), out(nout);
     double cost = 0.0;
+    const int ni = dyn.numIntegratedStates();
     auto rhs = [&](const Eigen::VectorXd& xs, double tau, Eigen::VectorXd& dx) -> double {
       w.head(nx) = xs;
+      if (ni < nx)
+        w.segment(ni, nx - ni) = ps.stateAt(tau).tail(nx - ni);
       w.segment(nx, nu) = ps.controlAt(tau);
       w.tail(nz) = ps.algebraicAt(tau);
       dyn.evaluate(w.data(), out.data(), nullptr);
       dx = out.head(nx);
+      dx.tail(nx - ni).setZero();
       return out(nout - 1);
     };
     Eigen::VectorXd k1, k2, k3, k4;
@@ -969,6 +971,11 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
       const double l4 = rhs(x + dt * k3, tau1, k4);
       x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
       cost += dt / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+    }
+    if (ni < nx)
+    {
+      const Eigen::VectorXd collocated_end = ps.states.row(ps.states.rows() - 1).transpose();
+      x.tail(nx - ni) = collocated_end.tail(nx - ni);
     }
     ps.reintegrated_final_state = x;
     ps.reintegrated_cost = cost;

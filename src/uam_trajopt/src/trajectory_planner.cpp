@@ -502,7 +502,12 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   }
   const double vmax = std::min(cfg.multirotor().ground_speed_max_mps, cfg.multirotor().vmo_mps);
   const double lower_bound = s.mission.distance_m / vmax;
-  if (ctx.opt.always_compute_earliest || rta < lower_bound)
+  // A fixed TOD (CONOPs 2, 5) leaves the descent a fixed distance and altitude: in the descent
+  // flow state (V sin(alpha) <= 0) gravity must pay the drag, -V_h >= D_x V_x / (m g), so a fast
+  // descent needs more altitude than there is and early RTAs are infeasible. The earliest arrival
+  // (one min-time solve, cached per geometry) answers those at once instead of Ipopt failing slowly.
+  const bool fixed_tod = conop == Conop::FixedTod || conop == Conop::Split;
+  if (ctx.opt.always_compute_earliest || fixed_tod || rta < lower_bound)
   {
     res.earliest_feasible_arrival_s = earliest();
     if (rta < lower_bound || (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s))

@@ -28,6 +28,9 @@ public:
   int numControls() const override { return 2; }
   int numAlgebraic() const override { return 1; }
   int numPathConstraints() const override { return 5; }
+  /// Re-integration integrates [x, h, V_x, V_h] under the collocated pitch and thrust (the
+  /// controls of SPEC 2.1).
+  int numIntegratedStates() const override { return 4; }
   void evaluate(const double* w, double* out, double* jacobian) const override;
   const uam_vehicle_models::MultirotorModel& model() const { return *model_; }
 
@@ -38,6 +41,62 @@ public:
 private:
   std::shared_ptr<const uam_vehicle_models::MultirotorModel> model_;
   double pitch_rate_weight_, thrust_rate_weight_;
+};
+
+/// The flight a multirotor phase is restricted to. Each restriction is its own reduced model of
+/// SPEC 2.1 (no state that the restriction holds constant is carried, so no redundant
+/// constraints, and level flight cannot drift in altitude when re-integrated):
+enum class MultirotorPhaseShape
+{
+  Free,      ///< [x, h, V_x, V_h, theta, T | dtheta/dt, dT/dt | v_i]: the full model
+  Steady,    ///< [x]: level trim at a constant speed (hover at speed 0); P constant
+  Level,     ///< [x, V_x, theta | dtheta/dt | v_i] at constant altitude, T = m g / cos(theta)
+  Vertical   ///< [h, V_h, T | dT/dt | v_i] above a fixed point, theta = 0, V_x = 0
+};
+
+/// SPEC 2.1 restricted to a MultirotorPhaseShape: maps its point to the full model's point,
+/// evaluates MultirotorPhaseDynamics there and keeps the outputs of its own states, with the
+/// chain rule through the map (d T / d theta = m g sin(theta) / cos^2(theta) in level flight).
+/// Path constraints: [induced-velocity residual (= 0), power (<= P_max), VRS ratio] (Steady: none).
+class ReducedMultirotorDynamics : public PhaseDynamics, public ProfileMapper
+{
+public:
+  /// @param altitude_m constant altitude of Steady and Level [m]
+  /// @param speed_mps  constant ground speed of Steady [m/s]
+  /// @param x_m        constant along-track position of Vertical [m]
+  ReducedMultirotorDynamics(std::shared_ptr<const MultirotorPhaseDynamics> full, MultirotorPhaseShape shape,
+                            double altitude_m, double speed_mps, double x_m);
+  int numStates() const override { return static_cast<int>(states_.size()); }
+  int numControls() const override { return static_cast<int>(controls_.size()); }
+  int numAlgebraic() const override { return static_cast<int>(algebraic_.size()); }
+  int numPathConstraints() const override { return static_cast<int>(path_.size()); }
+  int numIntegratedStates() const override { return num_integrated_; }
+  void evaluate(const double* w, double* out, double* jacobian) const override;
+
+  MultirotorPhaseShape shape() const { return shape_; }
+  /// Full-model point indices of this model's states, controls and algebraic variables, and
+  /// full-model path-constraint indices of its path constraints.
+  const std::vector<int>& stateMap() const { return states_; }
+  const std::vector<int>& controlMap() const { return controls_; }
+  const std::vector<int>& algebraicMap() const { return algebraic_; }
+  const std::vector<int>& pathMap() const { return path_; }
+  /// Index among this model's states of full state `full_index` (0 x, 1 h, 2 V_x, 3 V_h,
+  /// 4 theta, 5 T), or -1 when the shape holds it constant.
+  int stateIndex(int full_index) const;
+  /// Full-model point [x, h, V_x, V_h, theta, T, dtheta, dT, v_i] of this model's point w.
+  void expand(const double* w, double* full_point) const;
+
+  void toProfile(const double* w, const double* out, ProfilePoint& pt) const override;
+  double alongTrack(const PhaseSolution& phase, int point) const override;
+  void alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const override;
+  bool carriesAlongTrack() const override { return stateIndex(0) >= 0; }
+
+private:
+  std::shared_ptr<const MultirotorPhaseDynamics> full_;
+  MultirotorPhaseShape shape_;
+  std::vector<int> states_, controls_, algebraic_, path_;
+  int num_integrated_ = 0;
+  double constants_[9];  ///< full point values of what the shape holds constant
 };
 
 /// Resolved mission geometry of a multirotor request.

@@ -30,6 +30,10 @@ public:
   virtual int numPathConstraints() const { return 0; }
   int numPointVariables() const { return numStates() + numControls() + numAlgebraic(); }
   int numOutputs() const { return numStates() + numPathConstraints() + 1; }
+  /// The first numIntegratedStates() states are the physical ones the re-integration check
+  /// integrates; the others (e.g. actuator positions driven by rate controls, so continuous
+  /// controls of the physical model) are followed from the collocated cubic during it.
+  virtual int numIntegratedStates() const { return numStates(); }
 
   /// Evaluate out = [f; g; L] at w. If jacobian is non-null also fill the dense
   /// numOutputs() x numPointVariables() Jacobian d out / d w (row-major).
@@ -74,11 +78,15 @@ struct LinearEventConstraint
   double scale = 1.0;
 };
 
-/// x_final(phase)[i] == x_initial(phase + 1)[i] for every i in states (all when empty).
+/// x_final(phase)[states[k]] == x_initial(phase + 1)[next_states[k]] for every k; next_states
+/// empty means the same indices; states empty links all states (equal state sizes).
 struct Linkage
 {
   int phase = 0;
   std::vector<int> states;
+  std::vector<int> next_states;
+  /// Index in phase + 1 of the linked state i of phase.
+  int nextIndex(size_t k) const { return next_states.empty() ? (states.empty() ? static_cast<int>(k) : states[k]) : next_states[k]; }
 };
 
 /// One phase of the OCP. Vectors sized by the dynamics' dimensions; unset bounds are +-inf.

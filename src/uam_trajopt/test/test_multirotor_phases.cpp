@@ -1,0 +1,120 @@
+// Reduced multirotor phase models (SPEC 2.1 restricted to steady, level and vertical flight):
+// derivatives, the level-flight thrust, and what the restrictions buy in the CONOP solves.
+#include <gtest/gtest.h>
+#include <uam_trajopt/multirotor_ocp.h>
+#include <uam_trajopt/trajectory_planner.h>
+#include <uam_vehicle_models/vehicle.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace
+{
+using namespace uam_trajopt;
+namespace um = uam_vehicle_models;
+
+std::shared_ptr<const um::MultirotorModel> ehangModel()
+{
+  return std::make_shared<um::MultirotorModel>(um::MultirotorParams());
+}
+
+class ReducedShapes : public ::testing::TestWithParam<MultirotorPhaseShape>
+{
+};
+
+// Analytic Jacobian (chain rule through the shape's map) against central differences of
+// evaluate(), at a deterministic point per shape. Tolerance: 1e-6 relative to the entry size + 1e-6.
+TEST_P(ReducedShapes, JacobianMatchesCentralDifferences)
+{
+  auto model = ehangModel();
+  auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
+  const ReducedMultirotorDynamics d(full, GetParam(), 500.0, 20.0, 20000.0);
+  const int n = d.numPointVariables(), m = d.numOutputs();
+  // full point [x, h, Vx, Vh, theta, T, dtheta, dT, v_i] of a slow descending deceleration
+  const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
+  std::vector<double> w;
+  for (const std::vector<int>* map : {&d.stateMap(), &d.controlMap(), &d.algebraicMap()})
+    for (int j : *map)
+      w.push_back(full_point[j]);
+  ASSERT_EQ(static_cast<int>(w.size()), n);
+  std::vector<double> out(m), jac(m * n), op(m), om(m);
+  d.evaluate(w.data(), out.data(), jac.data());
+  for (int c = 0; c < n; ++c)
+  {
+    const double step = 1e-6 * std::max(1.0, std::fabs(w[c]));
+    std::vector<double> wp = w, wm = w;
+    wp[c] += step;
+    wm[c] -= step;
+    d.evaluate(wp.data(), op.data(), nullptr);
+    d.evaluate(wm.data(), om.data(), nullptr);
+    for (int r = 0; r < m; ++r)
+    {
+      const double fd = (op[r] - om[r]) / (2.0 * step);
+      EXPECT_NEAR(jac[r * n + c], fd, 1e-6 * std::max(1.0, std::fabs(fd)) + 1e-6) << "row " << r << " col " << c;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, ReducedShapes,
+                         ::testing::Values(MultirotorPhaseShape::Free, MultirotorPhaseShape::Steady,
+                                           MultirotorPhaseShape::Level, MultirotorPhaseShape::Vertical));
+
+// Level flight carries no altitude: thrust is m g / cos(theta), so the vertical acceleration of
+// the full model is zero at any pitch (1e-9 m/s^2), and the steady shape is the level trim.
+TEST(ReducedMultirotor, LevelThrustHoldsAltitudeAndSteadyIsTheTrim)
+{
+  auto model = ehangModel();
+  auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
+  const ReducedMultirotorDynamics level(full, MultirotorPhaseShape::Level, 500.0, 0.0, 0.0);
+  for (double theta : {-0.3, -0.05, 0.0, 0.2, 0.4})
+  {
+    const double w[5] = {100.0, 15.0, theta, 0.0, 5.0};  // x, Vx, theta | dtheta | v_i
+    double wf[9];
+    level.expand(w, wf);
+    EXPECT_NEAR(wf[5] * std::cos(theta), model->weight_N(), 1e-9 * model->weight_N());
+    const Eigen::Vector4d f = model->dynamics(Eigen::Vector4d(wf[0], wf[1], wf[2], wf[3]),
+                                              Eigen::Vector2d(wf[4], wf[5]));
+    EXPECT_NEAR(f(3), 0.0, 1e-9);
+  }
+  const ReducedMultirotorDynamics steady(full, MultirotorPhaseShape::Steady, 500.0, 27.78, 0.0);
+  const um::MultirotorLevelTrim trim = model->levelTrim(27.78, 500.0);
+  const double x = 42.0;
+  std::vector<double> out(steady.numOutputs());
+  steady.evaluate(&x, out.data(), nullptr);
+  EXPECT_NEAR(out[0], 27.78, 1e-12);                     // dx/dt
+  EXPECT_NEAR(out.back(), trim.power_W, 1e-6 * trim.power_W);  // L = P_trim (no rates)
+}
+
+TrajectoryRequest ehang(int conop, double rta)
+{
+  TrajectoryRequest r;
+  r.vehicle_type = "ehang184";
+  r.conop = conop;
+  r.time_to_arrival_s = rta;
+  return r;
+}
+
+// CONOPs 3 and 4 fly level and hover, then descend vertically: with the reduced phases the
+// RK4 re-integration lands within the SPEC 3 limits (1 % of 20 km, 2 m of altitude), and the
+// hover costs exactly hover power times its duration (1e-6 relative).
+TEST(ReducedMultirotor, LevelAndHoverConopsReintegrateWithinTheSpecLimits)
+{
+  const TrajectoryPlanner planner{PlannerOptions()};
+  for (int conop : {3, 4})
+  {
+    const TrajectoryResult r = planner.plan(ehang(conop, 1500));
+    ASSERT_EQ(r.status, PlanStatus::Optimal) << "CONOP " << conop << ": " << r.message;
+    EXPECT_LT(r.reintegration_error_distance_m, 0.01 * r.distance_m) << "CONOP " << conop;
+    EXPECT_LT(r.reintegration_error_altitude_m, 2.0) << "CONOP " << conop;
+    if (conop == 4)
+    {
+      const double hover_s = r.phaseDuration(FlightPhase::Hover);
+      EXPECT_GT(hover_s, 300.0);
+      const double hover_W = ehangModel()->hoverPower(r.initial_altitude_m);
+      EXPECT_NEAR(r.phaseEnergy(FlightPhase::Hover), hover_W * hover_s, 1e-6 * hover_W * hover_s);
+    }
+  }
+}
+
+}  // namespace
