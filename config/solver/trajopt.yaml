@@ -1,7 +1,8 @@
 # uam_trajopt node private parameters (rosparam load into ~). Defaults in brackets are the
 # values used when a key is absent (uam_trajopt::PlannerOptions).
 num_threads: 2                 # concurrent solves (AsyncSpinner threads) [2]
-default_conop: 0               # CONOP for trajectories planned from /uam/rta (0..5) [0]
+default_conop: 1               # CONOP for trajectories planned from /uam/rta (0..5) [1]: nominal level
+                               # cruise, delay in the descent (CONOP 0 climbs to ~3 km at late RTAs)
 fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg) variant [false]
 frame_id: vertiport            # frame of Trajectory4D / Path [vertiport]
 config_dir: ""                 # directory with vehicles/ ("" = the repository's config/) [""]

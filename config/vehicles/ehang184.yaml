@@ -27,6 +27,8 @@ pitch_max_fixed_deg: 6.0      # fixed-pitch variant (passenger comfort)
 vrs_ratio_min: -0.28          # -0.28 <= V sin(alpha) / (v_h)_e <= 0 in descent
 climb_rate_max_mps: 5.0       # assumed
 descent_rate_max_mps: 5.0     # assumed; positive magnitude, V_h >= -5 (the VRS bound, 3.06 m/s, binds first)
+pitch_rate_max_dps: 11.5   # |dtheta/dt| bound [deg/s], assumed (0.2 rad/s)
+thrust_rate_max_g_per_s: 1.0 # |dT/dt| bound [weights per second], assumed
 default_distance_m: 20000.0
 default_cruise_altitude_m: 500.0
 default_final_altitude_m: 5.0

@@ -27,6 +27,8 @@ pitch_max_fixed_deg: 15.0     # assumed (position-mode tilt)
 vrs_ratio_min: -0.28
 climb_rate_max_mps: 6.0
 descent_rate_max_mps: 4.0     # positive magnitude: V_h >= -4 m/s
+pitch_rate_max_dps: 120.0   # |dtheta/dt| bound [deg/s], assumed (small agile drone)
+thrust_rate_max_g_per_s: 5.0 # |dT/dt| bound [weights per second], assumed
 default_distance_m: 12000.0   # assumed (the SPEC mission is range-free, 1200 s)
 default_cruise_altitude_m: 5.0
 default_final_altitude_m: 5.0

@@ -206,6 +206,12 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   f.state_upper << x_max_m, p.altitude_max_m, std::min(p.ground_speed_max_mps, p.vmo_mps), p.climb_rate_max_mps,
       pitch_max_rad, p.thrust_max_N;
   const double vh_hover = model->hoverInducedVelocity(weight, b.altitude_m > 0 ? b.altitude_m : 0.0).value;
+  // actuator rate limits of the vehicle: without them the fastest arrivals of CONOP 5 used
+  // pitch and thrust jerks no aircraft flies, and Ipopt wandered to rates of thousands of N/s
+  const double pitch_rate_max = p.pitch_rate_max_dps * M_PI / 180.0;
+  const double thrust_rate_max = p.thrust_rate_max_g_per_s * weight;
+  f.control_lower << -pitch_rate_max, -thrust_rate_max;
+  f.control_upper << pitch_rate_max, thrust_rate_max;
   f.algebraic_lower << 1e-3 * vh_hover;
   f.algebraic_upper << 20.0 * vh_hover;
   f.path_lower << 0.0, -kInf, p.vrs_ratio_min, -kInf, -kInf;

@@ -50,6 +50,8 @@ void validateMultirotorParams(const MultirotorParams& p) {
           p.pitch_max_fixed_deg);
   require(p.vrs_ratio_min < 0.0 && p.vrs_ratio_min > -2.0, "vrs_ratio_min", "in (-2, 0)", p.vrs_ratio_min);
   detail::requireVerticalLimitsAndMissionDefaults(p);
+  requirePositive("pitch_rate_max_dps", p.pitch_rate_max_dps);
+  requirePositive("thrust_rate_max_g_per_s", p.thrust_rate_max_g_per_s);
 }
 
 MultirotorModel::MultirotorModel(const MultirotorParams& params) : params_(params) {
@@ -74,11 +76,13 @@ Eigen::Vector4d MultirotorModel::dynamics(const MultirotorState& y, const Multir
   const double theta = u(0), thrust = u(1);
   const double m = params_.mass_kg;
   const double rho = density(h), drho_dh = densityDerivative(h);
-  const double kx = 0.5 * params_.drag_coefficient * params_.flat_plate_front_m2;  // D_x = kx rho V_x^2
+  // D_x = kx rho V_x |V_x|: equal to SPEC 3's smooth kx rho V_x^2 on the NLP's V_x >= 0, and still
+  // opposing the motion when an open-loop re-integration overshoots to V_x < 0
+  const double kx = 0.5 * params_.drag_coefficient * params_.flat_plate_front_m2;
   const double kh = 0.5 * params_.drag_coefficient * params_.flat_plate_top_m2;    // D_h = kh rho V_h |V_h|
   const double eps = params_.abs_smoothing_mps;
   const double abs_vh = std::sqrt(vh * vh + eps * eps);
-  const double drag_x = kx * rho * vx * vx;
+  const double drag_x = kx * rho * vx * std::fabs(vx);
   const double drag_h = kh * rho * vh * abs_vh;
   const double s = std::sin(theta), c = std::cos(theta);
 
@@ -90,8 +94,8 @@ Eigen::Vector4d MultirotorModel::dynamics(const MultirotorState& y, const Multir
     jacobian->df_du.setZero();
     jacobian->df_dy(0, 2) = 1.0;
     jacobian->df_dy(1, 3) = 1.0;
-    jacobian->df_dy(2, 1) = -kx * drho_dh * vx * vx / m;
-    jacobian->df_dy(2, 2) = -2.0 * kx * rho * vx / m;
+    jacobian->df_dy(2, 1) = -kx * drho_dh * vx * std::fabs(vx) / m;
+    jacobian->df_dy(2, 2) = -2.0 * kx * rho * std::fabs(vx) / m;
     jacobian->df_dy(3, 1) = -kh * drho_dh * vh * abs_vh / m;
     jacobian->df_dy(3, 3) = -kh * rho * (abs_vh + vh * vh / abs_vh) / m;
     jacobian->df_du(2, 0) = thrust * c / m;

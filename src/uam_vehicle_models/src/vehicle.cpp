@@ -50,6 +50,8 @@ const std::vector<FieldSpec<MultirotorParams>>& multirotorFields() {
       {"vrs_ratio_min", &P::vrs_ratio_min, true},
       {"climb_rate_max_mps", &P::climb_rate_max_mps, true},
       {"descent_rate_max_mps", &P::descent_rate_max_mps, true},
+      {"pitch_rate_max_dps", &P::pitch_rate_max_dps, true},
+      {"thrust_rate_max_g_per_s", &P::thrust_rate_max_g_per_s, true},
       {"default_distance_m", &P::default_distance_m, true},
       {"default_cruise_altitude_m", &P::default_cruise_altitude_m, true},
       {"default_final_altitude_m", &P::default_final_altitude_m, true},

@@ -42,13 +42,13 @@ public:
     nh_private_.param("transition_time_factor", o.transition_time_factor, o.transition_time_factor);
     nh_private_.param("sample_step_s", o.sample_step_s, o.sample_step_s);
     nh_private_.param("always_compute_earliest", o.always_compute_earliest, o.always_compute_earliest);
-    nh_private_.param("default_conop", default_conop_, 0);
+    nh_private_.param("default_conop", default_conop_, kDefaultConop);
     nh_private_.param("fixed_pitch", fixed_pitch_, false);
     nh_private_.param("frame_id", frame_id_, std::string("vertiport"));
     if (default_conop_ < 0 || default_conop_ >= kNumConops)
     {
-      ROS_ERROR_NAMED("uam_trajopt", "~default_conop %d is not one of 0..5; using 0", default_conop_);
-      default_conop_ = 0;
+      ROS_ERROR_NAMED("uam_trajopt", "~default_conop %d is not one of 0..5; using %d", default_conop_, kDefaultConop);
+      default_conop_ = kDefaultConop;
     }
     planner_ = std::make_unique<TrajectoryPlanner>(o);
     trajectory_pub_ = nh_.advertise<uam_msgs::Trajectory4D>("/uam/trajectories", 20);
@@ -158,7 +158,11 @@ private:
   ros::Publisher trajectory_pub_, path_pub_;
   ros::ServiceServer service_;
   ros::Subscriber rta_sub_;
-  int default_conop_ = 0;
+  /// CONOP 1 (nominal level cruise, delay absorbed by the descent): the conventional arrival
+  /// profile. CONOP 0, the free relaxation, climbs far above the cruise altitude at late RTAs
+  /// (README "Vehicle problems").
+  static constexpr int kDefaultConop = static_cast<int>(Conop::DescentAbsorbs);
+  int default_conop_ = kDefaultConop;
   bool fixed_pitch_ = false;
   std::string frame_id_;
   std::mutex mutex_;

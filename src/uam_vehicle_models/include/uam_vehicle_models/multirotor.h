@@ -33,6 +33,8 @@ struct MultirotorParams {
   double pitch_max_fixed_deg = 6.0;       ///< |theta| bound of the fixed-pitch (comfort) variant [deg]
   double vrs_ratio_min = -0.28;           ///< VRS bound: vrsRatio() >= vrs_ratio_min in descent [-]
   double climb_rate_max_mps = 5.0;        ///< V_h <= climb_rate_max_mps [m/s] (assumed for the EHang)
+  double pitch_rate_max_dps = 11.5;       ///< |d theta / dt| bound [deg/s] (assumed; 0.2 rad/s)
+  double thrust_rate_max_g_per_s = 1.0;   ///< |dT/dt| bound in weights per second [1/s] (assumed)
   /// Descent-rate bound as a positive magnitude: V_h >= -descent_rate_max_mps [m/s] (assumed for the EHang).
   double descent_rate_max_mps = 5.0;
   double default_distance_m = 20000.0;        ///< default along-track distance to go [m]
