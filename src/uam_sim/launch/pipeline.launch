@@ -58,6 +58,9 @@
     <param name="startup_timeout_s" value="30.0"/>
     <param name="settle_time_s" value="1.5"/>
     <param name="shutdown_delay_s" value="1.5"/>
+    <!-- end of run: stop the scheduler and the optimizer before the summary counts are taken, so that
+         no /uam message follows them (an optimizer backlog would otherwise publish after the run) -->
+    <param name="stop_nodes_at_end" value="$(eval ('uam_scheduler ' if arg('use_scheduler') else '') + ('uam_trajopt' if arg('use_trajopt') else ''))"/>
   </node>
 
   <group if="$(arg record)">

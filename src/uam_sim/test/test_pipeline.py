@@ -10,12 +10,16 @@ then checks:
     it per pad (landing_j - landing_i >= t_v(j) - 1 s);
   - every Trajectory4D ends (reaches the meter fix) within 1 s of its RTA, and every aircraft
     landed within 1 s of the end of the plan it flew;
-  - the bag holds every message the nodes report (sim counts, and this listener's own counts);
+  - the bag holds every message the nodes report (sim counts, and this listener's own counts); the
+    scheduler and the optimizer were stopped by the sim's end-of-run handshake before it counted, and
+    per publisher of /uam/rta and /uam/trajectories the node's own count (header.seq + 1), what the sim
+    received and what the bag holds agree (analyze_bag also checks the bag has every seq 0..n-1 once);
   - analyze_bag on the bag finds zero separation violations;
   - expect_late: the impossible demand reports LATE aircraft and still ends.
 Private params: ~bag (path the recorder writes), ~with_scheduler (false: the sim-only checks),
 ~traffic_file (the replayed traffic CSV, compared with the one analyze_bag writes), ~timeout_s (wall), ~expect_late (bool),
-~expect_trajectories (bool: at least one optimized trajectory must be flown), ~emergent (bool: check the
+~expect_trajectories (bool: at least one optimized trajectory must be flown), ~with_trajopt (bool: the optimizer
+runs, so the sim must have stopped it at the end), ~emergent (bool: check the
 emergent pair rule on RTAs).
 """
 import importlib.machinery
@@ -59,6 +63,7 @@ class PipelineTest(unittest.TestCase):
         self.timeout_s = rospy.get_param('~timeout_s', 120.0)
         self.expect_late = rospy.get_param('~expect_late', False)
         self.expect_trajectories = rospy.get_param('~expect_trajectories', False)
+        self.with_trajopt = rospy.get_param('~with_trajopt', False)
         self.emergent = rospy.get_param('~emergent', True)
         self.with_scheduler = rospy.get_param('~with_scheduler', True)
 
@@ -153,6 +158,16 @@ class PipelineTest(unittest.TestCase):
             self.assertEqual(counts.get(topic, 0), s['published'][topic], topic)
         for topic in ('/uam/rta', '/uam/trajectories'):
             self.assertEqual(counts.get(topic, 0), s['received'][topic], topic)
+        # end-of-run handshake: the upstream nodes were stopped before the sim counted
+        end = s['end_of_run']
+        self.assertTrue(end['all_stopped'], end)
+        expected_stopped = ['/uam_scheduler'] + (['/uam_trajopt'] if self.with_trajopt else [])
+        self.assertEqual(sorted(end['stopped_nodes']), sorted(expected_stopped), end)
+        self.assertEqual(sorted(s['upstream'].get('/uam/rta', {})), ['/uam_scheduler'], s['upstream'])
+        for topic, by_node in s['upstream'].items():
+            for node, c in by_node.items():
+                self.assertEqual(c['received'], c['published'], '%s from %s: the sim missed messages' % (topic, node))
+            self.assertEqual(sum(c['received'] for c in by_node.values()), s['received'][topic], topic)
         self.assertEqual(counts.get('/uam/eta_requests', 0), len(self.eta))
         self.assertEqual(counts.get('/uam/rta', 0), len(self.rta))
         self.assertEqual(counts.get('/uam/trajectories', 0), len(self.traj))
@@ -175,6 +190,7 @@ class PipelineTest(unittest.TestCase):
         s = self.summary
         self.assertEqual(s['diverted'], s['aircraft'], s)
         self.assertEqual(len(self.rta), 0)
+        self.assertEqual(s['end_of_run']['stopped_nodes'], [], s['end_of_run'])
         withdrawals = {m.aircraft_id for m in self.eta if m.action == EtaRequest.ACTION_WITHDRAW}
         self.assertEqual(len(withdrawals), s['aircraft'])
         with rosbag.Bag(self.bag) as bag:

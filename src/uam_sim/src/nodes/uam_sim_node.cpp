@@ -9,6 +9,8 @@
 // latched), /tf (vertiport -> <aircraft id>), /tf_static (map -> vertiport);
 // sub /uam/rta (RtaAssignment), /uam/trajectories (Trajectory4D).
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/master.h>
+#include <ros/network.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_msgs/String.h>
@@ -20,6 +22,7 @@
 #include <uam_msgs/Trajectory4D.h>
 #include <uam_msgs/VehicleState.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <chrono>
 #include <cmath>
@@ -52,6 +55,27 @@ std::string jsonList(const std::vector<std::string>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ",\"" : "\"") + jsonEscape(v[i]) + "\"";
   return out + "]";
 }
+
+/// Node names in a list separated by spaces or commas, resolved ("uam_trajopt" -> "/uam_trajopt").
+std::vector<std::string> nodeNames(const std::string& list) {
+  std::vector<std::string> out;
+  std::string name;
+  std::istringstream in(list);
+  while (in >> name) {
+    std::stringstream parts(name);
+    std::string part;
+    while (std::getline(parts, part, ','))
+      if (!part.empty()) out.push_back(ros::names::resolve(part));
+  }
+  return out;
+}
+
+/// Messages from one publisher on one topic: how many arrived here, and how many that node published
+/// (its own sequence counter: roscpp writes header.seq = 0, 1, 2, ... per publication).
+struct PublisherCount {
+  long received = 0;
+  long published = 0;  ///< header.seq of the last message + 1
+};
 }  // namespace
 
 /// Node parameters (private namespace); see launch/ and the package README for documentation.
@@ -73,6 +97,10 @@ struct SimNodeParams {
   double startup_timeout_s = 20.0; ///< wall time to wait for the above [s]
   double settle_time_s = 1.0;      ///< extra wall time after the above before the clock starts [s]
   double shutdown_delay_s = 1.0;   ///< wall time to keep spinning after the summary [s]
+  /// Upstream nodes (scheduler, optimizer) asked to shut down when the run is over, before the
+  /// summary counts are taken, so that nothing reaches /uam after them (space/comma separated).
+  std::string stop_nodes_at_end;
+  double stop_timeout_s = 10.0;    ///< wall time to wait for them to leave the ROS graph [s]
   SimSettings sim;
 };
 
@@ -130,6 +158,7 @@ class UamSimNode {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     publishStates(t);
     publishMarkers(t);
+    stopUpstreamNodes(t);
     finish(t, wall_s, timed_out);
     // Keep the clock alive a little so the recorder receives everything before the launch ends.
     const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(params_.shutdown_delay_s);
@@ -170,6 +199,8 @@ class UamSimNode {
     param("startup_timeout_s", &p.startup_timeout_s);
     param("settle_time_s", &p.settle_time_s);
     param("shutdown_delay_s", &p.shutdown_delay_s);
+    param("stop_nodes_at_end", &p.stop_nodes_at_end);
+    param("stop_timeout_s", &p.stop_timeout_s);
     param("rta_wait_timeout_s", &p.sim.rta_wait_timeout_s);
     param("divert_late", &p.sim.divert_late);
     param("eta_update_threshold_s", &p.sim.eta_update_threshold_s);
@@ -263,6 +294,85 @@ class UamSimNode {
     static_tf_.sendTransform(tf);
   }
 
+  /// Asks `node` to shut down through its ROS slave API (what `rosnode kill` does).
+  bool requestNodeShutdown(const std::string& node, std::string* why) {
+    XmlRpc::XmlRpcValue request, response, payload;
+    request[0] = ros::this_node::getName();
+    request[1] = node;
+    if (!ros::master::execute("lookupNode", request, response, payload, false)) {
+      *why = "not registered with the master";
+      return false;
+    }
+    std::string host;
+    uint32_t port = 0;
+    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) {
+      *why = "bad slave URI " + static_cast<std::string>(payload);
+      return false;
+    }
+    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+    XmlRpc::XmlRpcValue args, result;
+    args[0] = ros::this_node::getName();
+    args[1] = std::string("uam_sim: the run is over");
+    const bool ok = client.execute("shutdown", args, result) && !client.isFault();
+    client.close();
+    if (!ok) *why = "the shutdown call failed";
+    return ok;
+  }
+
+  /// True once none of `nodes` is registered and our subscriptions hold no link to a publisher the
+  /// master no longer lists (so everything they sent us has been read and queued).
+  bool upstreamGone(const std::vector<std::string>& nodes) {
+    for (const std::string& node : nodes) {
+      XmlRpc::XmlRpcValue request, response, payload;
+      request[0] = ros::this_node::getName();
+      request[1] = node;
+      if (ros::master::execute("lookupNode", request, response, payload, false)) return false;
+    }
+    XmlRpc::XmlRpcValue request, response, state;
+    request[0] = ros::this_node::getName();
+    if (!ros::master::execute("getSystemState", request, response, state, false)) return false;
+    std::map<std::string, int> publishers;
+    for (int i = 0; i < state[0].size(); ++i)
+      publishers[static_cast<std::string>(state[0][i][0])] = state[0][i][1].size();
+    return static_cast<int>(rta_sub_.getNumPublishers()) <= publishers["/uam/rta"] &&
+           static_cast<int>(traj_sub_.getNumPublishers()) <= publishers["/uam/trajectories"];
+  }
+
+  /// End-of-run handshake: the upstream nodes (~stop_nodes_at_end) are shut down and we wait until
+  /// they have left the graph, then handle what they sent before, so the counts in the summary
+  /// include every /uam message anybody published (nothing can follow them). The clock stays at t.
+  void stopUpstreamNodes(double t) {
+    const std::vector<std::string> nodes = nodeNames(params_.stop_nodes_at_end);
+    if (nodes.empty()) return;
+    const auto start = std::chrono::steady_clock::now();
+    for (const std::string& node : nodes) {
+      std::string why;
+      if (requestNodeShutdown(node, &why))
+        stopped_nodes_.push_back(node);
+      else
+        ROS_WARN_NAMED(kLog, "end of run: cannot stop %s: %s", node.c_str(), why.c_str());
+    }
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(params_.stop_timeout_s);
+    ros::WallRate r(50.0);
+    upstream_stopped_ = false;
+    while (ros::ok() && ros::WallTime::now() < deadline) {
+      publishClock(t);
+      ros::spinOnce();
+      if (upstreamGone(stopped_nodes_)) {
+        upstream_stopped_ = true;
+        break;
+      }
+      r.sleep();
+    }
+    ros::spinOnce();  // callbacks queued while the last links closed
+    stop_wait_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (upstream_stopped_)
+      ROS_INFO_NAMED(kLog, "end of run: stopped %s in %.2f s wall", jsonList(stopped_nodes_).c_str(), stop_wait_s_);
+    else
+      ROS_ERROR_NAMED(kLog, "end of run: %s still in the ROS graph after %.1f s wall: message counts may be incomplete",
+                      jsonList(stopped_nodes_).c_str(), params_.stop_timeout_s);
+  }
+
   uam_msgs::VehicleState toState(const AircraftSnapshot& s) const {
     uam_msgs::VehicleState m;
     m.header.stamp = ros::Time(s.sample.time_s);
@@ -339,8 +449,17 @@ class UamSimNode {
     }
   }
 
-  void onRta(const uam_msgs::RtaAssignment& m) {
+  /// Counts one message of `topic` from the event's publisher (SPEC 7 messages carry a Header).
+  void countFrom(const std::string& topic, const std::string& publisher, uint32_t seq) {
+    PublisherCount& c = upstream_[topic][publisher];
+    ++c.received;
+    c.published = std::max(c.published, static_cast<long>(seq) + 1);
+  }
+
+  void onRta(const ros::MessageEvent<uam_msgs::RtaAssignment const>& event) {
+    const uam_msgs::RtaAssignment& m = *event.getConstMessage();
     ++count_rta_;
+    countFrom("/uam/rta", event.getPublisherName(), m.header.seq);
     Assignment a;
     a.rta_s = m.rta.toSec();
     a.landing_time_s = m.landing_time.toSec();
@@ -362,8 +481,10 @@ class UamSimNode {
     handle(events);
   }
 
-  void onTrajectory(const uam_msgs::Trajectory4D& m) {
+  void onTrajectory(const ros::MessageEvent<uam_msgs::Trajectory4D const>& event) {
+    const uam_msgs::Trajectory4D& m = *event.getConstMessage();
     ++count_traj_;
+    countFrom("/uam/trajectories", event.getPublisherName(), m.header.seq);
     std::vector<ProfileSample> samples;
     samples.reserve(m.points.size());
     for (const auto& p : m.points) {
@@ -491,7 +612,22 @@ class UamSimNode {
       << ",\"/uam/landings\":" << count_landings_ << ",\"/uam/markers\":" << count_markers_
       << ",\"/uam/sim_summary\":1,\"tf_transforms\":" << count_tf_ << "},\"received\":{\"/uam/rta\":" << count_rta_
       << ",\"/uam/trajectories\":" << count_traj_ << ",\"trajectories_flown\":" << count_traj_used_
-      << ",\"trajectories_rejected\":" << count_traj_rejected_ << "}}";
+      << ",\"trajectories_rejected\":" << count_traj_rejected_ << "},\"upstream\":{";
+    // per topic and publisher: received here, and published by that node (its header.seq counter)
+    bool first_topic = true;
+    for (const auto& [topic, by_node] : upstream_) {
+      j << (first_topic ? "" : ",") << "\"" << topic << "\":{";
+      first_topic = false;
+      bool first_node = true;
+      for (const auto& [node, c] : by_node) {
+        j << (first_node ? "" : ",") << "\"" << jsonEscape(node) << "\":{\"received\":" << c.received
+          << ",\"published\":" << c.published << "}";
+        first_node = false;
+      }
+      j << "}";
+    }
+    j << "},\"end_of_run\":{\"stopped_nodes\":" << jsonList(stopped_nodes_)
+      << ",\"all_stopped\":" << (upstream_stopped_ ? "true" : "false") << ",\"wait_s\":" << stop_wait_s_ << "}}";
     std_msgs::String msg;
     msg.data = j.str();
     summary_pub_.publish(msg);
@@ -522,6 +658,10 @@ class UamSimNode {
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::set<std::string> withdrawn_;
+  std::map<std::string, std::map<std::string, PublisherCount>> upstream_;  ///< topic -> publisher -> counts
+  std::vector<std::string> stopped_nodes_;
+  bool upstream_stopped_ = true;  ///< nothing to stop counts as stopped
+  double stop_wait_s_ = 0.0;
   long count_eta_ = 0, count_states_ = 0, count_landings_ = 0, count_markers_ = 0, count_tf_ = 0;
   long count_rta_ = 0, count_traj_ = 0, count_traj_used_ = 0, count_traj_rejected_ = 0;
 };
