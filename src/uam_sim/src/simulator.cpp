@@ -260,7 +260,10 @@ SimSummary TrafficSimulator::summary() const {
     if (r.status == AircraftStatus::Landed) {
       ++s.landed;
       s.makespan_s = std::max(s.makespan_s, r.landing_time_s - scenario_.start_time_s);
-      if (r.source == ProfileSource::Optimized) ++s.optimized;
+      if (r.source == ProfileSource::Optimized) {
+        ++s.optimized;
+        s.optimized_ids.push_back(r.arrival.id);
+      }
     }
     if (r.status == AircraftStatus::Diverted) {
       ++s.diverted;

@@ -148,6 +148,10 @@ class PipelineTest(unittest.TestCase):
             if final[a].status == RtaAssignment.STATUS_SCHEDULED:
                 self.assertLessEqual(abs(t - sched_landing), TOL_S,
                                      '%s (fallback) landed %.2f s off its scheduled landing' % (a, t - sched_landing))
+        for a in s['optimized_ids']:  # the sim says it flew the trajectory: it ends at the landing
+            self.assertIn(a, last_traj, a)
+            self.assertLessEqual(abs(last_traj[a] - landed[a]), TOL_S, '%s: optimized landing off its trajectory' % a)
+        self.assertEqual(len(s['optimized_ids']), s['landed_on_optimized_trajectory'])
         if self.expect_trajectories:
             self.assertGreater(s['landed_on_optimized_trajectory'], 0, s)
 
@@ -179,6 +183,7 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(a['separation_violations'], 0, a['separation_violation_list'])
         self.assertTrue(a['counts_match'], a['count_mismatches'])
         self.assertEqual(a['landed'], s['landed'])
+        self.assertEqual(a['landed_on_optimized_trajectory'], s['landed_on_optimized_trajectory'])
         self.assertEqual(sorted(a['late_ids']), sorted(s['late_ids']))
         if self.expect_late:
             self.assertGreater(s['late'], 0, 'impossible demand but no LATE aircraft: %s' % s)

@@ -217,6 +217,7 @@ TEST(Simulator, OptimizedTrajectoryReplacesFallbackAndIsKeptOnSameRta) {
   EXPECT_DOUBLE_EQ(landing, 1460.0);
   const SimSummary s = sim.summary();
   EXPECT_EQ(s.optimized, 1);
+  EXPECT_EQ(s.optimized_ids, std::vector<std::string>{"a"});
   EXPECT_EQ(s.flew_fallback, 1);
   EXPECT_NEAR(s.makespan_s, 460.0, 1e-9);
   std::string why;

@@ -99,6 +99,7 @@ struct SimSummary {
   double total_energy_J = 0.0;
   double mean_delay_s = 0.0, max_delay_s = 0.0;  ///< RTA - first ETA over assigned aircraft [s]
   std::vector<std::string> late_ids, diverted_ids;
+  std::vector<std::string> optimized_ids;  ///< landed on an optimized trajectory
 };
 
 class TrafficSimulator {

@@ -608,6 +608,7 @@ class UamSimNode {
       << ",\"makespan_s\":" << s.makespan_s << ",\"mean_delay_s\":" << s.mean_delay_s
       << ",\"max_delay_s\":" << s.max_delay_s << ",\"total_energy_J\":" << s.total_energy_J
       << ",\"late_ids\":" << jsonList(s.late_ids) << ",\"diverted_ids\":" << jsonList(s.diverted_ids)
+      << ",\"optimized_ids\":" << jsonList(s.optimized_ids)
       << ",\"published\":{\"/uam/eta_requests\":" << count_eta_ << ",\"/uam/vehicle_states\":" << count_states_
       << ",\"/uam/landings\":" << count_landings_ << ",\"/uam/markers\":" << count_markers_
       << ",\"/uam/sim_summary\":1,\"tf_transforms\":" << count_tf_ << "},\"received\":{\"/uam/rta\":" << count_rta_
