@@ -29,6 +29,7 @@ add_library(uam_scheduler_core
   src/solve.cpp
   src/io.cpp
   src/traffic.cpp
+  src/rta_stability.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
@@ -54,6 +55,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_problem.cpp
     test/test_algorithms.cpp
     test/test_io.cpp
+    test/test_rta_stability.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE

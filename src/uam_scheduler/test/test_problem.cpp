@@ -4,23 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "test_util.h"
 #include "uam_scheduler/problem.h"
 
 using namespace uam_scheduler;
 
-namespace
-{
-Arrival arrival(const std::string& id, VehicleClass c, double eta, double e, double l)
-{
-  Arrival a;
-  a.id = id;
-  a.vehicle_class = c;
-  a.eta_s = eta;
-  a.earliest_s = e;
-  a.latest_s = l;
-  return a;
-}
-}  // namespace
+using test::arrival;
 
 TEST(Problem, EmergentSeparationIsLeaderDescentTime)
 {

@@ -2,7 +2,8 @@
 """rostest for the uam_scheduler node: publishes ETA requests (including malformed ones) and checks
 the RTAs: separations respected (every pair on a pad, emergent t_v of the leader: wingless 173 s,
 winged 151 s, tolerance 1 ms), windows respected or LATE reported with its lateness (tolerance 1 ms),
-every request answered exactly once per change, withdraw and frozen horizon honoured."""
+every request answered exactly once per change, withdraw and frozen horizon honoured; dynamic operation:
+FCFS key = earliest announced ETA, a pinned window (earliest == latest) freezes the slot, no RTA before now."""
 import threading
 import unittest
 
@@ -161,6 +162,51 @@ class SchedulerNodeTest(unittest.TestCase):
         self.assertAlmostEqual(f1_now.rta.to_sec(), f1.rta.to_sec(), delta=TOL)
         self.assertEqual(f1_now.pad, f1.pad)
         self.check_schedule(sched)
+
+    def assignments(self):
+        return {a.aircraft_id: a for a in self.latest_schedule().assignments}
+
+    def test_stability(self):
+        """Dynamic operation: the FCFS key is the earliest announced ETA, a pinned window freezes the
+        slot, and no RTA lies before now. Far from test_requests' aircraft (20000 s on); withdrawn at the end."""
+        # b0 first, then s1 and s2 (same class, so their order only follows the FCFS key: 173 s apart).
+        self.answered_once(self.request("b0", 20000, earliest_s=20000, latest_s=23000))
+        self.answered_once(self.request("s1", 20050, earliest_s=20040, latest_s=23000))
+        self.answered_once(self.request("s2", 20060, earliest_s=20050, latest_s=23000))
+        before = self.assignments()
+        self.assertLess(before["s1"].rta, before["s2"].rta)
+        # s1 announces a later ETA (it flies slower while absorbing its delay), still able to make its
+        # slot: it keeps its place ahead of s2 (with the latest ETA as key the two would swap, 173 s each).
+        a, _ = self.answered_once(self.request("s1", 20070, earliest_s=20045, latest_s=23000))
+        self.assertAlmostEqual(a.eta.to_sec(), (self.t0 + rospy.Duration(20070)).to_sec(), delta=TOL)  # as requested
+        after = self.assignments()
+        for i in ("s1", "s2"):
+            self.assertAlmostEqual(after[i].rta.to_sec(), before[i].rta.to_sec(), delta=TOL, msg=i)
+            self.assertEqual(after[i].pad, before[i].pad, i)
+        self.check_schedule(self.latest_schedule())
+
+        # s2 is committed to its slot (earliest == latest == its RTA): frozen there, and a priority
+        # arrival that would like that time goes around it.
+        slot = (after["s2"].rta - self.t0).to_sec()
+        a, _ = self.answered_once(self.request("s2", slot, earliest_s=slot, latest_s=slot))
+        self.assertTrue(a.frozen)
+        self.assertAlmostEqual(a.rta.to_sec(), after["s2"].rta.to_sec(), delta=TOL)
+        self.assertEqual(a.pad, after["s2"].pad)
+        self.answered_once(self.request("p2", slot - 100, "vahana", earliest_s=slot - 100, latest_s=slot + 3000,
+                                        priority=1))
+        now_s2 = self.assignments()["s2"]
+        self.assertAlmostEqual(now_s2.rta.to_sec(), after["s2"].rta.to_sec(), delta=TOL)
+        self.check_schedule(self.latest_schedule())
+
+        # An earliest time that already lies in the past: the RTA is not before now.
+        now = (rospy.Time.now() - self.t0).to_sec()
+        sent = rospy.Time.now()
+        a, _ = self.answered_once(self.request("stale", now + 50, earliest_s=now - 300, latest_s=now + 3000))
+        self.assertGreaterEqual(a.rta.to_sec(), sent.to_sec() - TOL)
+        self.check_schedule(self.latest_schedule())
+
+        for i in ("b0", "s1", "s2", "p2", "stale"):
+            self.answered_once(self.request(i, 20000, action=EtaRequest.ACTION_WITHDRAW), RtaAssignment.STATUS_WITHDRAWN)
 
 
 if __name__ == "__main__":

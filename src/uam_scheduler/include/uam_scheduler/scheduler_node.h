@@ -4,14 +4,17 @@
  *
  * Subscribes /uam/eta_requests (uam_msgs/EtaRequest); on every new, updated or withdrawn ETA
  * and on a timer it reschedules all known aircraft, keeping a frozen horizon (aircraft whose RTA
- * is closer than freeze_horizon_s keep RTA and pad), publishes changed assignments (and the
+ * is closer than freeze_horizon_s keep RTA and pad; the others keep theirs when the new schedule
+ * would move them by less than rta_hysteresis_s, see rta_stability.h), publishes changed assignments (and the
  * answer to every request, exactly once) on /uam/rta and the whole schedule, latched, on
  * /uam/schedule. Parameters (private, see config/scheduler/*.yaml) are read once at start.
  */
 #pragma once
 
+#include <deque>
 #include <map>
 #include <string>
+#include <utility>
 
 #include <ros/ros.h>
 #include <uam_msgs/EtaRequest.h>
@@ -20,6 +23,7 @@
 
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/problem.h"
+#include "uam_scheduler/rta_stability.h"
 
 namespace uam_scheduler
 {
@@ -33,6 +37,12 @@ struct SchedulerNodeParams
   double timer_period_s = 5.0;      ///< [timer_period_s] periodic rescheduling (0 = off)
   double retire_after_s = 60.0;     ///< [retire_after_s] drop aircraft this long after their landing time
   double rta_change_tolerance_s = 1e-3;  ///< [rta_change_tolerance_s] smaller RTA changes are not republished
+  RtaHysteresisSettings hysteresis;      ///< [rta_hysteresis_s] keep the current RTA and pad below this change
+  /// [sequence_by_earliest_eta] the FCFS key of a known aircraft is the earliest ETA it announced: an
+  /// update with a later ETA (an aircraft absorbing its assigned delay flies slower than nominal, so
+  /// its nominal ETA drifts later) does not move it back in the sequence; its feasibility still
+  /// follows the update (earliest / latest times). false: the latest ETA is the key.
+  bool sequence_by_earliest_eta = true;
 };
 
 /// Fill params from the private node handle; throws std::runtime_error naming a bad parameter.
@@ -50,6 +60,9 @@ private:
     Arrival arrival;  ///< absolute times [s] (ROS time in seconds)
     uam_msgs::RtaAssignment assignment;
     bool assigned = false;
+    /// The last few distinct slots (RTA [s], pad) this aircraft was given, newest last: a request
+    /// pinned to an earlier slot (the aircraft is committed to it) finds its pad here.
+    std::deque<std::pair<double, uint32_t>> recent_slots;
   };
 
   void onRequest(const uam_msgs::EtaRequest::ConstPtr& msg);

@@ -13,6 +13,8 @@ namespace uam_scheduler
 namespace
 {
 const char* kLogger = "uam_scheduler";
+constexpr double kSameTime_s = 1e-3;   // two times closer than this are the same slot [s]
+constexpr size_t kRecentSlots = 8;     // slots remembered per aircraft
 
 template <typename T>
 T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
@@ -104,6 +106,8 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   p.timer_period_s = positiveOrZero(nh, "timer_period_s", 5.0);
   p.retire_after_s = positiveOrZero(nh, "retire_after_s", 60.0);
   p.rta_change_tolerance_s = positiveOrZero(nh, "rta_change_tolerance_s", 1e-3);
+  p.hysteresis.threshold_s = positiveOrZero(nh, "rta_hysteresis_s", p.hysteresis.threshold_s);
+  p.sequence_by_earliest_eta = param(nh, "sequence_by_earliest_eta", p.sequence_by_earliest_eta);
   return p;
 }
 
@@ -115,9 +119,11 @@ SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private) : n
   request_sub_ = nh_.subscribe("/uam/eta_requests", 100, &SchedulerNode::onRequest, this);
   if (params_.timer_period_s > 0.0)
     timer_ = nh_.createTimer(ros::Duration(params_.timer_period_s), &SchedulerNode::onTimer, this);
-  ROS_INFO_NAMED(kLogger, "uam_scheduler: %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s",
+  ROS_INFO_NAMED(kLogger,
+                 "uam_scheduler: %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s, RTA hysteresis %.0f s",
                  toString(params_.rules.mode).c_str(), params_.rules.num_pads, toString(params_.solver.method).c_str(),
-                 params_.solver.window_k, toString(params_.solver.objective).c_str(), params_.freeze_horizon_s);
+                 params_.solver.window_k, toString(params_.solver.objective).c_str(), params_.freeze_horizon_s,
+                 params_.hysteresis.threshold_s);
 }
 
 std::string SchedulerNode::validate(const uam_msgs::EtaRequest& msg) const
@@ -194,12 +200,30 @@ void SchedulerNode::onRequest(const uam_msgs::EtaRequest::ConstPtr& msg)
     reject(*msg, "earliest (" + std::to_string(arr.earliest_s) + ") > latest (" + std::to_string(arr.latest_s) + ")");
     return;
   }
+  const bool known = tracked_.count(msg->aircraft_id) > 0;
   Tracked& t = tracked_[msg->aircraft_id];
   const bool was_frozen = t.assigned && t.assignment.frozen;
+  if (known && params_.sequence_by_earliest_eta)
+    arr.eta_s = std::min(arr.eta_s, t.arrival.eta_s);  // FCFS key; the windows above use the requested ETA
   t.request = *msg;
   t.arrival = arr;
-  if (was_frozen)  // inside the frozen horizon: RTA and pad stay
+  // A window pinned to one instant (earliest == latest) says the aircraft is committed to that slot
+  // (uam_sim: its descent has begun): fixed there, on the pad it was given with that slot.
+  const bool pinned = !msg->earliest.isZero() && !msg->latest.isZero() &&
+                      std::fabs((msg->latest - msg->earliest).toSec()) <= kSameTime_s;
+  int pinned_pad = -1;
+  if (pinned)
+    for (auto it = t.recent_slots.rbegin(); it != t.recent_slots.rend() && pinned_pad < 0; ++it)
+      if (std::fabs(it->first - arr.earliest_s) <= kSameTime_s)
+        pinned_pad = static_cast<int>(it->second);
+  if (pinned_pad >= 0)
   {
+    t.arrival.fixed = true;
+    t.arrival.fixed_rta_s = arr.earliest_s;
+    t.arrival.fixed_pad = pinned_pad;
+  }
+  else if (was_frozen && t.assignment.rta.toSec() >= arr.earliest_s - kSameTime_s)
+  {  // inside the frozen horizon: RTA and pad stay (unless the aircraft can no longer make that RTA)
     t.arrival.fixed = true;
     t.arrival.fixed_rta_s = t.assignment.rta.toSec();
     t.arrival.fixed_pad = static_cast<int>(t.assignment.pad);
@@ -226,22 +250,45 @@ void SchedulerNode::reschedule(const std::string& answer_id)
   const double now = stamp.toSec();
   std::vector<std::string> ids;
   std::vector<Arrival> arrivals;
+  std::vector<CurrentSlot> current;  // the slots of the last schedule, for the RTA hysteresis
   double epoch = now;
   for (auto& kv : tracked_)
   {
     Tracked& t = kv.second;
     Arrival a = t.arrival;
-    if (t.assigned && !a.fixed && t.assignment.rta.toSec() - now < params_.freeze_horizon_s)
+    const double current_rta = t.assignment.rta.toSec();
+    if (t.assigned && !a.fixed && current_rta - now < params_.freeze_horizon_s &&
+        current_rta >= a.earliest_s - kSameTime_s)
     {
       // Frozen horizon: RTA and pad no longer change.
       a.fixed = true;
-      a.fixed_rta_s = t.assignment.rta.toSec();
+      a.fixed_rta_s = current_rta;
       a.fixed_pad = static_cast<int>(t.assignment.pad);
       t.arrival = a;
+    }
+    if (!a.fixed && a.earliest_s < now)
+    {
+      // An earliest time reported a while ago may lie in the past: nobody reaches MF1 before now.
+      if (now <= a.latest_s)
+        a.earliest_s = now;
+      else if (t.assigned && current_rta >= now)
+      {  // LATE and its latest time has passed: it keeps the slot it holds
+        a.fixed = true;
+        a.fixed_rta_s = current_rta;
+        a.fixed_pad = static_cast<int>(t.assignment.pad);
+      }
+      else
+        a.earliest_s = a.latest_s = now;
     }
     epoch = std::min({ epoch, a.eta_s, a.earliest_s, a.fixed ? a.fixed_rta_s : epoch });
     ids.push_back(kv.first);
     arrivals.push_back(a);
+    CurrentSlot slot;
+    slot.assigned = t.assigned;
+    slot.rta_s = t.assignment.rta.toSec();
+    slot.pad = static_cast<int>(t.assignment.pad);
+    slot.status = t.assignment.status == uam_msgs::RtaAssignment::STATUS_SCHEDULED ? Status::Scheduled : Status::Late;
+    current.push_back(slot);
   }
   // Times relative to an epoch keep the solver's tolerances meaningful (seconds, not 1.7e9 s).
   epoch = std::floor(epoch) - 1.0;
@@ -252,13 +299,18 @@ void SchedulerNode::reschedule(const std::string& answer_id)
     a.latest_s -= epoch;
     a.fixed_rta_s -= epoch;
   }
+  for (CurrentSlot& slot : current)
+    slot.rta_s -= epoch;
   Schedule schedule;
   Problem problem;
   const auto t0 = ros::WallTime::now();
   try
   {
     problem = buildProblem(arrivals, params_.rules);
-    schedule = solve(problem, params_.solver);
+    RtaHysteresisReport kept;
+    schedule = solveWithRtaHysteresis(problem, params_.solver, current, params_.hysteresis, &kept);
+    ROS_DEBUG_NAMED(kLogger, "reschedule: %d of %zu slots kept by the hysteresis (%s), %d moved", kept.candidates_kept,
+                    arrivals.size(), kept.kept ? "used" : "not used", kept.moved);
   }
   catch (const std::exception& e)
   {
@@ -289,14 +341,14 @@ void SchedulerNode::reschedule(const std::string& answer_id)
     m.message = as.status == Status::Late ? "latest time cannot be met by " + std::to_string(as.lateness_s) +
                                                 " s: hold or divert"
                                           : "";
-    m.eta = ros::Time(a.eta_s + epoch);
+    m.eta = t.request.eta;  // as requested (the FCFS key may be an earlier announced ETA)
     m.earliest = ros::Time(a.earliest_s + epoch);
     m.latest = ros::Time(a.latest_s + epoch);
     m.rta = ros::Time(as.rta_s + epoch);
     m.landing_time = ros::Time(as.landing_time_s + epoch);
     m.sequence_position = static_cast<uint32_t>(as.position);
     m.pad = static_cast<uint32_t>(as.pad);
-    m.delay = as.delay_s;
+    m.delay = (m.rta - m.eta).toSec();
     m.lateness = as.lateness_s;
     m.frozen = a.fixed;
     m.state = t.request.state;
@@ -306,6 +358,13 @@ void SchedulerNode::reschedule(const std::string& answer_id)
     m.revision = t.assigned ? t.assignment.revision + (changed ? 1 : 0) : 1;
     t.assignment = m;
     t.assigned = true;
+    if (t.recent_slots.empty() || std::fabs(t.recent_slots.back().first - m.rta.toSec()) > kSameTime_s ||
+        t.recent_slots.back().second != m.pad)
+    {
+      t.recent_slots.emplace_back(m.rta.toSec(), m.pad);
+      if (t.recent_slots.size() > kRecentSlots)
+        t.recent_slots.pop_front();
+    }
     if (changed || a.id == answer_id)
       rta_pub_.publish(m);
     out.assignments.push_back(m);
