@@ -116,6 +116,14 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
         rec.last_eta_time_s = t;
         events.push_back({SimEvent::Type::EtaRequest, rec.arrival.id, t, eta, "updated"});
       }
+    } else if (rec.has_assignment && !rec.assignment.frozen && !rec.assignment.withdrawn &&
+               rec.last_sample.phase == Phase::Descent &&
+               std::fabs(rec.pinned_rta_s - rec.assignment.rta_s) > settings_.rta_match_tolerance_s) {
+      // The descent began before the scheduler froze the slot (an optimized trajectory may descend
+      // long before its RTA at MF1): from now on the aircraft cannot take another slot, so it says so
+      // once (its window pinned to its slot) before the scheduler can move it.
+      rec.pinned_rta_s = rec.assignment.rta_s;
+      events.push_back(pinnedSlotRequest(rec, t, "descending: committed to its slot"));
     } else if (settings_.eta_update_period_s > 0.0 && rec.has_assignment && !rec.assignment.frozen &&
                rec.last_sample.phase != Phase::Descent && t - rec.last_eta_time_s >= settings_.eta_update_period_s &&
                std::hypot(rec.last_sample.x_m, rec.last_sample.y_m) > scenario_.vertiport.pad_zone_radius_m) {
@@ -154,12 +162,10 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
   const bool descending = rec->has_assignment && rec->last_sample.phase == Phase::Descent;
   if (descending && !a.withdrawn && std::fabs(a.rta_s - rec->assignment.rta_s) > settings_.rta_match_tolerance_s) {
     // Committed to its descent: it cannot take the new slot. Keep the slot it flies and tell the
-    // scheduler (an ETA update whose window is that slot), once per slot, so both agree again.
-    if (std::fabs(rec->pinned_rta_s - rec->assignment.rta_s) > settings_.rta_match_tolerance_s) {
-      rec->pinned_rta_s = rec->assignment.rta_s;
-      SimEvent e{SimEvent::Type::EtaRequest, rec->arrival.id, now_s_, rec->assignment.rta_s, "descending: keeps its slot"};
-      e.earliest_s = e.latest_s = rec->assignment.rta_s;
-      events->push_back(e);
+    // scheduler (an ETA update whose window is that slot), once per refused RTA, so both agree again.
+    if (std::fabs(rec->reasserted_against_rta_s - a.rta_s) > settings_.rta_match_tolerance_s) {
+      rec->reasserted_against_rta_s = a.rta_s;
+      events->push_back(pinnedSlotRequest(*rec, now_s_, "descending: keeps its slot"));
     }
     return true;
   }
@@ -189,6 +195,12 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
   rec->flew_fallback = true;
   rec->last_sample = rec->profile.sample(now_s_);
   return true;
+}
+
+SimEvent TrafficSimulator::pinnedSlotRequest(const AircraftRecord& rec, double time_s, const std::string& reason) const {
+  SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, time_s, rec.assignment.rta_s, reason};
+  e.earliest_s = e.latest_s = rec.assignment.rta_s;
+  return e;
 }
 
 bool TrafficSimulator::matchesAssignment(double rta, const Assignment& a) const {

@@ -241,9 +241,17 @@ TEST(Simulator, DescendingAircraftKeepsItsSlotAndReassertsItOnce) {
   pts[2].z_m = 5.0;
   pts[2].phase = Phase::Descent;
   ASSERT_TRUE(sim.setTrajectory("a", FlightProfile(pts, "opt"), 1460.0, nullptr));
-  sim.advance(1100.0);
+  // The descent begins while the slot is not frozen: one ETA request pinned to the slot says so.
+  std::vector<SimEvent> pins;
+  for (double t = 1011.0; t <= 1100.0; t += 1.0)
+    for (const SimEvent& e : sim.advance(t))
+      if (e.type == SimEvent::Type::EtaRequest) pins.push_back(e);
+  ASSERT_EQ(pins.size(), 1u);
+  EXPECT_DOUBLE_EQ(pins[0].time_s, 1020.0);
+  EXPECT_DOUBLE_EQ(pins[0].earliest_s, 1300.0);
+  EXPECT_DOUBLE_EQ(pins[0].latest_s, 1300.0);
 
-  Assignment moved = as;  // the scheduler moves the aircraft 150 s later
+  Assignment moved = as;  // the scheduler moves the aircraft 150 s later anyway
   moved.rta_s = 1450.0;
   moved.landing_time_s = 1610.0;
   ev.clear();
@@ -266,6 +274,33 @@ TEST(Simulator, DescendingAircraftKeepsItsSlotAndReassertsItOnce) {
     for (const SimEvent& e : sim.advance(t))
       if (e.type == SimEvent::Type::Landed) landing = e.time_s;
   EXPECT_DOUBLE_EQ(landing, 1460.0);  // the slot it flew, not the one it could not take
+}
+
+TEST(Simulator, DescentOfAnUnfrozenSlotIsAnnouncedOnceAFrozenOneIsNot) {
+  for (const bool frozen : {false, true}) {
+    SimSettings no_updates;
+    no_updates.eta_update_period_s = 0.0;  // only the announcement of the descent is an ETA request here
+    TrafficSimulator sim = make({arrival("a", 0.0, 5000.0)}, no_updates);
+    sim.advance(1000.0);
+    Assignment as;  // fallback: level to MF1 at 1300 s, then the descent
+    as.rta_s = 1300.0;
+    as.landing_time_s = 1460.0;
+    as.frozen = frozen;
+    std::vector<SimEvent> ev;
+    ASSERT_TRUE(sim.assign("a", as, &ev, nullptr));
+    std::vector<SimEvent> requests;
+    for (double t = 1001.0; t <= 1500.0; t += 1.0)
+      for (const SimEvent& e : sim.advance(t))
+        if (e.type == SimEvent::Type::EtaRequest) requests.push_back(e);
+    if (frozen) {
+      EXPECT_TRUE(requests.empty());
+    } else {
+      ASSERT_EQ(requests.size(), 1u);
+      EXPECT_NEAR(requests[0].time_s, 1300.0, 1.0 + 1e-9);  // the first tick in the descent (1 s ticks)
+      EXPECT_DOUBLE_EQ(requests[0].earliest_s, 1300.0);
+      EXPECT_DOUBLE_EQ(requests[0].latest_s, 1300.0);
+    }
+  }
 }
 
 TEST(Simulator, UnknownVehicleTypeIsAnError) {

@@ -60,7 +60,8 @@ struct AircraftRecord {
   bool flew_fallback = false;                  ///< flew the kinematic fallback after an RTA at some point
   int trajectories_received = 0;
   double trajectory_rta_s = 0.0;               ///< RTA of the optimized trajectory being flown [s]
-  double pinned_rta_s = 0.0;                   ///< slot (MF1 RTA) re-asserted to the scheduler while descending [s]
+  double pinned_rta_s = 0.0;                   ///< slot (MF1 RTA) announced as committed when the descent began [s]
+  double reasserted_against_rta_s = 0.0;       ///< last RTA refused while descending (answered once) [s]
   int assignments_received = 0;
   // current flight
   FlightProfile profile;
@@ -139,6 +140,8 @@ class TrafficSimulator {
   void integrateTo(AircraftRecord* rec, double time_s);
   double predictedEta(const AircraftRecord& rec, bool at_vmo = false) const;
   bool matchesAssignment(double trajectory_rta_s, const Assignment& a) const;
+  /// ETA request whose window is the aircraft's current slot (E = L = its RTA at MF1): it is committed.
+  SimEvent pinnedSlotRequest(const AircraftRecord& rec, double time_s, const std::string& reason) const;
 
   ScenarioConfig scenario_;
   std::vector<AircraftRecord> records_;
