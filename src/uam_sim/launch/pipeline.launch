@@ -40,7 +40,10 @@
     <rosparam command="load" file="$(arg scheduler_config)"/>
   </node>
 
-  <node if="$(arg use_trajopt)" pkg="uam_trajopt" type="uam_trajopt_node" name="uam_trajopt" output="screen">
+  <!-- nice: the solver is background work; the sim's clock and the bag recorder (whose subscriber queue holds
+       100 messages) must not starve behind it on a small machine -->
+  <node if="$(arg use_trajopt)" pkg="uam_trajopt" type="uam_trajopt_node" name="uam_trajopt" output="screen"
+        launch-prefix="nice -n 10">
     <rosparam command="load" file="$(arg trajopt_config)"/>
   </node>
 
