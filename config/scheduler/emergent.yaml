@@ -6,10 +6,24 @@ method: ils-ta              # fcfs | ils-ta | ils-milp | exact
 window_k: 3                 # ILS window size (k! orders per window)
 objective: makespan         # makespan | total-delay | weighted-deviation
 exact_time_limit_s: 2.0     # exact method: CBC wall-clock limit per reschedule [s]
-freeze_horizon_s: 120.0     # aircraft whose RTA is closer than this keep RTA and pad [s]
+# Frozen horizon: aircraft whose RTA is closer than this keep RTA and pad [s]. 600 s rather than
+# 120 s: every RTA change makes the optimizer re-plan (1-5 s wall per solve = 50-750 s of simulated
+# time at the scenarios' time factors 50 / 150), and a trajectory is flown only while its RTA holds.
+# A longer horizon lands more aircraft on optimized trajectories at a slightly longer makespan
+# (measured for 120 / 300 / 600 s: README.md, scenario results).
+freeze_horizon_s: 600.0
 timer_period_s: 5.0         # periodic rescheduling, 0 = only on requests [s]
 retire_after_s: 60.0        # forget aircraft this long after their landing time [s]
 rta_change_tolerance_s: 0.001  # RTA changes below this are not republished [s]
+# RTA hysteresis (src/uam_scheduler/include/uam_scheduler/rta_stability.h): an aircraft keeps its RTA
+# and pad when the new schedule would move it by less than this [s], unless that breaks a separation,
+# its window, a priority arrival's slot, adds lateness or costs more than the threshold (makespan).
+# 0 = off. emergent separation is 151/173 s, so 60 s absorbs drifts, not re-sequencing.
+rta_hysteresis_s: 60.0
+# FCFS key = the earliest ETA an aircraft announced: its later updates (it flies slower than nominal
+# while absorbing its delay, so its nominal ETA drifts later) do not move it back in the sequence,
+# which otherwise re-sequenced aircraft on every update; earliest / latest still follow each update.
+sequence_by_earliest_eta: true
 # Separation (dissertation Table 5.2): emergent sep(i, j) = vertical descent time of the leader.
 descent_time_wingless_s: 173.0
 descent_time_winged_s: 151.0
