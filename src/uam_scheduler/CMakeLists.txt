@@ -56,6 +56,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_algorithms.cpp
     test/test_io.cpp
     test/test_rta_stability.cpp
+    test/test_traffic.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE

@@ -3,14 +3,15 @@ project(uam_sim)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs
+# uam_scheduler: its traffic.h holds the one Poisson arrival process (header only, nothing linked).
+find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs
   rosgraph_msgs visualization_msgs tf2 tf2_ros)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_sim_core uam_sim_vehicles
-  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
+  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
 )
 
 # ---- ROS-free core: scenario/vertiport YAML, Poisson traffic, traffic CSV, profiles, simulator ----
@@ -20,7 +21,7 @@ add_library(uam_sim_core
   src/profile.cpp
   src/simulator.cpp
 )
-target_include_directories(uam_sim_core PUBLIC include)
+target_include_directories(uam_sim_core PUBLIC include ${uam_scheduler_INCLUDE_DIRS})
 target_link_libraries(uam_sim_core PRIVATE yaml-cpp)
 target_compile_options(uam_sim_core PRIVATE -Wall -Wextra)
 

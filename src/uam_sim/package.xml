@@ -9,6 +9,8 @@
   <depend>roscpp</depend>
   <depend>uam_msgs</depend>
   <depend>uam_vehicle_models</depend>
+  <!-- the Poisson arrival process (uam_scheduler/traffic.h); the pipeline launch also runs its node -->
+  <depend>uam_scheduler</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>rosgraph_msgs</depend>

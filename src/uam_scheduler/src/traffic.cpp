@@ -1,6 +1,5 @@
 #include "uam_scheduler/traffic.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -12,12 +11,11 @@ std::vector<Arrival> generatePoissonTraffic(const TrafficSettings& settings)
   if (settings.count < 0 || !(settings.window_s > 0.0))
     throw InputError("traffic: count must be >= 0 and window_s > 0");
   std::mt19937 rng(settings.seed);
+  PoissonProcess process;
+  process.end_s = settings.window_s;
+  process.count = settings.count;
+  const std::vector<double> etas = poissonArrivalTimes(process, rng);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  // A Poisson process conditioned on `count` events in the window: sorted uniform times.
-  std::vector<double> etas(settings.count);
-  for (double& t : etas)
-    t = settings.window_s * uniform(rng);
-  std::sort(etas.begin(), etas.end());
   std::vector<Arrival> arrivals(settings.count);
   for (int i = 0; i < settings.count; ++i)
   {

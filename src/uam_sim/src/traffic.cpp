@@ -33,21 +33,23 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 }  // namespace
 
+uam_scheduler::PoissonProcess arrivalProcess(const AirwayConfig& airway) {
+  uam_scheduler::PoissonProcess p;
+  p.start_s = airway.window_start_s;
+  p.end_s = airway.window_end_s;
+  p.count = airway.count;
+  p.rate_per_hour = airway.count > 0 ? 0.0 : airway.rate_per_hour;
+  return p;
+}
+
 std::vector<Arrival> generateTraffic(const ScenarioConfig& scenario) {
   std::vector<Arrival> all;
   for (std::size_t i = 0; i < scenario.airways.size(); ++i) {
     const AirwayConfig& w = scenario.airways[i];
     std::seed_seq seq{scenario.seed, static_cast<std::uint32_t>(i)};
     std::mt19937_64 rng(seq);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    std::vector<double> times;
-    if (w.count > 0) {
-      for (int k = 0; k < w.count; ++k) times.push_back(w.window_start_s + unit(rng) * (w.window_end_s - w.window_start_s));
-      std::sort(times.begin(), times.end());
-    } else {
-      std::exponential_distribution<double> gap(w.rate_per_hour / 3600.0);
-      for (double t = w.window_start_s + gap(rng); t < w.window_end_s; t += gap(rng)) times.push_back(t);
-    }
+    const std::vector<double> times = uam_scheduler::poissonArrivalTimes(arrivalProcess(w), rng);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);  // then bearing and state of charge per arrival
     for (double t : times) {
       Arrival a;
       a.vehicle_type = w.vehicle_type;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include <random>
+
 #include "uam_sim/traffic.h"
 
 using namespace uam_sim;
@@ -63,33 +65,30 @@ TEST(Traffic, SameSeedSameTrafficOtherSeedDifferent) {
   EXPECT_TRUE(c.size() != a.size() || c[0].entry_time_s != a[0].entry_time_s);
 }
 
-TEST(Traffic, PoissonRateMatchesOnAverage) {
-  // 200 seeds x 2 airways x 1 h at 30/h: mean count per airway-hour 30, standard error of the
-  // mean sqrt(30/400) = 0.27; tolerance 1.0 (about 3.7 standard errors).
-  double total = 0.0;
-  double gap_sum = 0.0, gap_sq = 0.0;
-  int gaps = 0;
-  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
-    ScenarioConfig s = twoAirways(30, false);
-    s.seed = seed;
-    const auto t = generateTraffic(s);
-    total += t.size();
-    double last = -1.0;
-    for (const Arrival& a : t) {
-      if (a.vehicle_class != AircraftClass::Winged) continue;
-      if (last >= 0.0) {
-        gap_sum += a.entry_time_s - last;
-        gap_sq += std::pow(a.entry_time_s - last, 2);
-        ++gaps;
-      }
-      last = a.entry_time_s;
+// The entry times of each airway are the one Poisson process (uam_scheduler::poissonArrivalTimes,
+// whose statistics its own gtests check) drawn from std::mt19937_64 seeded with {seed, airway index},
+// bit for bit, in rate and in count mode.
+TEST(Traffic, EntryTimesAreThePoissonProcessOfEachAirway) {
+  for (const bool count_mode : {false, true}) {
+    const ScenarioConfig s = twoAirways(count_mode ? 7 : 30, count_mode);
+    const std::vector<Arrival> t = generateTraffic(s);
+    for (std::uint32_t i = 0; i < s.airways.size(); ++i) {
+      const AirwayConfig& w = s.airways[i];
+      std::seed_seq seq{s.seed, i};
+      std::mt19937_64 rng(seq);
+      const uam_scheduler::PoissonProcess p = arrivalProcess(w);
+      EXPECT_EQ(p.count, count_mode ? 7 : 0);
+      EXPECT_DOUBLE_EQ(p.rate_per_hour, count_mode ? 0.0 : 30.0);
+      EXPECT_DOUBLE_EQ(p.start_s, 100.0);
+      EXPECT_DOUBLE_EQ(p.end_s, 3700.0);
+      const std::vector<double> expected = uam_scheduler::poissonArrivalTimes(p, rng);
+      std::vector<double> got;
+      for (const Arrival& a : t)
+        if (a.vehicle_class == w.vehicle_class) got.push_back(a.entry_time_s);
+      EXPECT_EQ(got, expected) << w.name << (count_mode ? " count" : " rate");
+      EXPECT_GT(got.size(), 0u);
     }
   }
-  EXPECT_NEAR(total / 400.0, 30.0, 1.0);
-  // Exponential gaps: coefficient of variation 1 (tolerance 0.1).
-  const double mean = gap_sum / gaps, var = gap_sq / gaps - mean * mean;
-  EXPECT_NEAR(std::sqrt(var) / mean, 1.0, 0.1);
-  EXPECT_NEAR(mean, 120.0, 8.0);  // 3600/30 s, slightly below: gaps are truncated by the window
 }
 
 TEST(Traffic, CsvRoundTrip) {

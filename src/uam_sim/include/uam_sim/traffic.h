@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <uam_scheduler/traffic.h>
+
 #include "uam_sim/scenario.h"
 
 namespace uam_sim {
@@ -23,10 +25,15 @@ struct Arrival {
   double initial_soc = 0.9;    ///< battery state of charge at entry [-] (NaN = unknown)
 };
 
+/// The arrival process of one airway (its window and its count or rate).
+uam_scheduler::PoissonProcess arrivalProcess(const AirwayConfig& airway);
+
 /// Seeded Poisson traffic for every airway of the scenario (std::mt19937_64 seeded with
-/// {seed, airway index}, so adding an airway does not change the others). Rate mode:
-/// exponential inter-arrival times with mean 3600/rate_per_hour inside the window; count mode:
-/// exactly `count` arrivals uniform in the window (a Poisson process conditioned on its count).
+/// {seed, airway index}, so adding an airway does not change the others). The entry times are
+/// uam_scheduler::poissonArrivalTimes() (the one Poisson process of the project): rate mode,
+/// exponential inter-arrival times with mean 3600/rate_per_hour inside the window; count mode,
+/// exactly `count` arrivals uniform in the window (a Poisson process conditioned on its count);
+/// then bearing and initial state of charge per arrival from the same generator.
 /// Result sorted by entry time; ids <prefix>001, <prefix>002, ... in that order.
 std::vector<Arrival> generateTraffic(const ScenarioConfig& scenario);
 
