@@ -60,6 +60,7 @@ struct PhaseBuild
   double speed_mps = 0.0;        ///< LevelFixed speed
   double altitude_m = 0.0;       ///< level / hover altitude
   double x_m = 0.0;              ///< Hover / Vertical position
+  double speed_max_mps = 0.0;    ///< V_x bound [m/s]; 0 = the vehicle's max ground speed
   double duration_lower = 1.0, duration_upper = 1e4;
   double guess_duration = 100.0;
   Eigen::Vector4d guess_start = Eigen::Vector4d::Zero(), guess_end = Eigen::Vector4d::Zero();
@@ -203,7 +204,8 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   const double thrust_min = std::max(p.thrust_min_N, 0.05 * weight);
   f.state_lower << 0.0, p.altitude_min_m, p.ground_speed_min_mps, -p.descent_rate_max_mps, -pitch_max_rad,
       thrust_min;
-  f.state_upper << x_max_m, p.altitude_max_m, std::min(p.ground_speed_max_mps, p.vmo_mps), p.climb_rate_max_mps,
+  const double speed_max = b.speed_max_mps > 0 ? b.speed_max_mps : std::min(p.ground_speed_max_mps, p.vmo_mps);
+  f.state_upper << x_max_m, p.altitude_max_m, speed_max, p.climb_rate_max_mps,
       pitch_max_rad, p.thrust_max_N;
   const double vh_hover = model->hoverInducedVelocity(weight, b.altitude_m > 0 ? b.altitude_m : 0.0).value;
   // actuator rate limits of the vehicle: without them the fastest arrivals of CONOP 5 used
@@ -661,6 +663,10 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
     }
   }
   // CONOPs with a fixed TOD: the cruise ends there
+  // an aircraft already flying faster than the model's max ground speed (up to VMO) may keep that speed
+  const um::MultirotorParams& p = model->params();
+  for (auto& phase : b)
+    phase.speed_max_mps = std::max(std::min(p.ground_speed_max_mps, p.vmo_mps), V0);
   FlightOcp f = assemble(model, b, start, end, false, objective, time_to_arrival_s, D, m.pitch_max_rad, mesh);
   if (conop == Conop::FixedTod || conop == Conop::Split)
     fixQuantity(f.problem.phases[0], End::Final, kX, D - d3);

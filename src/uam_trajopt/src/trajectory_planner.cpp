@@ -364,13 +364,13 @@ MultirotorSetup setupMultirotor(const um::VehicleConfig& cfg, const TrajectoryRe
     nominal = std::min(nominal, o.fixed_pitch_speed_margin * s.model->maxLevelSpeed(m.pitch_max_rad, m.initial_altitude_m));
   m.nominal_speed_mps = nominal;
   m.initial_speed_mps = r.initial_speed_mps > 0 ? r.initial_speed_mps : nominal;
-  const double vmax = std::min(p.ground_speed_max_mps, p.vmo_mps);
+  const double vmax = p.vmo_mps;  // above the max ground speed only to slow down from it
   if (m.initial_altitude_m > p.altitude_max_m || m.initial_altitude_m < p.altitude_min_m)
     s.bad = "initial_altitude " + std::to_string(m.initial_altitude_m) + " m outside the vehicle's altitude bounds";
   else if (m.final_altitude_m > m.initial_altitude_m)
     s.bad = "final_altitude above initial_altitude (an arrival descends)";
-  else if (m.initial_speed_mps > vmax)
-    s.bad = "initial_speed " + std::to_string(m.initial_speed_mps) + " m/s above the vehicle's maximum " +
+  else if (m.initial_speed_mps > vmax * (1.0 + 1e-9))
+    s.bad = "initial_speed " + std::to_string(m.initial_speed_mps) + " m/s above the vehicle's VMO " +
             std::to_string(vmax);
   else if (r.fixed_pitch && m.initial_speed_mps > s.model->maxLevelSpeed(m.pitch_max_rad, m.initial_altitude_m) &&
            r.conop != static_cast<int>(Conop::Free))
@@ -500,7 +500,8 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
     res.earliest_feasible_arrival_s = earliest();
     return;
   }
-  const double vmax = std::min(cfg.multirotor().ground_speed_max_mps, cfg.multirotor().vmo_mps);
+  const double vmax = std::max(std::min(cfg.multirotor().ground_speed_max_mps, cfg.multirotor().vmo_mps),
+                               s.mission.initial_speed_mps);
   const double lower_bound = s.mission.distance_m / vmax;
   // A fixed TOD (CONOPs 2, 5) leaves the descent a fixed distance and altitude: in the descent
   // flow state (V sin(alpha) <= 0) gravity must pay the drag, -V_h >= D_x V_x / (m g), so a fast

@@ -117,4 +117,21 @@ TEST(ReducedMultirotor, LevelAndHoverConopsReintegrateWithinTheSpecLimits)
   }
 }
 
+// An aircraft flying faster than the model's max ground speed (27.78 m/s) but within VMO
+// (33.33 m/s) gets a trajectory that starts at its speed; above VMO the request is refused.
+TEST(ReducedMultirotor, StartAboveMaxGroundSpeedUpToVmoIsPlanned)
+{
+  const TrajectoryPlanner planner{PlannerOptions()};
+  TrajectoryRequest r = ehang(1, 1200);
+  r.initial_speed_mps = 31.0;
+  const TrajectoryResult ok = planner.plan(r);
+  ASSERT_EQ(ok.status, PlanStatus::Optimal) << ok.message;
+  ASSERT_FALSE(ok.profile.empty());
+  EXPECT_NEAR(ok.profile.front().vx, 31.0, 1e-6);
+  r.initial_speed_mps = 34.0;
+  const TrajectoryResult bad = planner.plan(r);
+  EXPECT_EQ(bad.status, PlanStatus::BadRequest);
+  EXPECT_NE(bad.message.find("VMO"), std::string::npos) << bad.message;
+}
+
 }  // namespace

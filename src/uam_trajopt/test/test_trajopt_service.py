@@ -108,6 +108,45 @@ class TrajoptServiceTest(unittest.TestCase):
         self.assertAlmostEqual(t.points[0].position.x, 0.0, delta=1.0)
         sub.unregister()
 
+    def test_rtas_replaced_before_their_solve_are_not_solved(self):
+        """Five RTAs for one aircraft published back to back: the planner solves the first (already
+        started) and then only the latest; at most two trajectories, the last for the latest RTA."""
+        received = []
+        last = threading.Event()
+        base = rospy.Time.now()
+        rtas = [base + rospy.Duration(1200.0 + 10.0 * k) for k in range(5)]
+
+        def on_trajectory(msg):
+            if msg.aircraft_id == "RTA2":
+                received.append(msg)
+                if msg.rta == rtas[-1]:
+                    last.set()
+
+        sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
+        pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
+        deadline = rospy.Time.now() + rospy.Duration(5.0)
+        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        for rta in rtas:
+            a = RtaAssignment()
+            a.aircraft_id = "RTA2"
+            a.vehicle_type = "ehang184"
+            a.status = RtaAssignment.STATUS_SCHEDULED
+            a.header.stamp = base
+            a.state.header.stamp = base
+            a.state.header.frame_id = "vertiport"
+            a.state.distance_to_go = 15000.0
+            a.state.altitude = 500.0
+            a.state.ground_speed = 27.78
+            a.rta = rta
+            pub.publish(a)
+        self.assertTrue(last.wait(120.0), "no Trajectory4D for the latest RTA")
+        rospy.sleep(2.0)  # nothing else may follow
+        self.assertLessEqual(len(received), 2, [m.rta.to_sec() - base.to_sec() for m in received])
+        self.assertEqual(received[-1].rta, rtas[-1])
+        sub.unregister()
+        pub.unregister()
+
 
 if __name__ == "__main__":
     rostest.rosrun("uam_trajopt", "trajopt_service", TrajoptServiceTest)

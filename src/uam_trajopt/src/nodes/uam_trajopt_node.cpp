@@ -1,6 +1,7 @@
 // uam_trajopt node (SPEC 7): service ~optimize_trajectory (= /uam_trajopt/optimize_trajectory),
 // subscriber /uam/rta -> Trajectory4D on /uam/trajectories plus nav_msgs/Path on ~path.
-// Solves run concurrently on an AsyncSpinner (num_threads); parameters: config/solver/trajopt.yaml.
+// RTAs go to a latest-wins mailbox per aircraft served by num_threads planning threads (an RTA
+// replaced before its solve started is never solved); parameters: config/solver/trajopt.yaml.
 #include <uam_trajopt/ros_conversions.h>
 #include <uam_trajopt/trajectory_planner.h>
 
@@ -8,16 +9,22 @@
 #include <ros/ros.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
 
 namespace uam_trajopt
 {
 class TrajoptNode
 {
 public:
-  TrajoptNode(ros::NodeHandle nh, ros::NodeHandle nh_private) : nh_(nh), nh_private_(nh_private)
+  TrajoptNode(ros::NodeHandle nh, ros::NodeHandle nh_private, int planning_threads)
+    : nh_(nh), nh_private_(nh_private)
   {
     PlannerOptions o;
     std::string hessian;
@@ -54,12 +61,22 @@ public:
     trajectory_pub_ = nh_.advertise<uam_msgs::Trajectory4D>("/uam/trajectories", 20);
     path_pub_ = nh_private_.advertise<nav_msgs::Path>("path", 20);
     service_ = nh_private_.advertiseService("optimize_trajectory", &TrajoptNode::onService, this);
-    ros::SubscribeOptions so = ros::SubscribeOptions::create<uam_msgs::RtaAssignment>(
-        "/uam/rta", 100, [this](const uam_msgs::RtaAssignment::ConstPtr& m) { onRta(m); }, ros::VoidPtr(), nullptr);
-    so.allow_concurrent_callbacks = true;  // several solves at once
-    rta_sub_ = nh_.subscribe(so);
+    for (int i = 0; i < std::max(1, planning_threads); ++i)
+      workers_.emplace_back([this] { planLoop(); });
+    rta_sub_ = nh_.subscribe("/uam/rta", 100, &TrajoptNode::onRta, this);
     ROS_INFO_NAMED("uam_trajopt", "uam_trajopt ready (hessian %s, conop %d, frame %s)", hessian.c_str(),
                    default_conop_, frame_id_.c_str());
+  }
+
+  ~TrajoptNode()
+  {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stop_ = true;
+    }
+    queue_cv_.notify_all();
+    for (auto& w : workers_)
+      w.join();
   }
 
 private:
@@ -80,35 +97,85 @@ private:
     return true;  // the status field carries failures
   }
 
+  /// Files the RTA in the aircraft's mailbox (replacing one whose solve has not started).
   void onRta(const uam_msgs::RtaAssignment::ConstPtr& a)
   {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
     if (a->status == uam_msgs::RtaAssignment::STATUS_WITHDRAWN || a->status == uam_msgs::RtaAssignment::STATUS_REJECTED)
+    {
+      pending_.erase(a->aircraft_id);  // nothing to plan for any more
       return;
+    }
+    auto it = pending_.find(a->aircraft_id);
+    if (it != pending_.end())
+    {
+      it->second = a;
+      ROS_DEBUG_NAMED("uam_trajopt", "%s: queued RTA superseded", a->aircraft_id.c_str());
+      return;
+    }
+    pending_[a->aircraft_id] = a;
+    if (!in_progress_.count(a->aircraft_id))
+      order_.push_back(a->aircraft_id);
+    queue_cv_.notify_one();
+  }
+
+  /// Planning thread: takes the aircraft that waited longest, solves its latest RTA. One aircraft
+  /// is planned by one thread at a time; an RTA that arrives meanwhile is planned next.
+  void planLoop()
+  {
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    while (true)
+    {
+      queue_cv_.wait(lock, [this] { return stop_ || !order_.empty(); });
+      if (stop_)
+        return;
+      const std::string id = order_.front();
+      order_.pop_front();
+      auto it = pending_.find(id);
+      if (it == pending_.end())
+        continue;  // withdrawn while waiting
+      const uam_msgs::RtaAssignment::ConstPtr a = it->second;
+      pending_.erase(it);
+      in_progress_.insert(id);
+      lock.unlock();
+      planRta(*a);
+      lock.lock();
+      in_progress_.erase(id);
+      if (pending_.count(id))
+      {
+        order_.push_back(id);
+        queue_cv_.notify_one();
+      }
+    }
+  }
+
+  void planRta(const uam_msgs::RtaAssignment& a)
+  {
     // The scheduler answers every ETA update, mostly with an unchanged RTA: re-solving those would
     // queue solves behind each other (Ipopt runs one at a time) and deliver trajectories long after
     // their RTA changed. Solve only when the arrival time of this aircraft changes.
-    const ros::Time arrival = a->landing_time.isZero() ? a->rta : a->landing_time;
-    if (!claimArrival(a->aircraft_id, arrival))
+    const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
+    if (!claimArrival(a.aircraft_id, arrival))
     {
-      ROS_DEBUG_NAMED("uam_trajopt", "%s: arrival %.1f unchanged, trajectory already planned", a->aircraft_id.c_str(),
+      ROS_DEBUG_NAMED("uam_trajopt", "%s: arrival %.1f unchanged, trajectory already planned", a.aircraft_id.c_str(),
                       arrival.toSec());
       return;
     }
-    const TrajectoryRequest r = requestFromRta(*a, default_conop_, fixed_pitch_);
-    const TrajectoryResult result = planner_->plan(r, warmStart(a->aircraft_id, r));
+    const TrajectoryRequest r = requestFromRta(a, default_conop_, fixed_pitch_);
+    const TrajectoryResult result = planner_->plan(r, warmStart(a.aircraft_id, r));
     if (result.status != PlanStatus::Optimal)
     {
-      releaseArrival(a->aircraft_id, arrival);  // a later update (new state) may succeed
-      ROS_WARN_THROTTLE_NAMED(2.0, "uam_trajopt", "no trajectory for %s (rta in %.1f s): %s: %s", a->aircraft_id.c_str(),
+      releaseArrival(a.aircraft_id, arrival);  // a later update (new state) may succeed
+      ROS_WARN_THROTTLE_NAMED(2.0, "uam_trajopt", "no trajectory for %s (rta in %.1f s): %s: %s", a.aircraft_id.c_str(),
                               r.time_to_arrival_s, toString(result.status), result.message.c_str());
       return;
     }
-    remember(a->aircraft_id, result);
+    remember(a.aircraft_id, result);
     const uam_msgs::Trajectory4D t =
-        toTrajectory4D(result, r, a->state.approach_bearing, a->state.header.stamp, a->aircraft_id, frame_id_);
+        toTrajectory4D(result, r, a.state.approach_bearing, a.state.header.stamp, a.aircraft_id, frame_id_);
     trajectory_pub_.publish(t);
     path_pub_.publish(toPath(t));
-    ROS_INFO_NAMED("uam_trajopt", "trajectory for %s: %.3f MJ, TOD %.0f m, solved in %.3f s", a->aircraft_id.c_str(),
+    ROS_INFO_NAMED("uam_trajopt", "trajectory for %s: %.3f MJ, TOD %.0f m, solved in %.3f s", a.aircraft_id.c_str(),
                    result.energy_J * 1e-6, result.tod_x_m, result.solve_time_s);
   }
 
@@ -166,6 +233,13 @@ private:
   bool fixed_pitch_ = false;
   std::string frame_id_;
   std::mutex mutex_;
+  std::mutex queue_mutex_;  ///< guards pending_, order_, in_progress_, stop_
+  std::condition_variable queue_cv_;
+  std::map<std::string, uam_msgs::RtaAssignment::ConstPtr> pending_;  ///< latest unplanned RTA per aircraft
+  std::deque<std::string> order_;                                     ///< aircraft waiting, oldest first
+  std::set<std::string> in_progress_;                                  ///< aircraft being planned
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
   std::map<std::string, std::shared_ptr<const TrajectoryResult>> last_;
   std::map<std::string, ros::Time> planned_arrival_;  ///< arrival time of the last RTA planned per aircraft
   static constexpr double kSameArrival_s = 0.5;       ///< [s] below the sim's 1 s RTA-match tolerance
@@ -181,8 +255,8 @@ int main(int argc, char** argv)
   ros::NodeHandle nh, nh_private("~");
   int threads = 2;
   nh_private.param("num_threads", threads, 2);
-  uam_trajopt::TrajoptNode node(nh, nh_private);
-  ros::AsyncSpinner spinner(std::max(1, threads));
+  uam_trajopt::TrajoptNode node(nh, nh_private, threads);
+  ros::AsyncSpinner spinner(std::max(1, threads));  // service calls run concurrently too
   spinner.start();
   ros::waitForShutdown();
   return 0;
