@@ -536,6 +536,7 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
       ws = &coarse;
   }
   const OcpSolution sol = ctx.solve(f.problem, ws);
+  res.rta_solve_time_s = sol.solve_time_s;
   res.status = statusOf(sol);
   res.message = sol.message;
   if (sol.ok())
@@ -583,6 +584,7 @@ void planMission(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajector
   }
   const FlightOcp f = buildConstantSpeedMission(model, h, end_speed, v, r.time_to_arrival_s, meshOf(ctx.opt));
   const OcpSolution sol = ctx.solve(f.problem);
+  res.rta_solve_time_s = sol.solve_time_s;
   res.status = statusOf(sol);
   res.message = sol.ok() ? sol.message : "Ipopt: " + sol.message;
   if (sol.ok())
@@ -671,6 +673,7 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
     energy_mesh.fixed = intervalsOf(*ws);
   const FlightOcp f = buildTiltWingArrival(model, m, OcpObjective::Energy, rta, energy_mesh);
   const OcpSolution sol = ctx.solve(f.problem, ws);
+  res.rta_solve_time_s = sol.solve_time_s;
   res.status = statusOf(sol);
   res.message = sol.message;
   if (sol.ok())

@@ -136,6 +136,9 @@ struct TrajectoryResult
   std::string message;
   double energy_J = 0.0;
   double solve_time_s = 0.0;  ///< wall clock of plan() [s]
+  /// Wall clock of the final RTA solve alone [s]: plan() minus the sub-problems it solved first
+  /// (minimum-energy vertical descent, earliest arrival), which a long-lived planner caches.
+  double rta_solve_time_s = 0.0;
   int iterations = 0;          ///< Ipopt iterations summed over all solves of this call
   double earliest_feasible_arrival_s = std::numeric_limits<double>::quiet_NaN();
   double latest_feasible_arrival_s = std::numeric_limits<double>::quiet_NaN();

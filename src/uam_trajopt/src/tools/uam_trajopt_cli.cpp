@@ -247,7 +247,8 @@ int main(int argc, char** argv)
      << ", \"fixed_pitch\": " << (req.fixed_pitch ? "true" : "false")
      << ", \"time_to_arrival_s\": " << jsonNumber(req.time_to_arrival_s)
      << ", \"energy_J\": " << jsonNumber(res.energy_J) << ", \"energy_kWh\": " << jsonNumber(res.energy_J / 3.6e6)
-     << ", \"solve_time_s\": " << jsonNumber(res.solve_time_s) << ", \"iterations\": " << res.iterations
+     << ", \"solve_time_s\": " << jsonNumber(res.solve_time_s)
+     << ", \"rta_solve_time_s\": " << jsonNumber(res.rta_solve_time_s) << ", \"iterations\": " << res.iterations
      << ", \"tod_x\": " << jsonNumber(res.tod_x_m) << ", \"tod_time_s\": " << jsonNumber(res.tod_time_s)
      << ", \"earliest_feasible_arrival_s\": " << jsonNumber(res.earliest_feasible_arrival_s)
      << ", \"latest_feasible_arrival_s\": " << jsonNumber(res.latest_feasible_arrival_s)
