@@ -194,6 +194,21 @@ public:
     iterations += s.iterations;
     return s;
   }
+
+  /// Earliest feasible arrival [s] of the request with cache key `key`: the objective of the
+  /// minimum-time problem (cached per planner), NaN if that solve fails.
+  template <class BuildMinimumTime>
+  double earliestArrival(const std::string& key, const BuildMinimumTime& build_minimum_time)
+  {
+    double e = 0.0;
+    if (impl.lookup(impl.earliest_s, key, e))
+      return e;
+    const OcpSolution sol = solve(build_minimum_time().problem);
+    if (!sol.ok())
+      return std::numeric_limits<double>::quiet_NaN();
+    impl.store(impl.earliest_s, key, sol.objective);
+    return sol.objective;
+  }
 };
 
 namespace
@@ -480,17 +495,9 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   res.latest_feasible_arrival_s = ctx.opt.max_time_to_arrival_s;
   const MeshSizes mesh = meshOf(ctx.opt);
   const std::string key = multirotorKey(r, s.mission);
-  auto earliest = [&]() -> double {
-    double e = 0.0;
-    if (ctx.impl.lookup(ctx.impl.earliest_s, key, e))
-      return e;
-    const FlightOcp mt = buildMultirotorConop(s.model, s.mission, conop, OcpObjective::MinimumTime, 0.0, mesh);
-    const OcpSolution sol = ctx.solve(mt.problem);
-    if (!sol.ok())
-      return std::numeric_limits<double>::quiet_NaN();
-    e = sol.objective;
-    ctx.impl.store(ctx.impl.earliest_s, key, e);
-    return e;
+  auto earliest = [&]() {
+    return ctx.earliestArrival(
+        key, [&] { return buildMultirotorConop(s.model, s.mission, conop, OcpObjective::MinimumTime, 0.0, mesh); });
   };
   const double rta = r.time_to_arrival_s;
   if (rta > ctx.opt.max_time_to_arrival_s)
@@ -636,16 +643,9 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
   const std::string key = keyOf({static_cast<double>(r.cruise_mode), m.distance_m, m.initial_altitude_m,
                                  m.final_altitude_m, m.initial_speed_mps},
                                 r.vehicle_type);
-  auto earliest = [&]() -> double {
-    double e = 0.0;
-    if (ctx.impl.lookup(ctx.impl.earliest_s, key, e))
-      return e;
-    const FlightOcp mt = buildTiltWingArrival(model, m, OcpObjective::MinimumTime, 0.0, mesh);
-    const OcpSolution sol = ctx.solve(mt.problem);
-    if (!sol.ok())
-      return std::numeric_limits<double>::quiet_NaN();
-    ctx.impl.store(ctx.impl.earliest_s, key, sol.objective);
-    return sol.objective;
+  auto earliest = [&]() {
+    return ctx.earliestArrival(key,
+                               [&] { return buildTiltWingArrival(model, m, OcpObjective::MinimumTime, 0.0, mesh); });
   };
   const double rta = r.time_to_arrival_s;
   if (rta > ctx.opt.max_time_to_arrival_s)

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <uam_trajopt/multirotor_ocp.h>
 #include <uam_trajopt/trajectory_planner.h>
+
+#include "ehang_request.h"
 #include <uam_vehicle_models/vehicle.h>
 
 #include <cmath>
@@ -86,14 +88,7 @@ TEST(ReducedMultirotor, LevelThrustHoldsAltitudeAndSteadyIsTheTrim)
   EXPECT_NEAR(out.back(), trim.power_W, 1e-6 * trim.power_W);  // L = P_trim (no rates)
 }
 
-TrajectoryRequest ehang(int conop, double rta)
-{
-  TrajectoryRequest r;
-  r.vehicle_type = "ehang184";
-  r.conop = conop;
-  r.time_to_arrival_s = rta;
-  return r;
-}
+using uam_trajopt_test::ehang;
 
 // CONOPs 3 and 4 fly level and hover, then descend vertically: with the reduced phases the
 // RK4 re-integration lands within the SPEC 3 limits (1 % of 20 km, 2 m of altitude), and the

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <uam_trajopt/trajectory_planner.h>
 
+#include "ehang_request.h"
+
 #include <cmath>
 #include <limits>
 
@@ -9,14 +11,7 @@ namespace
 {
 using namespace uam_trajopt;
 
-TrajectoryRequest ehang(int conop, double rta)
-{
-  TrajectoryRequest r;
-  r.vehicle_type = "ehang184";
-  r.conop = conop;
-  r.time_to_arrival_s = rta;
-  return r;
-}
+using uam_trajopt_test::ehang;
 
 const TrajectoryPlanner& planner()
 {

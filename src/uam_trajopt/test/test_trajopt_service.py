@@ -10,6 +10,23 @@ from uam_msgs.msg import RtaAssignment, Trajectory4D
 from uam_msgs.srv import OptimizeTrajectory, OptimizeTrajectoryRequest, OptimizeTrajectoryResponse
 
 
+def rta_assignment(aircraft_id, stamp, rta, distance_m=15000.0, bearing_rad=0.0):
+    """A scheduled RTA for an EHang 500 m up at nominal cruise speed, distance_m from the vertiport."""
+    a = RtaAssignment()
+    a.aircraft_id = aircraft_id
+    a.vehicle_type = "ehang184"
+    a.status = RtaAssignment.STATUS_SCHEDULED
+    a.header.stamp = stamp
+    a.state.header.stamp = stamp
+    a.state.header.frame_id = "vertiport"
+    a.state.distance_to_go = distance_m
+    a.state.altitude = 500.0
+    a.state.ground_speed = 27.78
+    a.state.approach_bearing = bearing_rad
+    a.rta = rta
+    return a
+
+
 class TrajoptServiceTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -83,19 +100,8 @@ class TrajoptServiceTest(unittest.TestCase):
 
         sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
         pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=1, latch=True)
-        a = RtaAssignment()
-        a.aircraft_id = "RTA1"
-        a.vehicle_type = "ehang184"
-        a.status = RtaAssignment.STATUS_SCHEDULED
         now = rospy.Time.now()
-        a.header.stamp = now
-        a.state.header.stamp = now
-        a.state.header.frame_id = "vertiport"
-        a.state.distance_to_go = 15000.0
-        a.state.altitude = 500.0
-        a.state.ground_speed = 27.78
-        a.state.approach_bearing = math.radians(90.0)
-        a.rta = now + rospy.Duration(1200.0)
+        a = rta_assignment("RTA1", now, now + rospy.Duration(1200.0), bearing_rad=math.radians(90.0))
         deadline = rospy.Time.now() + rospy.Duration(5.0)
         while pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
@@ -128,18 +134,7 @@ class TrajoptServiceTest(unittest.TestCase):
         while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
         for rta in rtas:
-            a = RtaAssignment()
-            a.aircraft_id = "RTA2"
-            a.vehicle_type = "ehang184"
-            a.status = RtaAssignment.STATUS_SCHEDULED
-            a.header.stamp = base
-            a.state.header.stamp = base
-            a.state.header.frame_id = "vertiport"
-            a.state.distance_to_go = 15000.0
-            a.state.altitude = 500.0
-            a.state.ground_speed = 27.78
-            a.rta = rta
-            pub.publish(a)
+            pub.publish(rta_assignment("RTA2", base, rta))
         self.assertTrue(last.wait(120.0), "no Trajectory4D for the latest RTA")
         rospy.sleep(2.0)  # nothing else may follow
         self.assertLessEqual(len(received), 2, [m.rta.to_sec() - base.to_sec() for m in received])
