@@ -355,6 +355,33 @@ PlanStatus statusOf(const OcpSolution& s)
   return PlanStatus::SolverFailed;
 }
 
+/// The RTA solve and its answer: the post-processed trajectory when Ipopt succeeds; otherwise
+/// INFEASIBLE_RTA if the RTA is before the earliest feasible arrival (computed now if needed),
+/// else Ipopt's status and text.
+template <class Earliest>
+void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, double x_fix_m, double h_fix_m,
+              double rta_s, const Earliest& earliest)
+{
+  TrajectoryResult& res = ctx.res;
+  const OcpSolution sol = ctx.solve(f.problem, warm);
+  res.rta_solve_time_s = sol.solve_time_s;
+  res.status = statusOf(sol);
+  res.message = sol.message;
+  if (sol.ok())
+  {
+    postProcess(f, sol, x_fix_m, h_fix_m, ctx.opt.sample_step_s, res);
+    return;
+  }
+  res.earliest_feasible_arrival_s = earliest();
+  if (std::isfinite(res.earliest_feasible_arrival_s) && rta_s < res.earliest_feasible_arrival_s * (1.0 + 1e-4))
+  {
+    res.status = PlanStatus::InfeasibleRta;
+    res.message = "time_to_arrival earlier than the earliest feasible arrival (Ipopt: " + sol.message + ")";
+  }
+  else
+    res.message = "Ipopt: " + sol.message;
+}
+
 // ---------------------------------------------------------------------------------- multirotor
 struct MultirotorSetup
 {
@@ -542,23 +569,7 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
     if (coarse.ok())
       ws = &coarse;
   }
-  const OcpSolution sol = ctx.solve(f.problem, ws);
-  res.rta_solve_time_s = sol.solve_time_s;
-  res.status = statusOf(sol);
-  res.message = sol.message;
-  if (sol.ok())
-  {
-    postProcess(f, sol, s.mission.distance_m, s.mission.final_altitude_m, ctx.opt.sample_step_s, res);
-    return;
-  }
-  res.earliest_feasible_arrival_s = earliest();
-  if (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s * (1.0 + 1e-4))
-  {
-    res.status = PlanStatus::InfeasibleRta;
-    res.message = "time_to_arrival earlier than the earliest feasible arrival (Ipopt: " + sol.message + ")";
-  }
-  else
-    res.message = "Ipopt: " + sol.message;
+  solveRta(ctx, f, ws, s.mission.distance_m, s.mission.final_altitude_m, rta, earliest);
 }
 
 }  // namespace
@@ -672,23 +683,7 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
   if (ws)
     energy_mesh.fixed = intervalsOf(*ws);
   const FlightOcp f = buildTiltWingArrival(model, m, OcpObjective::Energy, rta, energy_mesh);
-  const OcpSolution sol = ctx.solve(f.problem, ws);
-  res.rta_solve_time_s = sol.solve_time_s;
-  res.status = statusOf(sol);
-  res.message = sol.message;
-  if (sol.ok())
-  {
-    postProcess(f, sol, m.distance_m, m.final_altitude_m, ctx.opt.sample_step_s, res);
-    return;
-  }
-  res.earliest_feasible_arrival_s = earliest();
-  if (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s * (1.0 + 1e-4))
-  {
-    res.status = PlanStatus::InfeasibleRta;
-    res.message = "time_to_arrival earlier than the earliest feasible arrival (Ipopt: " + sol.message + ")";
-  }
-  else
-    res.message = "Ipopt: " + sol.message;
+  solveRta(ctx, f, ws, m.distance_m, m.final_altitude_m, rta, earliest);
 }
 }  // namespace
 

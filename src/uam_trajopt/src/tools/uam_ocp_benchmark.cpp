@@ -3,6 +3,8 @@
 // {problem, nodes, hessian, objective, value_name, value, solve_time_s, iterations, status, ...}.
 #include <uam_trajopt/standard_problems.h>
 
+#include "command_line.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,31 +27,15 @@ int main(int argc, char** argv)
   int intervals = 50;
   uam_trajopt::SolverOptions options;
   options.hessian = uam_trajopt::HessianMode::Exact;
-  for (int i = 1; i < argc; ++i)
+  uam_trajopt_tools::CommandLine args(argc, argv, usage);
+  while (args.nextFlag())
   {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc)
-      {
-        std::fprintf(stderr, "missing value after %s\n", a.c_str());
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    const std::string& a = args.flag();
+    auto next = [&] { return args.next(); };
     if (a == "--problem")
       name = next();
     else if (a == "--nodes")
-    {
-      char* end = nullptr;
-      const char* v = next();
-      intervals = static_cast<int>(std::strtol(v, &end, 10));
-      if (*end != '\0')
-      {
-        std::fprintf(stderr, "--nodes: not an integer: %s\n", v);
-        return 2;
-      }
-    }
+      intervals = args.integer();
     else if (a == "--hessian")
     {
       const std::string h = next();

@@ -5,6 +5,8 @@
 // SPEC 7. OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object.
 #include <uam_trajopt/trajectory_planner.h>
 
+#include "command_line.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,18 +25,6 @@ void usage()
                "         [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]\n"
                "         [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]\n"
                "         [--mission] [--optimize-speed]   (SPEC 2.3 fixed-duration mission, NLopt speed search)\n");
-}
-
-double number(const std::string& flag, const char* text)
-{
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0')
-  {
-    std::fprintf(stderr, "%s: not a number: %s\n", flag.c_str(), text);
-    std::exit(2);
-  }
-  return v;
 }
 
 std::string jsonNumber(double v)
@@ -74,38 +64,31 @@ int main(int argc, char** argv)
   bool have_conop = false, have_rta = false, mesh_check = false;
   double warm_resolve_dt = 0.0;
   bool optimize_speed = false;
-  for (int i = 1; i < argc; ++i)
+  uam_trajopt_tools::CommandLine args(argc, argv, usage);
+  while (args.nextFlag())
   {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc)
-      {
-        std::fprintf(stderr, "missing value after %s\n", a.c_str());
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    const std::string& a = args.flag();
+    auto next = [&] { return args.next(); };
     if (a == "--vehicle")
       req.vehicle_type = next();
     else if (a == "--conop")
     {
-      req.conop = static_cast<int>(number(a, next()));
+      req.conop = static_cast<int>(args.number());
       have_conop = true;
     }
     else if (a == "--time-to-arrival")
     {
-      req.time_to_arrival_s = number(a, next());
+      req.time_to_arrival_s = args.number();
       have_rta = true;
     }
     else if (a == "--distance")
-      req.distance_m = number(a, next());
+      req.distance_m = args.number();
     else if (a == "--altitude")
-      req.initial_altitude_m = number(a, next());
+      req.initial_altitude_m = args.number();
     else if (a == "--final-altitude")
-      req.final_altitude_m = number(a, next());
+      req.final_altitude_m = args.number();
     else if (a == "--initial-speed")
-      req.initial_speed_mps = number(a, next());
+      req.initial_speed_mps = args.number();
     else if (a == "--fixed-pitch")
       req.fixed_pitch = true;
     else if (a == "--cruise-mode")
@@ -122,9 +105,9 @@ int main(int argc, char** argv)
       }
     }
     else if (a == "--cruise-speed")
-      req.cruise_speed_mps = number(a, next());
+      req.cruise_speed_mps = args.number();
     else if (a == "--mesh-factor")
-      options.mesh_factor = number(a, next());
+      options.mesh_factor = args.number();
     else if (a == "--hessian")
     {
       const std::string h = next();
@@ -147,9 +130,9 @@ int main(int argc, char** argv)
     else if (a == "--mu-strategy")
       options.solver.mu_strategy = next();
     else if (a == "--tol")
-      options.solver.tolerance = number(a, next());
+      options.solver.tolerance = args.number();
     else if (a == "--target-interval")
-      options.target_interval_s = number(a, next());
+      options.target_interval_s = args.number();
     else if (a == "--ipopt")
     {
       const std::string kv = next();
@@ -162,7 +145,7 @@ int main(int argc, char** argv)
       options.solver.ipopt_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
     else if (a == "--coarse-factor")
-      options.coarse_mesh_factor = number(a, next());
+      options.coarse_mesh_factor = args.number();
     else if (a == "--verbose")
       options.solver.print_level = 5;
     else if (a == "--mission")
@@ -172,7 +155,7 @@ int main(int argc, char** argv)
     else if (a == "--mesh-check")
       mesh_check = true;
     else if (a == "--warm-resolve")
-      warm_resolve_dt = number(a, next());
+      warm_resolve_dt = args.number();
     else if (a == "--output")
       output = next();
     else if (a == "-h" || a == "--help")
