@@ -20,15 +20,73 @@ void cruiseRow(double* row, const um::TiltWingScalar& s)
   row[2] = s.d_alpha;
   row[3] = s.d_thrust;
 }
+/// Initial guess of the vertical descent h0 -> hf lasting duration_s: a smooth trapezoidal
+/// descent-rate profile (cubic smoothstep ramps over 15 % of the motion at each end) lasting
+/// motion_s, then hover at hf (the energy optimum descends at about the VRS-limited rate and
+/// hovers the remaining delay away at hf, where the air is denser). Thrust by inverse dynamics
+/// T = W + m dV_c/dt + D(V_c), its rate by central differences: the guess nearly satisfies the
+/// dynamics.
+void descentGuess(const um::TiltWingModel& model, double h0, double hf, double motion_s, double duration_s,
+                  double tau, Eigen::VectorXd& x, Eigen::VectorXd& u)
+{
+  constexpr double ramp = 0.15;
+  const double v_max = (hf - h0) / (motion_s * (1.0 - ramp));  // negative
+  // normalized descent-rate profile g(s), its integral G(s) and derivative dg/ds, s in [0, 1]
+  auto profile = [ramp](double s, double& g, double& G, double& dg) {
+    auto rise = [ramp](double q, double& gr, double& Gr, double& dgr) {  // q in [0, 1] of the ramp
+      gr = q * q * (3.0 - 2.0 * q);
+      Gr = ramp * (q * q * q - 0.5 * q * q * q * q);
+      dgr = 6.0 * q * (1.0 - q) / ramp;
+    };
+    s = std::max(0.0, std::min(1.0, s));
+    if (s < ramp)
+      rise(s / ramp, g, G, dg);
+    else if (s <= 1.0 - ramp)
+    {
+      g = 1.0;
+      G = 0.5 * ramp + (s - ramp);
+      dg = 0.0;
+    }
+    else
+    {
+      double Gr;
+      rise((1.0 - s) / ramp, g, Gr, dg);
+      dg = -dg;
+      G = (1.0 - ramp) - Gr;
+    }
+  };
+  auto at = [&](double t, double& h, double& vc, double& thrust) {
+    t = std::max(0.0, std::min(duration_s, t));
+    double g, G, dg;
+    profile(t / motion_s, g, G, dg);
+    h = h0 + v_max * motion_s * G;
+    vc = v_max * g;
+    const double acc = v_max * dg / motion_s;
+    // verticalAcceleration at T = W is -D/m
+    thrust = model.weight_N() + model.params().mass_kg * (acc - model.verticalAcceleration(vc, model.weight_N(), h).value);
+  };
+  const double t = tau * duration_s, dt = std::min(1.0, 0.01 * duration_s);
+  double h, vc, thrust, ha, va, ta, hb, vb, tb;
+  at(t, h, vc, thrust);
+  at(t - dt, ha, va, ta);
+  at(t + dt, hb, vb, tb);
+  x.resize(3);
+  x << h, vc, thrust;
+  u.resize(1);
+  u << (tb - ta) / (std::min(duration_s, t + dt) - std::max(0.0, t - dt));
+}
 }  // namespace
 
 TiltWingPhaseDynamics::TiltWingPhaseDynamics(std::shared_ptr<const um::TiltWingModel> model, FlightPhase kind,
-                                             double altitude_m, double x_m)
-  : model_(std::move(model)), kind_(kind), altitude_m_(altitude_m), x_m_(x_m)
+                                             double altitude_m, double x_m, double thrust_rate_weight)
+  : model_(std::move(model)), kind_(kind), altitude_m_(altitude_m), x_m_(x_m), thrust_rate_weight_(thrust_rate_weight)
 {
 }
 
-int TiltWingPhaseDynamics::numStates() const { return kind_ == FlightPhase::Hover ? 1 : 2; }
+int TiltWingPhaseDynamics::numStates() const
+{
+  return kind_ == FlightPhase::Hover ? 1 : (kind_ == FlightPhase::Descent ? 3 : 2);
+}
 int TiltWingPhaseDynamics::numControls() const
 {
   return kind_ == FlightPhase::Cruise ? 2 : (kind_ == FlightPhase::Descent ? 1 : 0);
@@ -92,25 +150,29 @@ void TiltWingPhaseDynamics::evaluate(const double* w, double* out, double* J) co
       break;
     case FlightPhase::Descent:
     {
-      const double h = w[0], Vc = w[1], T = w[2];
+      const double h = w[0], Vc = w[1], T = w[2], dT = w[3];
       const um::TiltWingScalar acc = model_->verticalAcceleration(Vc, T, h);
       const um::TiltWingScalar vrs = model_->vrsRatio(Vc, T, h);
       const um::TiltWingScalar P = model_->verticalPower(Vc, T, h);
       out[0] = Vc;
       out[1] = acc.value;
-      out[2] = vrs.value;
-      out[3] = P.value;
+      out[2] = dT;
+      out[3] = vrs.value;
       out[4] = P.value;
+      out[5] = P.value + thrust_rate_weight_ * dT * dT;
       if (J)
       {
         J[0 * n + 1] = 1.0;
-        const um::TiltWingScalar* rows[] = {&acc, &vrs, &P, &P};
+        J[2 * n + 3] = 1.0;
+        const int rows[] = {1, 3, 4, 5};
+        const um::TiltWingScalar* values[] = {&acc, &vrs, &P, &P};
         for (int r = 0; r < 4; ++r)
         {
-          J[(r + 1) * n + 0] = rows[r]->d_altitude;
-          J[(r + 1) * n + 1] = rows[r]->d_speed;
-          J[(r + 1) * n + 2] = rows[r]->d_thrust;
+          J[rows[r] * n + 0] = values[r]->d_altitude;
+          J[rows[r] * n + 1] = values[r]->d_speed;
+          J[rows[r] * n + 2] = values[r]->d_thrust;
         }
+        J[5 * n + 3] = 2.0 * thrust_rate_weight_ * dT;
       }
       break;
     }
@@ -155,7 +217,7 @@ void TiltWingPhaseDynamics::toProfile(const double* w, const double* out, Profil
       pt.vh = w[1];
       pt.pitch = tilt;
       pt.thrust = w[2];
-      pt.power = out[3];
+      pt.power = out[4];
       break;
   }
 }
@@ -191,6 +253,10 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   const double x_cruise = std::max(1.0, D - x_tr);
   const double t_cruise = x_cruise / V0;
   const double t_total = objective == OcpObjective::Energy ? time_to_arrival_s : t_cruise + t_tr + t_desc;
+  // the energy optimum puts the remaining delay into the descent phase (descending at about the
+  // VRS-limited rate, then hovering at hf): sized by that duration, its mesh resolves the
+  // braking above hf, whose velocity error an open-loop hover integrates for the rest of the delay
+  const double t_desc_guess = std::max(t_desc, t_total - t_cruise - t_tr);
   FlightOcp f;
   f.kinds = {FlightPhase::Cruise, FlightPhase::Transition, FlightPhase::Hover, FlightPhase::Descent};
   f.tod_phase = 3;
@@ -255,35 +321,39 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   hv.guess_final_state << D;
   hv.duration_lower = 0.0;
   hv.duration_upper = Tmax;
-  hv.guess_duration = std::max(0.0, t_total - t_cruise - t_tr - t_desc);
+  hv.guess_duration = std::max(0.0, t_total - t_cruise - t_tr - t_desc_guess);
   hv.state_scale << std::max(1000.0, D);
   hv.duration_scale = std::max(10.0, hv.guess_duration);
   f.problem.phases.push_back(hv);
 
-  // 4. vertical descent h0 -> hf, hover to hover
+  // 4. vertical descent h0 -> hf, hover to hover; thrust is a state driven by its rate, whose
+  // regularization makes a rate of 1 % of the weight per second cost 1 % of hover power
+  const double thrust_rate_weight = 0.01 * hover_power / std::pow(0.01 * W, 2);
   PhaseSpec d;
-  d.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Descent, h0, D), "descent",
-               mesh.intervalsFor(t_desc, 3));
-  d.state_lower << std::min(p.altitude_min_m, hf), -p.descent_rate_max_mps;
-  d.state_upper << p.altitude_max_m, p.climb_rate_max_mps;
-  d.initial_state_lower << h0, 0.0;
-  d.initial_state_upper << h0, 0.0;
-  d.final_state_lower << hf, 0.0;
-  d.final_state_upper << hf, 0.0;
-  d.control_lower << 0.05 * W;
-  d.control_upper << p.thrust_max_N;
+  d.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Descent, h0, D, thrust_rate_weight),
+               "descent", mesh.intervalsFor(t_desc_guess, 3));
+  d.state_lower << std::min(p.altitude_min_m, hf), -p.descent_rate_max_mps, 0.05 * W;
+  d.state_upper << p.altitude_max_m, p.climb_rate_max_mps, p.thrust_max_N;
+  d.initial_state_lower << h0, 0.0, 0.05 * W;
+  d.initial_state_upper << h0, 0.0, p.thrust_max_N;
+  d.final_state_lower << hf, 0.0, 0.05 * W;
+  d.final_state_upper << hf, 0.0, p.thrust_max_N;
   d.path_lower << p.vrs_ratio_min, -kInf;
   d.path_upper << 0.0, p.max_power_W;
-  d.guess_initial_state << h0, 0.0;
-  d.guess_final_state << hf, 0.0;
-  d.guess_control << W;
+  d.guess_initial_state << h0, 0.0, W;
+  d.guess_final_state << hf, 0.0, W;
+  d.guess_function = [model, h0, hf, t_desc, t_desc_guess](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
+                                                            Eigen::VectorXd& z) {
+    descentGuess(*model, h0, hf, t_desc, t_desc_guess, tau, x, u);
+    z.resize(0);
+  };
   d.duration_lower = 1.0;
   d.duration_upper = Tmax;
-  d.guess_duration = t_desc;
-  d.state_scale << std::max(10.0, h0), 3.0;
-  d.control_scale << W;
+  d.guess_duration = t_desc_guess;
+  d.state_scale << std::max(10.0, h0), 3.0, W;
+  d.control_scale << 0.01 * W;
   d.path_scale << 0.3, hover_power;
-  d.duration_scale = t_desc;
+  d.duration_scale = t_desc_guess;
   f.problem.phases.push_back(d);
 
   f.problem.linkages = {{0, {0, 1}}, {1, {0}}};

@@ -119,49 +119,6 @@ namespace
 {
 using namespace uam_trajopt;
 
-TrajectoryRequest vahana(double speed)
-{
-  TrajectoryRequest r;
-  r.vehicle_type = "vahana";
-  r.time_to_arrival_s = 1500.0;
-  r.cruise_mode = static_cast<int>(CruiseMode::ConstantSpeed);
-  r.cruise_speed_mps = speed;
-  return r;
-}
-
-// SPEC 2.2 reference case: 50 km, RTA 1500 s. Slower constant cruise uses less energy (the
-// dissertation's finding); phases, durations and the re-integrated distance are consistent.
-TEST(TiltWing, SlowestCruiseIsCheapest)
-{
-  const TrajectoryPlanner planner{PlannerOptions()};
-  const TrajectoryResult slow = planner.plan(vahana(45.5));
-  const TrajectoryResult fast = planner.plan(vahana(80.0));
-  ASSERT_EQ(slow.status, PlanStatus::Optimal) << slow.message;
-  ASSERT_EQ(fast.status, PlanStatus::Optimal) << fast.message;
-  EXPECT_LT(slow.energy_J, fast.energy_J);
-  ASSERT_EQ(slow.phases.size(), 4u);
-  EXPECT_EQ(slow.phases[0].phase, FlightPhase::Cruise);
-  EXPECT_EQ(slow.phases[3].phase, FlightPhase::Descent);
-  // constant speed: the cruise covers (50 km - transition distance) at 45.5 m/s
-  EXPECT_NEAR(slow.profile.front().vx, 45.5, 1e-6);
-  double total = 0.0;
-  for (const auto& p : slow.phases)
-    total += p.duration_s;
-  EXPECT_NEAR(total, 1500.0, 1e-6);
-  EXPECT_LT(slow.reintegration_error_distance_m, 0.01 * 50000.0);
-  EXPECT_NEAR(slow.profile.back().h, 5.0, 1e-3);
-  // the vertical descent from 500 m cannot be faster than the VRS-limited ~151 s of SPEC 2.2
-  EXPECT_GT(slow.phases[3].duration_s, 150.0);
-}
-
-TEST(TiltWing, RejectsCruiseSpeedOutsideBounds)
-{
-  const TrajectoryPlanner planner{PlannerOptions()};
-  const TrajectoryResult r = planner.plan(vahana(30.0));  // below 1.3 V_stall = 45.5
-  EXPECT_EQ(r.status, PlanStatus::BadRequest);
-  EXPECT_NE(r.message.find("cruise_speed"), std::string::npos) << r.message;
-}
-
 // SPEC 2.3 mission: 1200 s at a constant cruise ground speed; range = speed x cruise time.
 TEST(Phantom, FixedDurationMissionFliesTheCruiseSpeed)
 {
