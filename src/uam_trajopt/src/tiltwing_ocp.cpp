@@ -356,7 +356,7 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   d.duration_scale = t_desc_guess;
   f.problem.phases.push_back(d);
 
-  f.problem.linkages = {{0, {0, 1}}, {1, {0}}};
+  f.problem.linkages = {{0, {0, 1}, {}}, {1, {0}, {}}};
   LinearEventConstraint total;
   for (int i = 0; i < 4; ++i)
     total.terms.push_back({i, EndpointKind::Duration, 0, 1.0});
