@@ -29,6 +29,8 @@ port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("", 0)); p
 export ROS_MASTER_URI=http://localhost:${port}
 echo "[run] scenario ${scenario}: roslaunch launch/${scenario}.launch (master port ${port}) $*"
 start=$(date +%s)
+echo "[run] the sim is the launch's required node: when every aircraft has landed it ends, and roslaunch"
+echo "[run] prints 'REQUIRED process [uam_sim-N] has died ... finished cleanly' and stops the rest (expected)"
 roslaunch -p "${port}" "launch/${scenario}.launch" bag:="${bag}" summary_file:="${summary}" "$@"
 echo "[run] launch finished after $(( $(date +%s) - start )) s wall"
 # rosbag record closes the bag on SIGINT from roslaunch; wait for the .active file to be renamed.

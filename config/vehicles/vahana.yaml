@@ -36,6 +36,7 @@ altitude_min_m: 0.0
 altitude_max_m: 3000.0        # assumed
 climb_rate_max_mps: 5.0       # assumed
 descent_rate_max_mps: 5.0     # assumed; positive magnitude (the VRS bound, 3.2-3.3 m/s, binds first)
+thrust_rate_max_g_per_s: 1.0 # |dT/dt| bound in the descent [weights per second], assumed
 default_distance_m: 50000.0   # SPEC 2.2 reference case
 default_cruise_altitude_m: 500.0
 default_final_altitude_m: 5.0

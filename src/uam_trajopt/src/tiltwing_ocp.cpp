@@ -351,6 +351,8 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   d.duration_upper = Tmax;
   d.guess_duration = t_desc_guess;
   d.state_scale << std::max(10.0, h0), 3.0, W;
+  d.control_lower << -p.thrust_rate_max_g_per_s * W;  // vehicle's thrust-rate limit
+  d.control_upper << p.thrust_rate_max_g_per_s * W;
   d.control_scale << 0.01 * W;
   d.path_scale << 0.3, hover_power;
   d.duration_scale = t_desc_guess;

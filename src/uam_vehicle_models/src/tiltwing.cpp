@@ -66,6 +66,7 @@ void validateTiltWingParams(const TiltWingParams& p) {
           p.thrust_max_N);
   detail::requireAltitudeBand(p);
   detail::requireVerticalLimitsAndMissionDefaults(p);
+  detail::requirePositive("thrust_rate_max_g_per_s", p.thrust_rate_max_g_per_s);
 }
 
 TiltWingModel::TiltWingModel(const TiltWingParams& params) : params_(params) { validateTiltWingParams(params_); }

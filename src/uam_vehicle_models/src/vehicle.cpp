@@ -96,6 +96,7 @@ const std::vector<FieldSpec<TiltWingParams>>& tiltWingFields() {
       {"altitude_max_m", &P::altitude_max_m, true},
       {"climb_rate_max_mps", &P::climb_rate_max_mps, true},
       {"descent_rate_max_mps", &P::descent_rate_max_mps, true},
+      {"thrust_rate_max_g_per_s", &P::thrust_rate_max_g_per_s, true},
       {"default_distance_m", &P::default_distance_m, true},
       {"default_cruise_altitude_m", &P::default_cruise_altitude_m, true},
       {"default_final_altitude_m", &P::default_final_altitude_m, true},

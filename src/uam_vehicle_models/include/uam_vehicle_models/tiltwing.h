@@ -45,6 +45,7 @@ struct TiltWingParams {
   double climb_rate_max_mps = 5.0;        ///< climb-rate bound [m/s] (assumed)
   /// Descent-rate bound as a positive magnitude: V_c >= -descent_rate_max_mps [m/s] (assumed).
   double descent_rate_max_mps = 5.0;
+  double thrust_rate_max_g_per_s = 1.0;  ///< |dT/dt| bound in the descent, weights per second [1/s] (assumed)
   double default_distance_m = 50000.0;       ///< default along-track distance [m] (SPEC reference case)
   double default_cruise_altitude_m = 500.0;  ///< default cruise altitude [m]
   double default_final_altitude_m = 5.0;     ///< default final altitude [m]
