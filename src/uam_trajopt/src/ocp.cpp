@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <malloc.h>
 #include <mutex>
 #include <sstream>
 
@@ -1028,8 +1029,26 @@ void unpack(const OcpProblem& problem, const Layout& L, OcpSolution& sol)
 
 }  // namespace
 
+namespace
+{
+/// MUMPS allocates its factorization workspace on every factorization and frees it again; glibc
+/// hands such blocks back to the kernel (trim, or mmap/munmap) and page-faults them in again the next
+/// time. On a 500-variable problem that was about 30 % of the solve in the kernel. Keep freed
+/// memory in the process instead (the peak is held, a few MB per solve here).
+void keepFreedMemoryInProcess()
+{
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);  // glibc's maximum on 64-bit
+    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+    mallopt(M_TOP_PAD, 16 * 1024 * 1024);
+  });
+}
+}  // namespace
+
 OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
 {
+  keepFreedMemoryInProcess();
   OcpSolution sol;
   const auto start = std::chrono::steady_clock::now();
   const std::string invalid = validateProblem(problem);
