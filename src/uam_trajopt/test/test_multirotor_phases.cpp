@@ -4,8 +4,10 @@
 #include <uam_trajopt/multirotor_ocp.h>
 #include <uam_trajopt/trajectory_planner.h>
 
-#include "ehang_request.h"
 #include <uam_vehicle_models/vehicle.h>
+
+#include "ehang_request.h"
+#include "phase_jacobian_check.h"
 
 #include <cmath>
 #include <memory>
@@ -32,30 +34,13 @@ TEST_P(ReducedShapes, JacobianMatchesCentralDifferences)
   auto model = ehangModel();
   auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
   const ReducedMultirotorDynamics d(full, GetParam(), 500.0, 20.0, 20000.0);
-  const int n = d.numPointVariables(), m = d.numOutputs();
   // full point [x, h, Vx, Vh, theta, T, dtheta, dT, v_i] of a slow descending deceleration
   const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
   std::vector<double> w;
   for (const std::vector<int>* map : {&d.stateMap(), &d.controlMap(), &d.algebraicMap()})
     for (int j : *map)
       w.push_back(full_point[j]);
-  ASSERT_EQ(static_cast<int>(w.size()), n);
-  std::vector<double> out(m), jac(m * n), op(m), om(m);
-  d.evaluate(w.data(), out.data(), jac.data());
-  for (int c = 0; c < n; ++c)
-  {
-    const double step = 1e-6 * std::max(1.0, std::fabs(w[c]));
-    std::vector<double> wp = w, wm = w;
-    wp[c] += step;
-    wm[c] -= step;
-    d.evaluate(wp.data(), op.data(), nullptr);
-    d.evaluate(wm.data(), om.data(), nullptr);
-    for (int r = 0; r < m; ++r)
-    {
-      const double fd = (op[r] - om[r]) / (2.0 * step);
-      EXPECT_NEAR(jac[r * n + c], fd, 1e-6 * std::max(1.0, std::fabs(fd)) + 1e-6) << "row " << r << " col " << c;
-    }
-  }
+  uam_trajopt_test::expectJacobianMatchesCentralDifferences(d, w);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, ReducedShapes,

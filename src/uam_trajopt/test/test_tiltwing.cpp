@@ -4,6 +4,8 @@
 #include <uam_trajopt/tiltwing_ocp.h>
 #include <uam_trajopt/trajectory_planner.h>
 
+#include "phase_jacobian_check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -48,25 +50,7 @@ class TiltWingPhases : public ::testing::TestWithParam<FlightPhase>
 TEST_P(TiltWingPhases, JacobianMatchesCentralDifferences)
 {
   const TiltWingPhaseDynamics d(vahanaModel(), GetParam(), 500.0, 50000.0, 0.05);
-  const int n = d.numPointVariables(), m = d.numOutputs();
-  std::vector<double> w = pointOf(GetParam());
-  ASSERT_EQ(static_cast<int>(w.size()), n);
-  std::vector<double> out(m), jac(m * n), op(m), om(m);
-  d.evaluate(w.data(), out.data(), jac.data());
-  for (int c = 0; c < n; ++c)
-  {
-    const double step = 1e-6 * std::max(1.0, std::fabs(w[c]));
-    std::vector<double> wp = w, wm = w;
-    wp[c] += step;
-    wm[c] -= step;
-    d.evaluate(wp.data(), op.data(), nullptr);
-    d.evaluate(wm.data(), om.data(), nullptr);
-    for (int r = 0; r < m; ++r)
-    {
-      const double fd = (op[r] - om[r]) / (2.0 * step);
-      EXPECT_NEAR(jac[r * n + c], fd, 1e-6 * std::max(1.0, std::fabs(fd)) + 1e-6) << "row " << r << " col " << c;
-    }
-  }
+  uam_trajopt_test::expectJacobianMatchesCentralDifferences(d, pointOf(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, TiltWingPhases,
