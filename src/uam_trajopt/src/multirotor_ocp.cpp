@@ -487,6 +487,19 @@ ReducedMultirotorDynamics::ReducedMultirotorDynamics(std::shared_ptr<const Multi
       num_integrated_ = 2;
       break;
   }
+  buildMaps();
+}
+
+void ReducedMultirotorDynamics::buildMaps()
+{
+  // output rows: f of the carried states, the kept path constraints, L
+  output_rows_ = states_;
+  for (int r : path_)
+    output_rows_.push_back(6 + r);
+  output_rows_.push_back(kFullOutputs - 1);
+  point_columns_ = states_;
+  point_columns_.insert(point_columns_.end(), controls_.begin(), controls_.end());
+  point_columns_.insert(point_columns_.end(), algebraic_.begin(), algebraic_.end());
 }
 
 int ReducedMultirotorDynamics::stateIndex(int full_index) const
@@ -510,23 +523,15 @@ void ReducedMultirotorDynamics::expand(const double* w, double* full_point) cons
 
 void ReducedMultirotorDynamics::evaluate(const double* w, double* out, double* jacobian) const
 {
-  constexpr int kFullVars = 9, kFullOutputs = 12;
   double wf[kFullVars], of[kFullOutputs], jf[kFullOutputs * kFullVars];
   expand(w, wf);
   full_->evaluate(wf, of, jacobian ? jf : nullptr);
-  // output rows: f of the carried states, the kept path constraints, L
-  std::vector<int> rows(states_);
-  for (int r : path_)
-    rows.push_back(6 + r);
-  rows.push_back(kFullOutputs - 1);
+  const std::vector<int>&rows = output_rows_, &cols = point_columns_;
   for (size_t r = 0; r < rows.size(); ++r)
     out[r] = of[rows[r]];
   if (!jacobian)
     return;
-  // columns: d full point / d w (identity on the mapped entries, plus dT/dtheta in level flight)
-  std::vector<int> cols(states_);
-  cols.insert(cols.end(), controls_.begin(), controls_.end());
-  cols.insert(cols.end(), algebraic_.begin(), algebraic_.end());
+  // d full point / d w: identity on the mapped entries, plus dT/dtheta in level flight
   const int n = numPointVariables();
   const int theta_col = stateIndex(4);
   const double dthrust_dtheta = shape_ == MultirotorPhaseShape::Level

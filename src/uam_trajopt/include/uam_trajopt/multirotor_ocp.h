@@ -92,9 +92,13 @@ public:
   bool carriesAlongTrack() const override { return stateIndex(0) >= 0; }
 
 private:
+  static constexpr int kFullVars = 9, kFullOutputs = 12;  ///< MultirotorPhaseDynamics point / outputs
+  void buildMaps();
   std::shared_ptr<const MultirotorPhaseDynamics> full_;
   MultirotorPhaseShape shape_;
   std::vector<int> states_, controls_, algebraic_, path_;
+  std::vector<int> output_rows_;    ///< full-model output row of each output
+  std::vector<int> point_columns_;  ///< full-model point index of each point variable
   int num_integrated_ = 0;
   double constants_[9];  ///< full point values of what the shape holds constant
 };
