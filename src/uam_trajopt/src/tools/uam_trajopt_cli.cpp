@@ -201,7 +201,8 @@ int main(int argc, char** argv)
     if (f.status == uam_trajopt::PlanStatus::Optimal)
       mesh_change = std::fabs(res.energy_J - f.energy_J) / std::fabs(f.energy_J);
   }
-  double warm_time = std::nan(""), warm_iterations = std::nan("");
+  double warm_time = std::nan(""), warm_iterations = std::nan(""), warm_energy = std::nan("");
+  std::string warm_status = "none";
   if (warm_resolve_dt != 0.0 && res.status == uam_trajopt::PlanStatus::Optimal)
   {
     uam_trajopt::TrajectoryRequest r2 = req;
@@ -209,6 +210,8 @@ int main(int argc, char** argv)
     const uam_trajopt::TrajectoryResult w = planner.plan(r2, &res);
     warm_time = w.solve_time_s;
     warm_iterations = w.iterations;
+    warm_status = uam_trajopt::toString(w.status);
+    warm_energy = w.energy_J;
   }
   if (!output.empty())
   {
@@ -241,7 +244,8 @@ int main(int argc, char** argv)
      << ", \"reintegrated_energy_J\": " << jsonNumber(res.reintegrated_energy_J)
      << ", \"distance_m\": " << jsonNumber(res.distance_m) << ", \"cruise_speed_mps\": " << jsonNumber(res.cruise_speed_mps)
      << ", \"range_m\": " << jsonNumber(res.profile.empty() ? 0.0 : res.profile.back().x)
-     << ", \"mesh_energy_change\": " << jsonNumber(mesh_change) << ", \"warm_resolve_time_s\": " << jsonNumber(warm_time)
+     << ", \"mesh_energy_change\": " << jsonNumber(mesh_change) << ", \"warm_resolve_status\": \"" << warm_status
+     << "\", \"warm_resolve_energy_J\": " << jsonNumber(warm_energy) << ", \"warm_resolve_time_s\": " << jsonNumber(warm_time)
      << ", \"warm_resolve_iterations\": " << jsonNumber(warm_iterations) << ", \"phases\": [";
   for (size_t i = 0; i < res.phases.size(); ++i)
     js << (i ? ", " : "") << "{\"name\": \"" << uam_trajopt::phaseName(res.phases[i].phase)
