@@ -42,14 +42,14 @@ void putRow(double* row, const um::MultirotorScalar& s)
   row[8] = s.d_induced_velocity;
 }
 
-/// What a multirotor phase allows.
+/// What a multirotor phase of a CONOP allows (its model: reducedShape()).
 enum class PhaseShape
 {
   Free,          ///< every state free within the vehicle bounds
-  LevelFixed,    ///< constant altitude, constant speed (Vx fixed)
-  LevelFree,     ///< constant altitude, free speed
-  Hover,         ///< stationary
-  Vertical       ///< vertical descent above the pad (x, Vx, theta fixed)
+  LevelFixed,    ///< constant altitude, constant speed (Steady)
+  LevelFree,     ///< constant altitude, free speed (Level)
+  Hover,         ///< stationary (Steady at speed 0)
+  Vertical       ///< vertical descent above the pad (Vertical)
 };
 
 struct PhaseBuild

@@ -16,7 +16,7 @@ namespace uam_trajopt
 /// singular arcs of the energy-optimal problem): w = [x, h, V_x, V_h, theta, T | dtheta/dt,
 /// dT/dt | v_i]; path constraints g = [induced-velocity residual (= 0), power (<= P_max),
 /// VRS ratio, dV_x/dt, dV_h/dt] (VRS ratio in [min, 0] in descent phases, >= min elsewhere;
-/// the accelerations are zero in level / stationary phases);
+/// the accelerations are outputs only: restricted flight is ReducedMultirotorDynamics);
 /// L = P + w_theta (dtheta/dt)^2 + w_T (dT/dt)^2 (a small rate regularization; the reported
 /// energy is the integral of P alone). All model derivatives come from MultirotorModel.
 class MultirotorPhaseDynamics : public PhaseDynamics, public ProfileMapper
