@@ -142,6 +142,39 @@ class TrajoptServiceTest(unittest.TestCase):
         sub.unregister()
         pub.unregister()
 
+    def test_unchanged_arrival_is_not_planned_again(self):
+        """The scheduler answers every ETA update, mostly with the same RTA: an RTA whose arrival time
+        equals the one already planned (within 0.5 s) gives no new trajectory; a changed one does."""
+        received = []
+        got = threading.Event()
+
+        def on_trajectory(msg):
+            if msg.aircraft_id == "RTA3":
+                received.append(msg)
+                got.set()
+
+        sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
+        pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
+        deadline = rospy.Time.now() + rospy.Duration(5.0)
+        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        base = rospy.Time.now()
+        pub.publish(rta_assignment("RTA3", base, base + rospy.Duration(1200.0)))
+        self.assertTrue(got.wait(120.0), "no Trajectory4D for the first RTA")
+        got.clear()
+        # same arrival (0.2 s off), a later state stamp: nothing new to plan
+        later = base + rospy.Duration(5.0)
+        pub.publish(rta_assignment("RTA3", later, base + rospy.Duration(1200.2), distance_m=14900.0))
+        self.assertFalse(got.wait(3.0), "an unchanged arrival was planned again")
+        self.assertEqual(len(received), 1)
+        # a changed arrival is planned
+        pub.publish(rta_assignment("RTA3", later, base + rospy.Duration(1230.0), distance_m=14900.0))
+        self.assertTrue(got.wait(120.0), "no Trajectory4D for the changed RTA")
+        self.assertEqual(len(received), 2)
+        self.assertEqual(received[-1].rta, base + rospy.Duration(1230.0))
+        sub.unregister()
+        pub.unregister()
+
 
 if __name__ == "__main__":
     rostest.rosrun("uam_trajopt", "trajopt_service", TrajoptServiceTest)
