@@ -195,6 +195,19 @@ public:
     return s;
   }
 
+  /// Answers INFEASIBLE_RTA (with the earliest arrival) for an RTA beyond max_time_to_arrival_s, the
+  /// latest feasible arrival; true if it did.
+  template <class Earliest>
+  bool refuseTooLate(double rta_s, const Earliest& earliest)
+  {
+    if (rta_s <= opt.max_time_to_arrival_s)
+      return false;
+    res.status = PlanStatus::InfeasibleRta;
+    res.message = "time_to_arrival beyond the latest feasible arrival (max_time_to_arrival_s)";
+    res.earliest_feasible_arrival_s = earliest();
+    return true;
+  }
+
   /// Earliest feasible arrival [s] of the request with cache key `key`: the objective of the
   /// minimum-time problem (cached per planner), NaN if that solve fails.
   template <class BuildMinimumTime>
@@ -527,13 +540,8 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
         key, [&] { return buildMultirotorConop(s.model, s.mission, conop, OcpObjective::MinimumTime, 0.0, mesh); });
   };
   const double rta = r.time_to_arrival_s;
-  if (rta > ctx.opt.max_time_to_arrival_s)
-  {
-    res.status = PlanStatus::InfeasibleRta;
-    res.message = "time_to_arrival beyond the latest feasible arrival (max_time_to_arrival_s)";
-    res.earliest_feasible_arrival_s = earliest();
+  if (ctx.refuseTooLate(rta, earliest))
     return;
-  }
   const double vmax = std::max(std::min(cfg.multirotor().ground_speed_max_mps, cfg.multirotor().vmo_mps),
                                s.mission.initial_speed_mps);
   const double lower_bound = s.mission.distance_m / vmax;
@@ -659,13 +667,8 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
                                [&] { return buildTiltWingArrival(model, m, OcpObjective::MinimumTime, 0.0, mesh); });
   };
   const double rta = r.time_to_arrival_s;
-  if (rta > ctx.opt.max_time_to_arrival_s)
-  {
-    res.status = PlanStatus::InfeasibleRta;
-    res.message = "time_to_arrival beyond the latest feasible arrival (max_time_to_arrival_s)";
-    res.earliest_feasible_arrival_s = earliest();
+  if (ctx.refuseTooLate(rta, earliest))
     return;
-  }
   if (ctx.opt.always_compute_earliest || rta < m.distance_m / vmax)
   {
     res.earliest_feasible_arrival_s = earliest();
