@@ -28,6 +28,17 @@ ScenarioConfig scenario() {
   return s;
 }
 
+/// A profile sample at time t [s], along-track x [m] (y = 0), altitude z [m], phase and power [W].
+ProfileSample at(double t, double x, double z, Phase phase = Phase::Cruise, double power_W = 0.0) {
+  ProfileSample p;
+  p.time_s = t;
+  p.x_m = x;
+  p.z_m = z;
+  p.phase = phase;
+  p.power_W = power_W;
+  return p;
+}
+
 Arrival arrival(const std::string& id, double entry, double distance) {
   Arrival a;
   a.id = id;
@@ -196,14 +207,8 @@ TEST(Simulator, OptimizedTrajectoryReplacesFallbackAndIsKeptOnSameRta) {
   const Assignment as = assignedAt1010(&sim);
   std::vector<SimEvent> ev;
   // A straight-in trajectory from (4750, 0, 500) at 1010 s to the meter fix at 1460 s.
-  std::vector<ProfileSample> pts(2);
-  pts[0].time_s = 1010.0;
-  pts[0].x_m = 4750.0;
-  pts[0].z_m = 500.0;
-  pts[0].power_W = 30000.0;
-  pts[1].time_s = 1460.0;
-  pts[1].z_m = 5.0;
-  pts[1].power_W = 30000.0;
+  const std::vector<ProfileSample> pts = {at(1010.0, 4750.0, 500.0, Phase::Cruise, 30000.0),
+                                         at(1460.0, 0.0, 5.0, Phase::Cruise, 30000.0)};
   std::string stale;
   EXPECT_FALSE(sim.setTrajectory("a", FlightProfile(pts, "old"), 1250.0, &stale));  // planned for another RTA
   EXPECT_EQ(stale.rfind("stale", 0), 0u) << stale;
@@ -229,17 +234,8 @@ TEST(Simulator, DescendingAircraftKeepsItsSlotAndReassertsItOnce) {
   const Assignment as = assignedAt1010(&sim);
   std::vector<SimEvent> ev;
   // An optimized trajectory that is descending from 1020 s on (top of descent right after the start).
-  std::vector<ProfileSample> pts(3);
-  pts[0].time_s = 1010.0;
-  pts[0].x_m = 4750.0;
-  pts[0].z_m = 500.0;
-  pts[1].time_s = 1020.0;
-  pts[1].x_m = 4650.0;
-  pts[1].z_m = 495.0;
-  pts[1].phase = Phase::Descent;
-  pts[2].time_s = 1460.0;
-  pts[2].z_m = 5.0;
-  pts[2].phase = Phase::Descent;
+  const std::vector<ProfileSample> pts = {at(1010.0, 4750.0, 500.0), at(1020.0, 4650.0, 495.0, Phase::Descent),
+                                         at(1460.0, 0.0, 5.0, Phase::Descent)};
   ASSERT_TRUE(sim.setTrajectory("a", FlightProfile(pts, "opt"), 1460.0, nullptr));
   // The descent begins while the slot is not frozen: one ETA request pinned to the slot says so.
   std::vector<SimEvent> pins;
