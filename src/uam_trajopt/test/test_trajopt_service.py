@@ -27,6 +27,13 @@ def rta_assignment(aircraft_id, stamp, rta, distance_m=15000.0, bearing_rad=0.0)
     return a
 
 
+def wait_for_connections(pub, sub, timeout_s=5.0):
+    """Waits (at most timeout_s) until the node subscribes to pub and publishes to sub."""
+    deadline = rospy.Time.now() + rospy.Duration(timeout_s)
+    while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
+        rospy.sleep(0.05)
+
+
 class TrajoptServiceTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -102,9 +109,7 @@ class TrajoptServiceTest(unittest.TestCase):
         pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=1, latch=True)
         now = rospy.Time.now()
         a = rta_assignment("RTA1", now, now + rospy.Duration(1200.0), bearing_rad=math.radians(90.0))
-        deadline = rospy.Time.now() + rospy.Duration(5.0)
-        while pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
+        wait_for_connections(pub, sub)
         pub.publish(a)
         self.assertTrue(got.wait(120.0), "no Trajectory4D for the RTA")
         t = received[0]
@@ -130,9 +135,7 @@ class TrajoptServiceTest(unittest.TestCase):
 
         sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
         pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
-        deadline = rospy.Time.now() + rospy.Duration(5.0)
-        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
+        wait_for_connections(pub, sub)
         for rta in rtas:
             pub.publish(rta_assignment("RTA2", base, rta))
         self.assertTrue(last.wait(120.0), "no Trajectory4D for the latest RTA")
@@ -155,9 +158,7 @@ class TrajoptServiceTest(unittest.TestCase):
 
         sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
         pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
-        deadline = rospy.Time.now() + rospy.Duration(5.0)
-        while (pub.get_num_connections() == 0 or sub.get_num_connections() == 0) and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
+        wait_for_connections(pub, sub)
         base = rospy.Time.now()
         pub.publish(rta_assignment("RTA3", base, base + rospy.Duration(1200.0)))
         self.assertTrue(got.wait(120.0), "no Trajectory4D for the first RTA")
