@@ -273,14 +273,6 @@ void fix(Eigen::VectorXd& lo, Eigen::VectorXd& hi, int i, double v)
   hi(i) = v;
 }
 
-/// Value that a phase holds constant for full state q (its shape's constant).
-double constantOf(const ReducedMultirotorDynamics& d, int q)
-{
-  double w[9] = {0.0}, wf[9];
-  d.expand(w, wf);
-  return wf[q];
-}
-
 enum class End
 {
   Initial,
@@ -330,9 +322,9 @@ FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, cons
         link.next_states.push_back(ib);
       }
       else if (ia >= 0)
-        fixQuantity(a, End::Final, q, constantOf(reducedOf(b), q));
+        fixQuantity(a, End::Final, q, reducedOf(b).heldValue(q));
       else if (ib >= 0)
-        fixQuantity(b, End::Initial, q, constantOf(reducedOf(a), q));
+        fixQuantity(b, End::Initial, q, reducedOf(a).heldValue(q));
     }
     if (!link.states.empty())
       f.problem.linkages.push_back(link);

@@ -83,6 +83,8 @@ public:
   /// Index among this model's states of full state `full_index` (0 x, 1 h, 2 V_x, 3 V_h,
   /// 4 theta, 5 T), or -1 when the shape holds it constant.
   int stateIndex(int full_index) const;
+  /// Value the shape holds for a full-model kinematic state it does not carry (0 x, 1 h, 2 V_x, 3 V_h).
+  double heldValue(int full_index) const { return constants_[full_index]; }
   /// Full-model point [x, h, V_x, V_h, theta, T, dtheta, dT, v_i] of this model's point w.
   void expand(const double* w, double* full_point) const;
 
