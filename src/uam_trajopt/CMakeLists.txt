@@ -23,11 +23,12 @@ add_library(uam_trajopt_core
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
+  src/solve_clock.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
 # only the ROS-free vehicle-model core, never roscpp
-target_link_libraries(uam_trajopt_core PUBLIC uam_vehicle_models ${IPOPT_LDFLAGS} ${NLOPT_LDFLAGS})
+target_link_libraries(uam_trajopt_core PUBLIC uam_vehicle_models ${IPOPT_LDFLAGS} ${NLOPT_LDFLAGS} ${CMAKE_DL_LIBS})
 
 # ---- ROS side: message conversions + node ----
 add_library(uam_trajopt_ros src/ros_conversions.cpp)

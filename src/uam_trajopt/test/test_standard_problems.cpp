@@ -1,7 +1,11 @@
 // The OCP core on the standard problems of issue 3 item 2, with derived optimal values.
 #include <gtest/gtest.h>
+#include <uam_trajopt/solve_clock.h>
 #include <uam_trajopt/standard_problems.h>
 
+#include <sys/resource.h>
+
+#include <chrono>
 #include <cmath>
 
 namespace
@@ -138,5 +142,33 @@ TEST(StandardProblems, CpuTimeLimitStopsTheSolve)
   const OcpSolution sol = solveOcp(sp.problem, options);
   EXPECT_EQ(sol.status, SolveStatus::TimeLimit) << sol.message;
   EXPECT_LT(sol.solve_time_s, 2.0);
+}
+
+double userSeconds()
+{
+  struct rusage usage;
+  EXPECT_EQ(getrusage(RUSAGE_SELF, &usage), 0);
+  return usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec;
+}
+
+// Ipopt's task timers read the solve clock inside a solve (solve_clock.h); outside one,
+// getrusage is still the kernel's: a 0.2 s busy loop shows up as user time (>= 0.1 s allowed for a
+// loaded machine) and the readings counter does not move.
+TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
+{
+  ASSERT_TRUE(solveClockActive()) << "getrusage does not resolve to solve_clock.cpp (link order)";
+  const long before = solveClockReadings();
+  const OcpSolution sol = solveStandard("double_integrator", 20, HessianMode::Exact);
+  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
+  const long during = solveClockReadings() - before;
+  EXPECT_GT(during, 10 * sol.iterations) << "Ipopt's timers did not read the solve clock";
+
+  const double u0 = userSeconds();
+  volatile double sink = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(200))
+    sink = sink + std::sqrt(sink + 1.0);
+  EXPECT_GE(userSeconds() - u0, 0.1);
+  EXPECT_EQ(solveClockReadings() - before, during);
 }
 }  // namespace

@@ -158,7 +158,7 @@ struct SolverOptions
   double tolerance = 1e-7;
   double acceptable_tolerance = 1e-5;
   int max_iterations = 3000;
-  double max_cpu_time_s = 20.0;  ///< per solve; never hang
+  double max_cpu_time_s = 20.0;  ///< Ipopt max_cpu_time [s]: wall time of one solve (solve_clock.h); never hang
   int print_level = 0;
   std::string linear_solver = "mumps";
   std::string mu_strategy = "adaptive";  ///< Ipopt mu_strategy (adaptive | monotone)
