@@ -82,7 +82,16 @@ Layout buildLayout(const OcpProblem& p)
     pl.nout = pl.nx + pl.ng + 1;
     pl.intervals = ph.intervals;
     pl.points = 2 * ph.intervals + 1;
-    pl.dtau.assign(ph.intervals, 1.0 / ph.intervals);
+    if (ph.interval_fractions.empty())
+      pl.dtau.assign(ph.intervals, 1.0 / ph.intervals);
+    else
+    {
+      double total = 0.0;
+      for (double f : ph.interval_fractions)
+        total += f;
+      for (double f : ph.interval_fractions)
+        pl.dtau.push_back(f / total);
+    }
     pl.var_offset = v;
     v += pl.points * pl.nw;
     pl.duration_index = v++;
@@ -130,6 +139,11 @@ std::vector<int> structureOf(const OcpProblem& p)
   for (const auto& ph : p.phases)
   {
     s.push_back(ph.intervals);
+    // a non-uniform mesh: its lengths (to 1e-9) are part of the structure
+    long mesh_hash = 0;
+    for (double f : ph.interval_fractions)
+      mesh_hash = (mesh_hash * 31 + std::lround(f * 1e9)) % 2147483647L;
+    s.push_back(static_cast<int>(mesh_hash));
     s.push_back(ph.dynamics->numPointVariables());
     s.push_back(ph.dynamics->numPathConstraints());
   }
@@ -730,14 +744,12 @@ Eigen::VectorXd quadratic(const Eigen::VectorXd& a, const Eigen::VectorXd& m, co
   return 2.0 * (s - 0.5) * (s - 1.0) * a - 4.0 * s * (s - 1.0) * m + 2.0 * s * (s - 0.5) * b;
 }
 
-/// Row-wise quadratic interpolation of Hermite-Simpson point values (nodes and midpoints, one row
-/// each) at normalized phase time tau in [0, 1] (clamped).
-Eigen::VectorXd quadraticAt(const Eigen::MatrixXd& values, double tau)
+/// Row-wise quadratic interpolation of Hermite-Simpson point values of phase ps (nodes and
+/// midpoints, one row each) at normalized phase time tau in [0, 1] (clamped).
+Eigen::VectorXd quadraticAt(const PhaseSolution& ps, const Eigen::MatrixXd& values, double tau)
 {
-  const int intervals = (static_cast<int>(values.rows()) - 1) / 2;
-  tau = std::max(0.0, std::min(1.0, tau));
-  const int k = std::min(intervals - 1, static_cast<int>(tau * intervals));
-  const double s = tau * intervals - k;
+  double s = 0.0;
+  const int k = ps.intervalAt(tau, s);
   return quadratic(values.row(2 * k).transpose(), values.row(2 * k + 1).transpose(),
                    values.row(2 * k + 2).transpose(), s);
 }
@@ -823,6 +835,14 @@ std::string validateProblem(const OcpProblem& problem)
       return where + "no dynamics";
     if (ph.intervals < 1)
       return where + "intervals must be >= 1";
+    if (!ph.interval_fractions.empty())
+    {
+      if (static_cast<int>(ph.interval_fractions.size()) != ph.intervals)
+        return where + "interval_fractions must have one entry per interval";
+      for (double f : ph.interval_fractions)
+        if (!(f > 0.0) || !std::isfinite(f))
+          return where + "interval_fractions must be positive and finite";
+    }
     const int nx = ph.dynamics->numStates(), nu = ph.dynamics->numControls(), nz = ph.dynamics->numAlgebraic(),
               ng = ph.dynamics->numPathConstraints();
     struct Check
@@ -893,14 +913,22 @@ std::string validateProblem(const OcpProblem& problem)
   return "";
 }
 
+int PhaseSolution::intervalAt(double tau, double& s) const
+{
+  const int intervals = static_cast<int>(node_tau.size()) - 1;
+  tau = std::max(0.0, std::min(1.0, tau));
+  const int k = std::max(
+      0, std::min(intervals - 1,
+                  static_cast<int>(std::upper_bound(node_tau.begin(), node_tau.end(), tau) - node_tau.begin()) - 1));
+  s = std::max(0.0, std::min(1.0, (tau - node_tau[k]) / (node_tau[k + 1] - node_tau[k])));
+  return k;
+}
+
 Eigen::VectorXd PhaseSolution::stateAt(double tau) const
 {
-  const int points = static_cast<int>(states.rows());
-  const int intervals = (points - 1) / 2;
-  tau = std::max(0.0, std::min(1.0, tau));
-  const int k = std::min(intervals - 1, static_cast<int>(tau * intervals));
-  const double s = tau * intervals - k;
-  const double h = duration / intervals;
+  double s = 0.0;
+  const int k = intervalAt(tau, s);
+  const double h = duration * (node_tau[k + 1] - node_tau[k]);
   // Cubic Hermite on the interval from the node values and slopes f (Betts eq. 4.104).
   const Eigen::VectorXd xa = states.row(2 * k).transpose(), xb = states.row(2 * k + 2).transpose();
   const Eigen::VectorXd fa = derivatives.row(2 * k).transpose() * h, fb = derivatives.row(2 * k + 2).transpose() * h;
@@ -911,12 +939,12 @@ Eigen::VectorXd PhaseSolution::stateAt(double tau) const
 
 Eigen::VectorXd PhaseSolution::controlAt(double tau) const
 {
-  return quadraticAt(controls, tau);
+  return quadraticAt(*this, controls, tau);
 }
 
 Eigen::VectorXd PhaseSolution::algebraicAt(double tau) const
 {
-  return quadraticAt(algebraic, tau);
+  return quadraticAt(*this, algebraic, tau);
 }
 
 namespace
@@ -945,9 +973,7 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
         }
       x = start;
     }
-    const int intervals = problem.phases[pi].intervals;
-    const int steps = intervals * std::max(1, options.rk4_steps_per_interval);
-    const double dt = ps.duration / steps;
+    const int substeps = std::max(1, options.rk4_steps_per_interval);
     Eigen::VectorXd w(nx + nu + nz), out(nout);
     double cost = 0.0;
     const int ni = dyn.numIntegratedStates();
@@ -963,16 +989,34 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
       return out(nout - 1);
     };
     Eigen::VectorXd k1, k2, k3, k4;
-    for (int s = 0; s < steps && dt > 0.0; ++s)
+    // RK4 over [tau0, tau0 + dtau] in `substeps` steps from y; returns the integral of L
+    auto integrate = [&](Eigen::VectorXd& y, double tau0, double dtau) -> double {
+      const double dt = ps.duration * dtau / substeps;
+      double c = 0.0;
+      for (int s = 0; s < substeps && dt > 0.0; ++s)
+      {
+        const double ta = tau0 + dtau * s / substeps, tb = tau0 + dtau * (s + 1) / substeps;
+        const double tm = 0.5 * (ta + tb);
+        const double l1 = rhs(y, ta, k1);
+        const double l2 = rhs(y + 0.5 * dt * k1, tm, k2);
+        const double l3 = rhs(y + 0.5 * dt * k2, tm, k3);
+        const double l4 = rhs(y + dt * k3, tb, k4);
+        y += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        c += dt / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+      }
+      return c;
+    };
+    const PhaseSpec& spec = problem.phases[pi];
+    ps.interval_errors.assign(ps.node_tau.size() - 1, 0.0);
+    for (size_t k = 0; k + 1 < ps.node_tau.size(); ++k)
     {
-      const double tau0 = static_cast<double>(s) / steps, tau1 = static_cast<double>(s + 1) / steps;
-      const double taum = 0.5 * (tau0 + tau1);
-      const double l1 = rhs(x, tau0, k1);
-      const double l2 = rhs(x + 0.5 * dt * k1, taum, k2);
-      const double l3 = rhs(x + 0.5 * dt * k2, taum, k3);
-      const double l4 = rhs(x + dt * k3, tau1, k4);
-      x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      cost += dt / 6.0 * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+      const double tau0 = ps.node_tau[k], dtau = ps.node_tau[k + 1] - tau0;
+      cost += integrate(x, tau0, dtau);
+      Eigen::VectorXd local = ps.states.row(2 * k).transpose();
+      integrate(local, tau0, dtau);
+      const Eigen::VectorXd diff = local - ps.states.row(2 * k + 2).transpose();
+      for (int i = 0; i < ni; ++i)
+        ps.interval_errors[k] = std::max(ps.interval_errors[k], std::fabs(diff(i)) / spec.state_scale(i));
     }
     if (ni < nx)
     {
@@ -1003,6 +1047,10 @@ void unpack(const OcpProblem& problem, const Layout& L, OcpSolution& sol)
     ps.algebraic.resize(pl.points, pl.nz);
     ps.path.resize(pl.points, pl.ng);
     ps.derivatives.resize(pl.points, pl.nx);
+    ps.node_tau.assign(1, 0.0);
+    for (double dt : pl.dtau)
+      ps.node_tau.push_back(ps.node_tau.back() + dt);
+    ps.node_tau.back() = 1.0;
     std::vector<double> out(pl.nout);
     double cost = 0.0;
     for (int j = 0; j < pl.points; ++j)
@@ -1110,6 +1158,13 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
     app->Options()->SetNumericValue("mu_init", 1e-6);
   }
+  else if (options.warm_start && options.warm_start_from_coarser_mesh)
+  {
+    app->Options()->SetNumericValue("mu_init", 1e-6);
+    app->Options()->SetNumericValue("bound_push", 1e-9);
+    app->Options()->SetNumericValue("bound_frac", 1e-9);
+    app->Options()->SetStringValue("bound_mult_init_method", "mu-based");
+  }
   Ipopt::ApplicationReturnStatus init = app->Initialize();
   if (init != Ipopt::Solve_Succeeded)
   {
@@ -1136,6 +1191,47 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   }
   sol.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;
+}
+
+void inheritMesh(OcpProblem& problem, const OcpSolution& solution)
+{
+  for (size_t pi = 0; pi < problem.phases.size() && pi < solution.phases.size(); ++pi)
+  {
+    const std::vector<double>& tau = solution.phases[pi].node_tau;
+    PhaseSpec& ph = problem.phases[pi];
+    if (static_cast<int>(tau.size()) != ph.intervals + 1)
+      continue;
+    ph.interval_fractions.clear();
+    for (size_t k = 0; k + 1 < tau.size(); ++k)
+      ph.interval_fractions.push_back(tau[k + 1] - tau[k]);
+  }
+}
+
+OcpProblem refineMesh(const OcpProblem& problem, const OcpSolution& solution, double split_fraction, int pieces)
+{
+  OcpProblem refined = problem;
+  double largest = 0.0;
+  for (const PhaseSolution& ps : solution.phases)
+    for (double e : ps.interval_errors)
+      largest = std::max(largest, e);
+  if (!(largest > 0.0) || solution.phases.size() != problem.phases.size() || pieces < 2)
+    return refined;
+  for (size_t pi = 0; pi < problem.phases.size(); ++pi)
+  {
+    const PhaseSolution& ps = solution.phases[pi];
+    if (ps.interval_errors.size() + 1 != ps.node_tau.size())
+      continue;
+    std::vector<double> fractions;
+    for (size_t k = 0; k < ps.interval_errors.size(); ++k)
+    {
+      const int n = ps.interval_errors[k] >= split_fraction * largest ? pieces : 1;
+      for (int i = 0; i < n; ++i)
+        fractions.push_back((ps.node_tau[k + 1] - ps.node_tau[k]) / n);
+    }
+    refined.phases[pi].intervals = static_cast<int>(fractions.size());
+    refined.phases[pi].interval_fractions = fractions;
+  }
+  return refined;
 }
 
 }  // namespace uam_trajopt

@@ -134,8 +134,8 @@ MeshSizes meshOf(const PlannerOptions& o)
 std::vector<int> intervalsOf(const OcpSolution& s)
 {
   std::vector<int> n;
-  for (size_t i = 0; i + 2 < s.structure.size(); i += 3)
-    n.push_back(s.structure[i]);
+  for (const PhaseSolution& ps : s.phases)
+    n.push_back(static_cast<int>(ps.node_tau.size()) - 1);
   return n;
 }
 
@@ -153,21 +153,16 @@ std::string keyOf(const std::vector<double>& values, const std::string& prefix)
 /// interpolant of L through node, midpoint, node.
 double energyWithin(const PhaseSolution& ps, const std::vector<double>& L, double tau)
 {
-  const int intervals = (static_cast<int>(ps.states.rows()) - 1) / 2;
-  tau = std::max(0.0, std::min(1.0, tau));
-  const double h = ps.duration / intervals;
+  double s = 0.0;
+  const int last = ps.intervalAt(tau, s);
   double e = 0.0;
-  int k = 0;
-  for (; k < intervals && (k + 1) <= tau * intervals + 1e-12; ++k)
-    e += h / 6.0 * (L[2 * k] + 4.0 * L[2 * k + 1] + L[2 * k + 2]);
-  if (k < intervals)
-  {
-    const double s = tau * intervals - k;
-    const double wa = 2.0 * (s * s * s / 3.0 - 0.75 * s * s + 0.5 * s);
-    const double wm = -4.0 * (s * s * s / 3.0 - 0.5 * s * s);
-    const double wb = 2.0 * (s * s * s / 3.0 - 0.25 * s * s);
-    e += h * (wa * L[2 * k] + wm * L[2 * k + 1] + wb * L[2 * k + 2]);
-  }
+  for (int k = 0; k < last; ++k)
+    e += ps.duration * (ps.node_tau[k + 1] - ps.node_tau[k]) / 6.0 * (L[2 * k] + 4.0 * L[2 * k + 1] + L[2 * k + 2]);
+  const double h = ps.duration * (ps.node_tau[last + 1] - ps.node_tau[last]);
+  const double wa = 2.0 * (s * s * s / 3.0 - 0.75 * s * s + 0.5 * s);
+  const double wm = -4.0 * (s * s * s / 3.0 - 0.5 * s * s);
+  const double wb = 2.0 * (s * s * s / 3.0 - 0.25 * s * s);
+  e += h * (wa * L[2 * last] + wm * L[2 * last + 1] + wb * L[2 * last + 2]);
   return e;
 }
 
@@ -186,10 +181,12 @@ public:
   TrajectoryResult& res;
   int iterations = 0;
 
-  OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr)
+  /// One Ipopt solve; warm_from_coarser_mesh: `warm` solves this problem on a coarser mesh.
+  OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr, bool warm_from_coarser_mesh = false)
   {
     SolverOptions so = opt.solver;
     so.warm_start = warm;
+    so.warm_start_from_coarser_mesh = warm_from_coarser_mesh;
     OcpSolution s = solveOcp(p, so);
     iterations += s.iterations;
     return s;
@@ -368,6 +365,32 @@ PlanStatus statusOf(const OcpSolution& s)
   return PlanStatus::SolverFailed;
 }
 
+/// Mesh refinement of a solved RTA problem (PlannerOptions::max_mesh_refinements): re-solves on
+/// refineMesh() while the re-integrated arrival misses the fix; keeps the last successful solve.
+void refineUntilReintegrationHolds(PlanContext& ctx, const FlightOcp& f, double x_fix_m, double h_fix_m)
+{
+  TrajectoryResult& res = ctx.res;
+  const PlannerOptions& o = ctx.opt;
+  auto misses = [&] {
+    const double x_tol = std::isfinite(x_fix_m) ? o.reintegration_distance_tolerance * std::fabs(x_fix_m) : HUGE_VAL;
+    return res.reintegration_error_altitude_m > o.reintegration_altitude_tolerance_m ||
+           res.reintegration_error_distance_m > x_tol;
+  };
+  FlightOcp current = f;
+  for (int pass = 0; pass < o.max_mesh_refinements && misses() && res.solution; ++pass)
+  {
+    FlightOcp refined = current;
+    refined.problem = refineMesh(current.problem, *res.solution, o.refine_split_fraction);
+    const OcpSolution sol = ctx.solve(refined.problem, res.solution.get(), true);
+    res.rta_solve_time_s += sol.solve_time_s;
+    if (!sol.ok())
+      break;  // the previous, coarser solution stands
+    postProcess(refined, sol, x_fix_m, h_fix_m, o.sample_step_s, res);
+    ++res.mesh_refinements;
+    current = refined;
+  }
+}
+
 /// The RTA solve and its answer: the post-processed trajectory when Ipopt succeeds; otherwise
 /// INFEASIBLE_RTA if the RTA is before the earliest feasible arrival (computed now if needed),
 /// else Ipopt's status and text.
@@ -383,6 +406,7 @@ void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, dou
   if (sol.ok())
   {
     postProcess(f, sol, x_fix_m, h_fix_m, ctx.opt.sample_step_s, res);
+    refineUntilReintegrationHolds(ctx, f, x_fix_m, h_fix_m);
     return;
   }
   res.earliest_feasible_arrival_s = earliest();
@@ -565,7 +589,9 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   MeshSizes energy_mesh = mesh;
   if (ws)
     energy_mesh.fixed = intervalsOf(*ws);  // same mesh: Ipopt's primal-dual warm start applies
-  const FlightOcp f = buildMultirotorConop(s.model, s.mission, conop, OcpObjective::Energy, rta, energy_mesh);
+  FlightOcp f = buildMultirotorConop(s.model, s.mission, conop, OcpObjective::Energy, rta, energy_mesh);
+  if (ws)
+    inheritMesh(f.problem, *ws);  // a refined mesh too
   OcpSolution coarse;
   if (!ws && ctx.opt.coarse_mesh_factor > 1.0)
   {
@@ -685,7 +711,9 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
   MeshSizes energy_mesh = mesh;
   if (ws)
     energy_mesh.fixed = intervalsOf(*ws);
-  const FlightOcp f = buildTiltWingArrival(model, m, OcpObjective::Energy, rta, energy_mesh);
+  FlightOcp f = buildTiltWingArrival(model, m, OcpObjective::Energy, rta, energy_mesh);
+  if (ws)
+    inheritMesh(f.problem, *ws);
   solveRta(ctx, f, ws, m.distance_m, m.final_altitude_m, rta, earliest);
 }
 }  // namespace

@@ -97,6 +97,34 @@ TEST(Planner, Conop0IsALowerBoundAndBookkeepingIsConsistent)
   EXPECT_GT(c4.phaseDuration(FlightPhase::Hover), 300.0);  // the delay is hovered away
 }
 
+// CONOP 2 at 25 min: the stop after the TOD and the 10 m/s glide that follows leave the RK4
+// re-integration (SPEC 3: within 2 m of the fix altitude and 1 % of the distance) off by about 6 m
+// on the uniform mesh; mesh refinement brings it within both, at the same energy (0.1 %), and a
+// warm re-solve after a 10 s RTA change keeps the refined mesh (direct primal-dual warm start).
+TEST(Planner, MeshRefinementBringsTheReintegrationWithinTheSpecTolerance)
+{
+  PlannerOptions uniform_options;
+  uniform_options.max_mesh_refinements = 0;
+  const TrajectoryPlanner uniform_planner(uniform_options);
+  const TrajectoryResult uniform = uniform_planner.plan(ehang(2, 1500));
+  ASSERT_EQ(uniform.status, PlanStatus::Optimal) << uniform.message;
+  EXPECT_EQ(uniform.mesh_refinements, 0);
+  EXPECT_GT(uniform.reintegration_error_altitude_m, 2.0);
+
+  const TrajectoryResult refined = planner().plan(ehang(2, 1500));
+  ASSERT_EQ(refined.status, PlanStatus::Optimal) << refined.message;
+  EXPECT_GE(refined.mesh_refinements, 1);
+  EXPECT_LE(refined.reintegration_error_altitude_m, 2.0);
+  EXPECT_LE(refined.reintegration_error_distance_m, 0.01 * 20000.0);
+  EXPECT_NEAR(refined.energy_J, uniform.energy_J, 1e-3 * uniform.energy_J);
+
+  const TrajectoryResult warm = planner().plan(ehang(2, 1510), &refined);
+  ASSERT_EQ(warm.status, PlanStatus::Optimal) << warm.message;
+  ASSERT_TRUE(warm.solution && refined.solution);
+  EXPECT_EQ(warm.solution->phases.back().node_tau.size(), refined.solution->phases.back().node_tau.size());
+  EXPECT_LT(warm.iterations, refined.iterations / 3);
+}
+
 TEST(Planner, WarmStartAfterRtaChangeNeedsFewerIterations)
 {
   const TrajectoryResult cold = planner().plan(ehang(1, 1500));

@@ -5,6 +5,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -117,6 +118,96 @@ TEST(StandardProblems, InterpolatedWarmStartOnFinerMesh)
   ASSERT_EQ(f_warm.status, SolveStatus::Optimal);
   EXPECT_NEAR(f_warm.objective, f_cold.objective, 1e-7);
   EXPECT_LT(f_warm.iterations, f_cold.iterations);
+}
+
+// A graded mesh (interval lengths growing 1:2:...:20) changes nothing that Hermite-Simpson
+// represents exactly: J = 6, the cubic x(t) = 3 t^2 - 2 t^3 between the nodes, u = 6 - 12 t.
+TEST(NonUniformMesh, DoubleIntegratorStaysExact)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 20, sp, error));
+  for (int k = 0; k < 20; ++k)
+    sp.problem.phases[0].interval_fractions.push_back(1.0 + k);
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  const OcpSolution sol = solveOcp(sp.problem, options);
+  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
+  EXPECT_NEAR(sol.objective, 6.0, 1e-6);
+  const PhaseSolution& ph = sol.phases[0];
+  ASSERT_EQ(ph.node_tau.size(), 21u);
+  EXPECT_NEAR(ph.node_tau[1], 1.0 / 210.0, 1e-12);  // 1 / (1 + 2 + ... + 20)
+  for (double t : {0.001, 0.05, 0.33, 0.5, 0.77, 0.999})
+  {
+    EXPECT_NEAR(ph.stateAt(t)(0), 3 * t * t - 2 * t * t * t, 1e-6) << "t " << t;
+    EXPECT_NEAR(ph.controlAt(t)(0), 6.0 - 12.0 * t, 1e-4) << "t " << t;
+  }
+  EXPECT_LT(sol.reintegration_error.lpNorm<Eigen::Infinity>(), 1e-6);
+  for (double e : ph.interval_errors)
+    EXPECT_LT(e, 1e-8);
+}
+
+TEST(NonUniformMesh, BadIntervalFractionsAreRejected)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 4, sp, error));
+  sp.problem.phases[0].interval_fractions = {1.0, 1.0, 1.0};
+  OcpSolution sol = solveOcp(sp.problem);
+  EXPECT_EQ(sol.status, SolveStatus::InvalidProblem);
+  EXPECT_NE(sol.message.find("interval_fractions"), std::string::npos) << sol.message;
+  sp.problem.phases[0].interval_fractions = {1.0, 0.0, 1.0, 1.0};
+  sol = solveOcp(sp.problem);
+  EXPECT_EQ(sol.status, SolveStatus::InvalidProblem);
+}
+
+// Goddard's rocket on 12 intervals: its local errors sit at the switches of the singular arc.
+// refineMesh halves the intervals with at least half the largest local error (and only those);
+// the refined problem, started from the coarse solution, needs far fewer iterations than a cold
+// solve of it and has a smaller largest local error.
+TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("goddard", 12, sp, error));
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  const OcpSolution coarse = solveOcp(sp.problem, options);
+  ASSERT_TRUE(coarse.ok()) << coarse.message;
+  const std::vector<double>& errors = coarse.phases[0].interval_errors;
+  ASSERT_EQ(errors.size(), 12u);
+  const double largest = *std::max_element(errors.begin(), errors.end());
+  const int split = static_cast<int>(std::count_if(errors.begin(), errors.end(), [&](double e) { return e >= 0.5 * largest; }));
+  ASSERT_GT(split, 0);
+  ASSERT_LT(split, 12);
+  const OcpProblem refined = refineMesh(sp.problem, coarse, 0.5);
+  ASSERT_EQ(refined.phases[0].intervals, 12 + split);
+  double total = 0.0;
+  for (double f : refined.phases[0].interval_fractions)
+    total += f;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+
+  const OcpSolution refined_cold = solveOcp(refined, options);
+  options.warm_start = &coarse;
+  options.warm_start_from_coarser_mesh = true;
+  const OcpSolution refined_warm = solveOcp(refined, options);
+  ASSERT_TRUE(refined_cold.ok()) << refined_cold.message;
+  ASSERT_TRUE(refined_warm.ok()) << refined_warm.message;
+  EXPECT_NEAR(refined_warm.objective, refined_cold.objective, 1e-6);
+  EXPECT_LT(2 * refined_warm.iterations, refined_cold.iterations);
+  const std::vector<double>& e2 = refined_warm.phases[0].interval_errors;
+  EXPECT_LT(*std::max_element(e2.begin(), e2.end()), largest);
+
+  // the refined solution warm-starts the refined problem directly (inheritMesh keeps the lengths)
+  StandardProblem again;
+  ASSERT_TRUE(makeStandardProblem("goddard", 12 + split, again, error));
+  inheritMesh(again.problem, refined_warm);
+  options.warm_start = &refined_warm;
+  options.warm_start_from_coarser_mesh = false;
+  const OcpSolution direct = solveOcp(again.problem, options);
+  ASSERT_TRUE(direct.ok()) << direct.message;
+  EXPECT_EQ(direct.structure, refined_warm.structure);
+  EXPECT_LE(direct.iterations, 5);
 }
 
 TEST(StandardProblems, InvalidProblemIsReportedNotCrashed)

@@ -94,7 +94,10 @@ struct PhaseSpec
 {
   std::string name;
   std::shared_ptr<const PhaseDynamics> dynamics;
-  int intervals = 20;  ///< number of Hermite-Simpson intervals (uniform in normalized time)
+  int intervals = 20;  ///< number of Hermite-Simpson intervals
+  /// Relative interval lengths in normalized time (intervals entries, positive; normalized to sum
+  /// 1). Empty: uniform. refineMesh() fills it.
+  std::vector<double> interval_fractions;
 
   Eigen::VectorXd state_lower, state_upper;                  ///< path bounds on x
   Eigen::VectorXd initial_state_lower, initial_state_upper;  ///< bounds on x(t0)
@@ -165,6 +168,11 @@ struct SolverOptions
   /// Previous solution used as a warm start. Same structure: primal and dual values are
   /// reused (Ipopt warm_start_init_point); otherwise it is interpolated as initial guess.
   const OcpSolution* warm_start = nullptr;
+  /// warm_start solves this problem on a coarser mesh (refineMesh): its interpolation starts Ipopt
+  /// near the optimum (mu_init 1e-6, bound push 1e-9, bound multipliers mu/slack) rather than
+  /// re-centred as a mere guess; a refined re-solve then takes a few iterations instead of
+  /// hundreds (EHang CONOP 2 at 30 min: 430 -> 33).
+  bool warm_start_from_coarser_mesh = false;
   int rk4_steps_per_interval = 20;  ///< re-integration check fineness
   /// Ipopt derivative_test ("none", "first-order", "second-order"; output at print_level >= 4).
   std::string derivative_test = "none";
@@ -185,6 +193,12 @@ struct PhaseSolution
   /// Re-integration: RK4 from the previous phase's re-integrated end with interpolated controls.
   Eigen::VectorXd reintegrated_final_state;
   double reintegrated_cost = 0.0;  ///< integral of L along the RK4 trajectory
+  std::vector<double> node_tau;  ///< normalized times of the interval ends (0 ... 1; intervals + 1)
+  /// RK4 of each interval alone from its collocated start with the interpolated controls, against
+  /// its collocated end: max over the states of |difference| / state_scale (local error).
+  std::vector<double> interval_errors;
+  /// Interval containing normalized time tau (clamped to [0, 1]); s: position in it, in [0, 1].
+  int intervalAt(double tau, double& s) const;
   /// Interpolated state at normalized time tau in [0, 1] (Hermite-Simpson cubic).
   Eigen::VectorXd stateAt(double tau) const;
   /// Interpolated controls at tau (quadratic per interval).
@@ -216,6 +230,18 @@ struct OcpSolution
 
 /// Validate, transcribe and solve. Never throws on solver failure (status says).
 OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options = SolverOptions());
+
+/// Mesh refinement by local error (Betts, Practical Methods for Optimal Control, sec. 4.7): the
+/// problem again with every interval whose interval_errors entry is at least split_fraction times
+/// the largest one (over all phases) cut into `pieces` equal intervals. `solution` is a solve of
+/// `problem`; the result can be solved with it as warm start (interpolated initial guess).
+/// Phases of `problem` with as many intervals as the same phase of `solution` take its interval
+/// lengths (a warm start on a refined mesh keeps the structure, so Ipopt's primal-dual warm
+/// start applies).
+void inheritMesh(OcpProblem& problem, const OcpSolution& solution);
+
+OcpProblem refineMesh(const OcpProblem& problem, const OcpSolution& solution, double split_fraction,
+                      int pieces = 2);
 
 /// Check the problem's dimensions; returns an empty string when consistent.
 std::string validateProblem(const OcpProblem& problem);

@@ -108,6 +108,14 @@ struct PlannerOptions
   /// Compute the earliest feasible arrival for every request (true) or only when the RTA
   /// solve fails (false).
   bool always_compute_earliest = false;
+  /// Mesh refinement: while the re-integration check (RK4 from the optimal controls) misses the fix
+  /// by more than reintegration_altitude_tolerance_m in altitude or reintegration_distance_tolerance
+  /// times the distance along track, re-solve on refineMesh() (intervals with a local error of at
+  /// least refine_split_fraction of the largest are halved), at most max_mesh_refinements times.
+  double reintegration_altitude_tolerance_m = 2.0;
+  double reintegration_distance_tolerance = 0.01;
+  int max_mesh_refinements = 4;
+  double refine_split_fraction = 0.1;
 };
 
 /// One output sample (SI; t from the start, x along-track from the start).
@@ -136,9 +144,11 @@ struct TrajectoryResult
   std::string message;
   double energy_J = 0.0;
   double solve_time_s = 0.0;  ///< wall clock of plan() [s]
-  /// Wall clock of the final RTA solve alone [s]: plan() minus the sub-problems it solved first
-  /// (minimum-energy vertical descent, earliest arrival), which a long-lived planner caches.
+  /// Wall clock of the RTA solve alone [s] (mesh refinements included): plan() minus the
+  /// sub-problems it solved first (minimum-energy vertical descent, earliest arrival), which a
+  /// long-lived planner caches.
   double rta_solve_time_s = 0.0;
+  int mesh_refinements = 0;    ///< re-solves on a refined mesh (PlannerOptions::max_mesh_refinements)
   int iterations = 0;          ///< Ipopt iterations summed over all solves of this call
   double earliest_feasible_arrival_s = std::numeric_limits<double>::quiet_NaN();
   double latest_feasible_arrival_s = std::numeric_limits<double>::quiet_NaN();

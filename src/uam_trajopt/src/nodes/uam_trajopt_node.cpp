@@ -49,6 +49,12 @@ public:
     nh_private_.param("transition_time_factor", o.transition_time_factor, o.transition_time_factor);
     nh_private_.param("sample_step_s", o.sample_step_s, o.sample_step_s);
     nh_private_.param("always_compute_earliest", o.always_compute_earliest, o.always_compute_earliest);
+    nh_private_.param("max_mesh_refinements", o.max_mesh_refinements, o.max_mesh_refinements);
+    nh_private_.param("refine_split_fraction", o.refine_split_fraction, o.refine_split_fraction);
+    nh_private_.param("reintegration_altitude_tolerance_m", o.reintegration_altitude_tolerance_m,
+                      o.reintegration_altitude_tolerance_m);
+    nh_private_.param("reintegration_distance_tolerance", o.reintegration_distance_tolerance,
+                      o.reintegration_distance_tolerance);
     nh_private_.param("default_conop", default_conop_, kDefaultConop);
     nh_private_.param("fixed_pitch", fixed_pitch_, false);
     nh_private_.param("frame_id", frame_id_, std::string("vertiport"));

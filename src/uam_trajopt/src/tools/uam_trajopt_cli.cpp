@@ -144,6 +144,10 @@ int main(int argc, char** argv)
       }
       options.solver.ipopt_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
+    else if (a == "--max-refinements")
+      options.max_mesh_refinements = static_cast<int>(args.number());
+    else if (a == "--refine-split")
+      options.refine_split_fraction = args.number();
     else if (a == "--coarse-factor")
       options.coarse_mesh_factor = args.number();
     else if (a == "--verbose")
@@ -211,6 +215,8 @@ int main(int argc, char** argv)
     warm_time = w.solve_time_s;
     warm_iterations = w.iterations;
     warm_status = uam_trajopt::toString(w.status);
+    if (w.status != uam_trajopt::PlanStatus::Optimal)
+      std::fprintf(stderr, "warm re-solve: %s: %s\n", warm_status.c_str(), w.message.c_str());
     warm_energy = w.energy_J;
   }
   if (!output.empty())
@@ -234,7 +240,7 @@ int main(int argc, char** argv)
      << ", \"time_to_arrival_s\": " << jsonNumber(req.time_to_arrival_s)
      << ", \"energy_J\": " << jsonNumber(res.energy_J) << ", \"energy_kWh\": " << jsonNumber(res.energy_J / 3.6e6)
      << ", \"solve_time_s\": " << jsonNumber(res.solve_time_s)
-     << ", \"rta_solve_time_s\": " << jsonNumber(res.rta_solve_time_s) << ", \"iterations\": " << res.iterations
+     << ", \"rta_solve_time_s\": " << jsonNumber(res.rta_solve_time_s) << ", \"mesh_refinements\": " << res.mesh_refinements << ", \"iterations\": " << res.iterations
      << ", \"tod_x\": " << jsonNumber(res.tod_x_m) << ", \"tod_time_s\": " << jsonNumber(res.tod_time_s)
      << ", \"earliest_feasible_arrival_s\": " << jsonNumber(res.earliest_feasible_arrival_s)
      << ", \"latest_feasible_arrival_s\": " << jsonNumber(res.latest_feasible_arrival_s)
