@@ -12,6 +12,7 @@ acceptable_tolerance: 1.0e-5   # Ipopt acceptable_tol [1e-5]
 max_iterations: 3000           # Ipopt max_iter per solve [3000]
 max_cpu_time_s: 20.0           # Ipopt max_cpu_time per solve [s] [20], read as the solve's wall time; never hangs
 mu_strategy: adaptive          # Ipopt mu_strategy [adaptive]
+max_restoration_iterations: 200 # stop a solve stuck this many iterations in Ipopt's restoration phase (0 = never) [200]
 target_interval_s: 15.0        # Hermite-Simpson interval length aimed at [s] [15]
 min_intervals: 6               # intervals per phase, lower clamp [6]
 max_intervals: 150             # intervals per phase, upper clamp [150]

@@ -67,6 +67,20 @@ struct Layout
   std::vector<LinkageRow> linkage_rows;
 };
 
+/// Normalized interval lengths of a phase (sum 1): its interval_fractions, or uniform.
+std::vector<double> intervalLengths(const PhaseSpec& ph)
+{
+  if (ph.interval_fractions.empty())
+    return std::vector<double>(ph.intervals, 1.0 / ph.intervals);
+  double total = 0.0;
+  for (double f : ph.interval_fractions)
+    total += f;
+  std::vector<double> dtau;
+  for (double f : ph.interval_fractions)
+    dtau.push_back(f / total);
+  return dtau;
+}
+
 Layout buildLayout(const OcpProblem& p)
 {
   Layout L;
@@ -82,16 +96,7 @@ Layout buildLayout(const OcpProblem& p)
     pl.nout = pl.nx + pl.ng + 1;
     pl.intervals = ph.intervals;
     pl.points = 2 * ph.intervals + 1;
-    if (ph.interval_fractions.empty())
-      pl.dtau.assign(ph.intervals, 1.0 / ph.intervals);
-    else
-    {
-      double total = 0.0;
-      for (double f : ph.interval_fractions)
-        total += f;
-      for (double f : ph.interval_fractions)
-        pl.dtau.push_back(f / total);
-    }
+    pl.dtau = intervalLengths(ph);
     pl.var_offset = v;
     v += pl.points * pl.nw;
     pl.duration_index = v++;
@@ -139,10 +144,10 @@ std::vector<int> structureOf(const OcpProblem& p)
   for (const auto& ph : p.phases)
   {
     s.push_back(ph.intervals);
-    // a non-uniform mesh: its lengths (to 1e-9) are part of the structure
+    // the interval lengths (to 1e-9) are part of the structure
     long mesh_hash = 0;
-    for (double f : ph.interval_fractions)
-      mesh_hash = (mesh_hash * 31 + std::lround(f * 1e9)) % 2147483647L;
+    for (double dtau : intervalLengths(ph))
+      mesh_hash = (mesh_hash * 31 + std::lround(dtau * 1e9)) % 2147483647L;
     s.push_back(static_cast<int>(mesh_hash));
     s.push_back(ph.dynamics->numPointVariables());
     s.push_back(ph.dynamics->numPathConstraints());
@@ -557,6 +562,23 @@ public:
     return true;
   }
 
+  /// Stops a solve that has stayed in Ipopt's feasibility restoration for more than
+  /// SolverOptions::max_restoration_iterations iterations in a row (an infeasible request wanders
+  /// there until the CPU limit; feasible ones leave it within tens of iterations).
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override
+  {
+    restoration_run_ = mode == Ipopt::RestorationPhaseMode ? restoration_run_ + 1 : 0;
+    if (opt_.max_restoration_iterations > 0 && restoration_run_ > opt_.max_restoration_iterations)
+    {
+      sol_.stopped_in_restoration = true;
+      return false;
+    }
+    return true;
+  }
+
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g,
                          const Ipopt::Number* lambda, Ipopt::Number obj, const Ipopt::IpoptData*,
@@ -690,6 +712,7 @@ private:
   Layout L_;
   std::vector<std::vector<double>> out_, jac_;
   bool evaluated_ = false;
+  int restoration_run_ = 0;  // consecutive iterations in the restoration phase
 };
 
 SolveStatus mapStatus(Ipopt::ApplicationReturnStatus s)
@@ -1179,6 +1202,9 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   }
   sol.status = mapStatus(status);
   sol.message = ipoptStatusText(status);
+  if (sol.stopped_in_restoration)
+    sol.message = "stopped after " + std::to_string(options.max_restoration_iterations) +
+                  " iterations in Ipopt's restoration phase (no feasible point found)";
   sol.structure = structureOf(problem);
   if (Ipopt::IsValid(app->Statistics()))
     sol.iterations = app->Statistics()->IterationCount();

@@ -574,7 +574,13 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   // descent needs more altitude than there is and early RTAs are infeasible. The earliest arrival
   // (one min-time solve, cached per geometry) answers those at once instead of Ipopt failing slowly.
   const bool fixed_tod = conop == Conop::FixedTod || conop == Conop::Split;
-  if (ctx.opt.always_compute_earliest || fixed_tod || rta < lower_bound)
+  // Within 25 % of the time at the fastest level speed (far below VMO with fixed pitch) an RTA may be
+  // infeasible, and Ipopt takes seconds to find that out (fixed pitch, CONOP 0 at 21 min: 6 s); the
+  // earliest arrival first answers it in one minimum-time solve.
+  const double level_speed =
+      std::min(vmax, s.model->maxLevelSpeed(s.mission.pitch_max_rad, s.mission.initial_altitude_m));
+  const bool near_fastest = rta < 1.25 * s.mission.distance_m / std::max(1.0, level_speed);
+  if (ctx.opt.always_compute_earliest || fixed_tod || near_fastest || rta < lower_bound)
   {
     res.earliest_feasible_arrival_s = earliest();
     if (rta < lower_bound || (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s))

@@ -135,6 +135,9 @@ TEST(Planner, WarmStartAfterRtaChangeNeedsFewerIterations)
   ASSERT_EQ(cold2.status, PlanStatus::Optimal);
   EXPECT_NEAR(warm.energy_J, cold2.energy_J, 1e-3 * cold2.energy_J);
   EXPECT_LT(warm.iterations, cold2.iterations);
+  // same mesh as the solution it started from: Ipopt's primal-dual warm start, not an interpolation
+  ASSERT_TRUE(warm.solution && cold.solution);
+  EXPECT_EQ(warm.solution->structure, cold.solution->structure);
 }
 }  // namespace
 

@@ -147,6 +147,45 @@ TEST(NonUniformMesh, DoubleIntegratorStaysExact)
     EXPECT_LT(e, 1e-8);
 }
 
+// Equal interval_fractions are the uniform mesh: same structure, so a solution of one warm-starts
+// the other directly (primal and dual values).
+TEST(NonUniformMesh, EqualFractionsAreTheUniformMesh)
+{
+  StandardProblem uniform, explicit_uniform;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("brachistochrone", 8, uniform, error));
+  ASSERT_TRUE(makeStandardProblem("brachistochrone", 8, explicit_uniform, error));
+  explicit_uniform.problem.phases[0].interval_fractions.assign(8, 2.5);
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  const OcpSolution a = solveOcp(uniform.problem, options);
+  ASSERT_EQ(a.status, SolveStatus::Optimal) << a.message;
+  options.warm_start = &a;
+  const OcpSolution b = solveOcp(explicit_uniform.problem, options);
+  ASSERT_EQ(b.status, SolveStatus::Optimal) << b.message;
+  EXPECT_EQ(a.structure, b.structure);
+  EXPECT_NEAR(b.objective, a.objective, 1e-9);
+  EXPECT_LE(b.iterations, 5);
+}
+
+// The double integrator with |u| <= 1 cannot cover x = 1 in 1 s from rest to rest (at most 0.25):
+// Ipopt goes into feasibility restoration, and max_restoration_iterations stops it there.
+TEST(StandardProblems, RestorationLimitStopsAnInfeasibleSolve)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 10, sp, error));
+  sp.problem.phases[0].control_lower.setConstant(-1.0);
+  sp.problem.phases[0].control_upper.setConstant(1.0);
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  options.max_restoration_iterations = 3;
+  const OcpSolution sol = solveOcp(sp.problem, options);
+  EXPECT_FALSE(sol.ok());
+  EXPECT_TRUE(sol.stopped_in_restoration) << sol.message;
+  EXPECT_NE(sol.message.find("restoration"), std::string::npos) << sol.message;
+}
+
 TEST(NonUniformMesh, BadIntervalFractionsAreRejected)
 {
   StandardProblem sp;

@@ -162,6 +162,10 @@ struct SolverOptions
   double acceptable_tolerance = 1e-5;
   int max_iterations = 3000;
   double max_cpu_time_s = 20.0;  ///< Ipopt max_cpu_time [s]: wall time of one solve (solve_clock.h); never hang
+  /// Stop (status Failed) after this many consecutive iterations in Ipopt's feasibility
+  /// restoration phase; 0 = no limit. Infeasible early-RTA requests used to wander there for
+  /// thousands of iterations (EHang fixed pitch, CONOP 1 at 23 min: 8 s).
+  int max_restoration_iterations = 200;
   int print_level = 0;
   std::string linear_solver = "mumps";
   std::string mu_strategy = "adaptive";  ///< Ipopt mu_strategy (adaptive | monotone)
@@ -215,6 +219,7 @@ struct OcpSolution
   double objective = 0.0;
   int iterations = 0;
   double solve_time_s = 0.0;
+  bool stopped_in_restoration = false;  ///< stopped by SolverOptions::max_restoration_iterations
   double max_defect = 0.0;              ///< largest scaled collocation defect
   double max_constraint_violation = 0.0;  ///< largest unscaled constraint violation
   std::vector<PhaseSolution> phases;

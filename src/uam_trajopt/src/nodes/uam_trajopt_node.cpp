@@ -41,6 +41,8 @@ public:
     nh_private_.param("max_iterations", o.solver.max_iterations, o.solver.max_iterations);
     nh_private_.param("max_cpu_time_s", o.solver.max_cpu_time_s, o.solver.max_cpu_time_s);
     nh_private_.param("mu_strategy", o.solver.mu_strategy, o.solver.mu_strategy);
+    nh_private_.param("max_restoration_iterations", o.solver.max_restoration_iterations,
+                      o.solver.max_restoration_iterations);
     nh_private_.param("target_interval_s", o.target_interval_s, o.target_interval_s);
     nh_private_.param("min_intervals", o.min_intervals, o.min_intervals);
     nh_private_.param("max_intervals", o.max_intervals, o.max_intervals);
