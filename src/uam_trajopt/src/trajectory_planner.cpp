@@ -481,9 +481,13 @@ double minimumEnergyVerticalDescent(PlanContext& ctx, const MultirotorSetup& s, 
     return -1.0;
   }
   const double t_min = tmin.phases[0].duration;
-  std::shared_ptr<OcpSolution> last;
+  // the minimum-time mesh for every duration tried: each solve warm-starts from the one before
+  // directly (primal-dual), the first from the minimum-time solution
+  MeshSizes energy_mesh = intervals;
+  energy_mesh.fixed = intervalsOf(tmin);
+  std::shared_ptr<OcpSolution> last = std::make_shared<OcpSolution>(tmin);
   auto energyOf = [&](double T) -> double {
-    const FlightOcp e = buildVerticalDescent(s.model, s.mission, OcpObjective::Energy, T, intervals);
+    const FlightOcp e = buildVerticalDescent(s.model, s.mission, OcpObjective::Energy, T, energy_mesh);
     const OcpSolution sol = ctx.solve(e.problem, last ? last.get() : nullptr);
     if (!sol.ok())
       return 1e30;
