@@ -24,7 +24,8 @@ void usage()
                "         [--final-altitude M] [--fixed-pitch] [--output OUT.csv]\n"
                "         [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]\n"
                "         [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]\n"
-               "         [--mission] [--optimize-speed]   (SPEC 2.3 fixed-duration mission, NLopt speed search)\n");
+               "         [--mission] [--optimize-speed]   (SPEC 2.3 fixed-duration mission, NLopt speed search)\n"
+               "         [--max-refinements N] [--refine-split F]   (mesh refinement while RK4 misses the fix)\n");
 }
 
 std::string jsonNumber(double v)
