@@ -151,15 +151,14 @@ TEST(NonUniformMesh, DoubleIntegratorStaysExact)
 // the other directly (primal and dual values).
 TEST(NonUniformMesh, EqualFractionsAreTheUniformMesh)
 {
-  StandardProblem uniform, explicit_uniform;
+  StandardProblem explicit_uniform;
   std::string error;
-  ASSERT_TRUE(makeStandardProblem("brachistochrone", 8, uniform, error));
   ASSERT_TRUE(makeStandardProblem("brachistochrone", 8, explicit_uniform, error));
   explicit_uniform.problem.phases[0].interval_fractions.assign(8, 2.5);
+  const OcpSolution a = solveStandard("brachistochrone", 8, HessianMode::Exact);
+  ASSERT_EQ(a.status, SolveStatus::Optimal) << a.message;
   SolverOptions options;
   options.hessian = HessianMode::Exact;
-  const OcpSolution a = solveOcp(uniform.problem, options);
-  ASSERT_EQ(a.status, SolveStatus::Optimal) << a.message;
   options.warm_start = &a;
   const OcpSolution b = solveOcp(explicit_uniform.problem, options);
   ASSERT_EQ(b.status, SolveStatus::Optimal) << b.message;
@@ -207,12 +206,10 @@ TEST(NonUniformMesh, BadIntervalFractionsAreRejected)
 TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
 {
   StandardProblem sp;
-  std::string error;
-  ASSERT_TRUE(makeStandardProblem("goddard", 12, sp, error));
+  const OcpSolution coarse = solveStandard("goddard", 12, HessianMode::Exact, &sp);
+  ASSERT_TRUE(coarse.ok()) << coarse.message;
   SolverOptions options;
   options.hessian = HessianMode::Exact;
-  const OcpSolution coarse = solveOcp(sp.problem, options);
-  ASSERT_TRUE(coarse.ok()) << coarse.message;
   const std::vector<double>& errors = coarse.phases[0].interval_errors;
   ASSERT_EQ(errors.size(), 12u);
   const double largest = *std::max_element(errors.begin(), errors.end());
@@ -239,6 +236,7 @@ TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
 
   // the refined solution warm-starts the refined problem directly (inheritMesh keeps the lengths)
   StandardProblem again;
+  std::string error;
   ASSERT_TRUE(makeStandardProblem("goddard", 12 + split, again, error));
   inheritMesh(again.problem, refined_warm);
   options.warm_start = &refined_warm;
