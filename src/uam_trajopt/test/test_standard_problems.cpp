@@ -6,7 +6,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 namespace
@@ -272,16 +271,9 @@ TEST(StandardProblems, CpuTimeLimitStopsTheSolve)
   EXPECT_LT(sol.solve_time_s, 2.0);
 }
 
-double userSeconds()
-{
-  struct rusage usage;
-  EXPECT_EQ(getrusage(RUSAGE_SELF, &usage), 0);
-  return usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec;
-}
-
-// Ipopt's task timers read the solve clock inside a solve (solve_clock.h); outside one,
-// getrusage is still the kernel's: a 0.2 s busy loop shows up as user time (>= 0.1 s allowed for a
-// loaded machine) and the readings counter does not move.
+// Ipopt's task timers read the solve clock inside a solve (solve_clock.h); outside one, getrusage is
+// still the kernel's: it reports the process's peak resident set (the solve clock reports only time,
+// every other field 0), and the readings counter does not move.
 TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
 {
   ASSERT_TRUE(solveClockActive()) << "getrusage does not resolve to solve_clock.cpp (link order)";
@@ -291,12 +283,9 @@ TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
   const long during = solveClockReadings() - before;
   EXPECT_GT(during, 10 * sol.iterations) << "Ipopt's timers did not read the solve clock";
 
-  const double u0 = userSeconds();
-  volatile double sink = 0.0;
-  const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(200))
-    sink = sink + std::sqrt(sink + 1.0);
-  EXPECT_GE(userSeconds() - u0, 0.1);
+  struct rusage usage;
+  ASSERT_EQ(getrusage(RUSAGE_SELF, &usage), 0);
+  EXPECT_GT(usage.ru_maxrss, 0) << "outside a solve getrusage must be the kernel's";
   EXPECT_EQ(solveClockReadings() - before, during);
 }
 }  // namespace
