@@ -130,7 +130,7 @@ MeshSizes meshOf(const PlannerOptions& o)
   return m;
 }
 
-/// Intervals per phase of a previous solution (OcpSolution::structure holds 3 numbers per phase).
+/// Intervals per phase of a previous solution (from its node times).
 std::vector<int> intervalsOf(const OcpSolution& s)
 {
   std::vector<int> n;
@@ -206,16 +206,34 @@ public:
   }
 
   /// Earliest feasible arrival [s] of the request with cache key `key`: the objective of the
-  /// minimum-time problem (cached per planner), NaN if that solve fails.
+  /// minimum-time problem build_minimum_time(mesh) (cached per planner), NaN if that solve fails.
   template <class BuildMinimumTime>
   double earliestArrival(const std::string& key, const BuildMinimumTime& build_minimum_time)
   {
     double e = 0.0;
     if (impl.lookup(impl.earliest_s, key, e))
       return e;
-    const OcpSolution sol = solve(build_minimum_time().problem);
+    const MeshSizes mesh = meshOf(opt);
+    OcpSolution sol = solve(build_minimum_time(mesh).problem);
     if (!sol.ok())
       return std::numeric_limits<double>::quiet_NaN();
+    // That mesh was sized by the guessed phase durations, far shorter than the fastest feasible
+    // ones near a boundary: the path constraints, held only at the collocation points, then leave
+    // gaps and the boundary comes out early (EHang CONOP 5: 1785 s, on finer meshes 1910-1914 s).
+    // Solve again on the mesh the solved durations ask for (one-interval phases, steady and exact,
+    // keep theirs), as the RTA solves do; from the problem's own guess (started from the coarse
+    // solution, interpolated, CONOP 2 stalled at the CPU limit).
+    MeshSizes sized = mesh;
+    const std::vector<int> used = intervalsOf(sol);
+    for (size_t i = 0; i < sol.phases.size(); ++i)
+      sized.fixed.push_back(used[i] == 1 ? 1 : mesh.intervalsFor(sol.phases[i].duration, i));
+    if (sized.fixed != used)
+    {
+      const OcpSolution resized = solve(build_minimum_time(sized).problem);
+      if (!resized.ok())
+        return std::numeric_limits<double>::quiet_NaN();
+      sol = resized;
+    }
     impl.store(impl.earliest_s, key, sol.objective);
     return sol.objective;
   }
@@ -565,7 +583,9 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   const std::string key = multirotorKey(r, s.mission);
   auto earliest = [&]() {
     return ctx.earliestArrival(
-        key, [&] { return buildMultirotorConop(s.model, s.mission, conop, OcpObjective::MinimumTime, 0.0, mesh); });
+        key, [&](const MeshSizes& m) {
+          return buildMultirotorConop(s.model, s.mission, conop, OcpObjective::MinimumTime, 0.0, m);
+        });
   };
   const double rta = r.time_to_arrival_s;
   if (ctx.refuseTooLate(rta, earliest))
@@ -700,7 +720,9 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
                                 r.vehicle_type);
   auto earliest = [&]() {
     return ctx.earliestArrival(key,
-                               [&] { return buildTiltWingArrival(model, m, OcpObjective::MinimumTime, 0.0, mesh); });
+                               [&](const MeshSizes& sizes) {
+                                 return buildTiltWingArrival(model, m, OcpObjective::MinimumTime, 0.0, sizes);
+                               });
   };
   const double rta = r.time_to_arrival_s;
   if (ctx.refuseTooLate(rta, earliest))

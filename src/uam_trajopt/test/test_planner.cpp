@@ -53,6 +53,30 @@ TEST(Planner, TooEarlyRtaIsInfeasibleWithEarliestArrival)
   EXPECT_EQ(ok.status, PlanStatus::Optimal) << ok.message;
 }
 
+// The fixed-TOD CONOPs' earliest arrival does not depend on the mesh it was found on (within 1 %
+// of a twice-finer mesh's; the guess-sized mesh alone said 1785 s for CONOP 5, finer meshes
+// 1910-1914 s), and an RTA 30 s after CONOP 2's earliest solves.
+TEST(Planner, FixedTodEarliestArrivalIsMeshConsistent)
+{
+  PlannerOptions fine_options;
+  fine_options.mesh_factor = 2.0;
+  const TrajectoryPlanner fine_planner(fine_options);
+  for (int conop : {2, 5})
+  {
+    const TrajectoryResult coarse = planner().plan(ehang(conop, 1000));
+    const TrajectoryResult fine = fine_planner.plan(ehang(conop, 1000));
+    ASSERT_EQ(coarse.status, PlanStatus::InfeasibleRta) << coarse.message;
+    ASSERT_EQ(fine.status, PlanStatus::InfeasibleRta) << fine.message;
+    EXPECT_NEAR(coarse.earliest_feasible_arrival_s, fine.earliest_feasible_arrival_s,
+                0.01 * fine.earliest_feasible_arrival_s)
+        << "CONOP " << conop;
+    if (conop == 5)
+      EXPECT_EQ(planner().plan(ehang(5, 1800)).status, PlanStatus::InfeasibleRta);
+    else
+      EXPECT_EQ(planner().plan(ehang(2, coarse.earliest_feasible_arrival_s + 30.0)).status, PlanStatus::Optimal);
+  }
+}
+
 TEST(Planner, TooLateRtaIsInfeasibleWithLatestArrival)
 {
   const TrajectoryResult res = planner().plan(ehang(0, 1e5));
