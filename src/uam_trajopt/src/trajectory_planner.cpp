@@ -383,6 +383,19 @@ PlanStatus statusOf(const OcpSolution& s)
   return PlanStatus::SolverFailed;
 }
 
+/// build(mesh), or, with a warm start, build on the warm start's mesh (its intervals per phase and,
+/// refined, their lengths): the structure is the same, so Ipopt's primal-dual warm start applies.
+template <class Build>
+FlightOcp onMeshOf(const OcpSolution* warm_start, MeshSizes mesh, const Build& build)
+{
+  if (warm_start)
+    mesh.fixed = intervalsOf(*warm_start);
+  FlightOcp f = build(mesh);
+  if (warm_start)
+    inheritMesh(f.problem, *warm_start);
+  return f;
+}
+
 /// Mesh refinement of a solved RTA problem (PlannerOptions::max_mesh_refinements): re-solves on
 /// refineMesh() while the re-integrated arrival misses the fix; keeps the last successful solve.
 void refineUntilReintegrationHolds(PlanContext& ctx, const FlightOcp& f, double x_fix_m, double h_fix_m)
@@ -616,12 +629,9 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   }
   res.warm_start_key = key;  // same geometry: only the RTA differs
   const OcpSolution* ws = (warm && warm->solution && warm->warm_start_key == key) ? warm->solution.get() : nullptr;
-  MeshSizes energy_mesh = mesh;
-  if (ws)
-    energy_mesh.fixed = intervalsOf(*ws);  // same mesh: Ipopt's primal-dual warm start applies
-  FlightOcp f = buildMultirotorConop(s.model, s.mission, conop, OcpObjective::Energy, rta, energy_mesh);
-  if (ws)
-    inheritMesh(f.problem, *ws);  // a refined mesh too
+  const FlightOcp f = onMeshOf(ws, mesh, [&](const MeshSizes& m) {
+    return buildMultirotorConop(s.model, s.mission, conop, OcpObjective::Energy, rta, m);
+  });
   OcpSolution coarse;
   if (!ws && ctx.opt.coarse_mesh_factor > 1.0)
   {
@@ -740,12 +750,9 @@ void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajecto
   }
   res.warm_start_key = key;
   const OcpSolution* ws = (warm && warm->solution && warm->warm_start_key == key) ? warm->solution.get() : nullptr;
-  MeshSizes energy_mesh = mesh;
-  if (ws)
-    energy_mesh.fixed = intervalsOf(*ws);
-  FlightOcp f = buildTiltWingArrival(model, m, OcpObjective::Energy, rta, energy_mesh);
-  if (ws)
-    inheritMesh(f.problem, *ws);
+  const FlightOcp f = onMeshOf(ws, mesh, [&](const MeshSizes& sizes) {
+    return buildTiltWingArrival(model, m, OcpObjective::Energy, rta, sizes);
+  });
   solveRta(ctx, f, ws, m.distance_m, m.final_altitude_m, rta, earliest);
 }
 }  // namespace
