@@ -157,6 +157,33 @@ std::vector<int> structureOf(const OcpProblem& p)
   return s;
 }
 
+/// `problem` on the mesh of `solution` (same phases, the solution's intervals and lengths).
+OcpProblem onMeshOfSolution(const OcpProblem& problem, const OcpSolution& solution)
+{
+  OcpProblem p = problem;
+  for (size_t pi = 0; pi < p.phases.size() && pi < solution.phases.size(); ++pi)
+  {
+    const std::vector<double>& tau = solution.phases[pi].node_tau;
+    p.phases[pi].intervals = static_cast<int>(tau.size()) - 1;
+    p.phases[pi].interval_fractions.clear();
+    for (size_t k = 0; k + 1 < tau.size(); ++k)
+      p.phases[pi].interval_fractions.push_back(tau[k + 1] - tau[k]);
+  }
+  return p;
+}
+
+/// True if `solution` (with its multipliers) solved `problem` on another mesh: its vectors fit the
+/// layout of the problem on the solution's mesh.
+bool multipliersCarryOver(const OcpProblem& problem, const OcpSolution& solution)
+{
+  if (solution.phases.size() != problem.phases.size() || solution.constraint_multipliers.empty())
+    return false;
+  const Layout C = buildLayout(onMeshOfSolution(problem, solution));
+  return C.num_vars == static_cast<int>(solution.bound_multipliers_lower.size()) &&
+         C.num_vars == static_cast<int>(solution.bound_multipliers_upper.size()) &&
+         C.num_cons == static_cast<int>(solution.constraint_multipliers.size());
+}
+
 /// Ipopt adapter. Point evaluations (values and Jacobians) are cached per primal iterate.
 class OcpNlp : public Ipopt::TNLP
 {
@@ -317,7 +344,56 @@ public:
         for (int i = 0; i < m; ++i)
           lambda[i] = 0.0;
     }
+    if (!direct && (init_z || init_lambda) && opt_.warm_start_from_coarser_mesh && ws &&
+        opt_.coarser_mesh_start == CoarserMeshStart::PrimalDual && multipliersCarryOver(p_, *ws))
+      refinedMultipliers(*ws, z_L, z_U, lambda);
     return true;
+  }
+
+  /// Multipliers of a coarser-mesh solution carried to this (refined) mesh. Per point, the bound and
+  /// path multipliers scale with the point's quadrature weight (the objective's share of the
+  /// stationarity condition does); Simpson-defect multipliers approximate the costate and carry over;
+  /// Hermite-defect multipliers scale with the interval length; durations, linkages, events copy.
+  void refinedMultipliers(const OcpSolution& ws, double* z_L, double* z_U, double* lambda) const
+  {
+    const Layout C = buildLayout(onMeshOfSolution(p_, ws));
+    for (size_t pi = 0; pi < p_.phases.size(); ++pi)
+    {
+      const PhaseLayout &pl = L_.phases[pi], &pc = C.phases[pi];
+      const PhaseSolution& old = ws.phases[pi];
+      for (int j = 0; j < pl.points; ++j)
+      {
+        double s = 0.0;
+        const int k = old.intervalAt(pl.tauOfPoint(j), s);
+        const int jc = s < 0.25 ? 2 * k : (s < 0.75 ? 2 * k + 1 : 2 * k + 2);
+        const double ratio = quadratureWeight(pl, j) / std::max(1e-300, quadratureWeight(pc, jc));
+        for (int c = 0; c < pl.nw; ++c)
+        {
+          z_L[pl.pointVar(j) + c] = ratio * ws.bound_multipliers_lower[pc.pointVar(jc) + c];
+          z_U[pl.pointVar(j) + c] = ratio * ws.bound_multipliers_upper[pc.pointVar(jc) + c];
+        }
+        for (int r = 0; r < pl.ng; ++r)
+          lambda[pl.path_offset + j * pl.ng + r] = ratio * ws.constraint_multipliers[pc.path_offset + jc * pl.ng + r];
+      }
+      z_L[pl.duration_index] = ws.bound_multipliers_lower[pc.duration_index];
+      z_U[pl.duration_index] = ws.bound_multipliers_upper[pc.duration_index];
+      for (int kn = 0; kn < pl.intervals; ++kn)
+      {
+        double s = 0.0;
+        const int k = old.intervalAt(pl.tauOfPoint(2 * kn + 1), s);
+        const double h_ratio = pl.dtau[kn] / pc.dtau[k];
+        for (int i = 0; i < pl.nx; ++i)
+        {
+          lambda[pl.defect_offset + 2 * kn * pl.nx + i] = h_ratio * ws.constraint_multipliers[pc.defect_offset + 2 * k * pl.nx + i];
+          lambda[pl.defect_offset + (2 * kn + 1) * pl.nx + i] =
+              ws.constraint_multipliers[pc.defect_offset + (2 * k + 1) * pl.nx + i];
+        }
+      }
+    }
+    for (size_t r = 0; r < L_.linkage_rows.size(); ++r)
+      lambda[L_.linkage_offset + r] = ws.constraint_multipliers[C.linkage_offset + r];
+    for (size_t e = 0; e < p_.events.size(); ++e)
+      lambda[L_.event_offset + e] = ws.constraint_multipliers[C.event_offset + e];
   }
 
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj) override
@@ -1180,6 +1256,16 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
     app->Options()->SetNumericValue("mu_init", 1e-6);
+  }
+  else if (options.warm_start && options.warm_start_from_coarser_mesh &&
+           options.coarser_mesh_start == CoarserMeshStart::PrimalDual &&
+           multipliersCarryOver(problem, *options.warm_start))
+  {
+    // primal and dual values carried to the finer mesh (OcpNlp::refinedMultipliers), kept as they are
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    for (const char* push : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_mult_bound_push",
+                             "warm_start_slack_bound_push", "warm_start_slack_bound_frac"})
+      app->Options()->SetNumericValue(push, 1e-9);
   }
   else if (options.warm_start && options.warm_start_from_coarser_mesh)
   {

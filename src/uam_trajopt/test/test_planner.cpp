@@ -149,6 +149,24 @@ TEST(Planner, MeshRefinementBringsTheReintegrationWithinTheSpecTolerance)
   EXPECT_LT(warm.iterations, refined.iterations / 3);
 }
 
+// CONOP 0 at 28 min refines its mesh twice; carrying the multipliers to the refined mesh (the
+// default) needs fewer Ipopt iterations in all than starting from the primal values alone
+// (measured 190 against 263), for the same arrival accuracy.
+TEST(Planner, RefinementCarriesTheMultipliers)
+{
+  PlannerOptions primal_options;
+  primal_options.solver.coarser_mesh_start = CoarserMeshStart::Primal;
+  const TrajectoryPlanner primal_planner(primal_options);
+  const TrajectoryResult primal = primal_planner.plan(ehang(0, 1680));
+  const TrajectoryResult dual = planner().plan(ehang(0, 1680));
+  ASSERT_EQ(primal.status, PlanStatus::Optimal) << primal.message;
+  ASSERT_EQ(dual.status, PlanStatus::Optimal) << dual.message;
+  EXPECT_GE(dual.mesh_refinements, 1);
+  EXPECT_LT(dual.iterations, primal.iterations);
+  EXPECT_LE(dual.reintegration_error_altitude_m, 2.0);
+  EXPECT_NEAR(dual.energy_J, primal.energy_J, 5e-3 * primal.energy_J);
+}
+
 TEST(Planner, WarmStartAfterRtaChangeNeedsFewerIterations)
 {
   const TrajectoryResult cold = planner().plan(ehang(1, 1500));

@@ -200,8 +200,9 @@ TEST(NonUniformMesh, BadIntervalFractionsAreRejected)
 
 // Goddard's rocket on 12 intervals: its local errors sit at the switches of the singular arc.
 // refineMesh halves the intervals with at least half the largest local error (and only those);
-// the refined problem, started from the coarse solution, needs far fewer iterations than a cold
-// solve of it and has a smaller largest local error.
+// the refined problem, started from the coarse solution, needs fewer iterations than a cold solve
+// of it (from the primal values alone less than half here; with the multipliers carried over, the
+// default, 12 against 22) and has a smaller largest local error.
 TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
 {
   StandardProblem sp;
@@ -223,13 +224,19 @@ TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
   EXPECT_NEAR(total, 1.0, 1e-12);
 
   const OcpSolution refined_cold = solveOcp(refined, options);
+  ASSERT_TRUE(refined_cold.ok()) << refined_cold.message;
   options.warm_start = &coarse;
   options.warm_start_from_coarser_mesh = true;
+  options.coarser_mesh_start = CoarserMeshStart::Primal;
+  const OcpSolution primal_start = solveOcp(refined, options);
+  ASSERT_TRUE(primal_start.ok()) << primal_start.message;
+  EXPECT_NEAR(primal_start.objective, refined_cold.objective, 1e-6);
+  EXPECT_LT(2 * primal_start.iterations, refined_cold.iterations);
+  options.coarser_mesh_start = CoarserMeshStart::PrimalDual;  // the default
   const OcpSolution refined_warm = solveOcp(refined, options);
-  ASSERT_TRUE(refined_cold.ok()) << refined_cold.message;
   ASSERT_TRUE(refined_warm.ok()) << refined_warm.message;
   EXPECT_NEAR(refined_warm.objective, refined_cold.objective, 1e-6);
-  EXPECT_LT(2 * refined_warm.iterations, refined_cold.iterations);
+  EXPECT_LT(refined_warm.iterations, refined_cold.iterations);
   const std::vector<double>& e2 = refined_warm.phases[0].interval_errors;
   EXPECT_LT(*std::max_element(e2.begin(), e2.end()), largest);
 

@@ -155,6 +155,16 @@ const char* toString(SolveStatus status);
 
 struct OcpSolution;
 
+/// How a solution on a coarser mesh starts a solve on the refined one (SolverOptions).
+enum class CoarserMeshStart
+{
+  /// Interpolated primal values, bound multipliers mu/slack, mu_init 1e-6, bounds pushed 1e-9.
+  Primal,
+  /// Primal values and multipliers carried to the refined mesh (per point scaled by quadrature
+  /// weight, Hermite-defect multipliers by interval length), Ipopt warm_start_init_point.
+  PrimalDual
+};
+
 struct SolverOptions
 {
   HessianMode hessian = HessianMode::LimitedMemory;
@@ -172,11 +182,11 @@ struct SolverOptions
   /// Previous solution used as a warm start. Same structure: primal and dual values are
   /// reused (Ipopt warm_start_init_point); otherwise it is interpolated as initial guess.
   const OcpSolution* warm_start = nullptr;
-  /// warm_start solves this problem on a coarser mesh (refineMesh): its interpolation starts Ipopt
-  /// near the optimum (mu_init 1e-6, bound push 1e-9, bound multipliers mu/slack) rather than
-  /// re-centred as a mere guess; a refined re-solve then takes a few iterations instead of
-  /// hundreds (EHang CONOP 2 at 30 min: 430 -> 33).
+  /// warm_start solves this problem on a coarser mesh (refineMesh): it starts Ipopt near the
+  /// optimum (coarser_mesh_start) rather than as a mere initial guess to re-centre; a refined
+  /// re-solve then takes tens of iterations instead of hundreds.
   bool warm_start_from_coarser_mesh = false;
+  CoarserMeshStart coarser_mesh_start = CoarserMeshStart::PrimalDual;
   int rk4_steps_per_interval = 20;  ///< re-integration check fineness
   /// Ipopt derivative_test ("none", "first-order", "second-order"; output at print_level >= 4).
   std::string derivative_test = "none";
