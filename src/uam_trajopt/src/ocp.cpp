@@ -157,18 +157,28 @@ std::vector<int> structureOf(const OcpProblem& p)
   return s;
 }
 
+/// Interval lengths of a solved phase (normalized, from its node times).
+std::vector<double> intervalLengths(const PhaseSolution& ps)
+{
+  std::vector<double> dtau;
+  for (size_t k = 0; k + 1 < ps.node_tau.size(); ++k)
+    dtau.push_back(ps.node_tau[k + 1] - ps.node_tau[k]);
+  return dtau;
+}
+
+/// Phase `ph` takes the mesh (intervals and their lengths) of the solved phase `ps`.
+void adoptMesh(PhaseSpec& ph, const PhaseSolution& ps)
+{
+  ph.interval_fractions = intervalLengths(ps);
+  ph.intervals = static_cast<int>(ph.interval_fractions.size());
+}
+
 /// `problem` on the mesh of `solution` (same phases, the solution's intervals and lengths).
 OcpProblem onMeshOfSolution(const OcpProblem& problem, const OcpSolution& solution)
 {
   OcpProblem p = problem;
   for (size_t pi = 0; pi < p.phases.size() && pi < solution.phases.size(); ++pi)
-  {
-    const std::vector<double>& tau = solution.phases[pi].node_tau;
-    p.phases[pi].intervals = static_cast<int>(tau.size()) - 1;
-    p.phases[pi].interval_fractions.clear();
-    for (size_t k = 0; k + 1 < tau.size(); ++k)
-      p.phases[pi].interval_fractions.push_back(tau[k + 1] - tau[k]);
-  }
+    adoptMesh(p.phases[pi], solution.phases[pi]);
   return p;
 }
 
@@ -199,6 +209,10 @@ public:
   }
 
   const Layout& layout() const { return L_; }
+
+  /// Start from the warm start's multipliers carried to this mesh (refinedMultipliers); solveOcp
+  /// decides it once, with the Ipopt options that keep them.
+  void carryMultipliersFromCoarserMesh() { carry_multipliers_ = true; }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override
@@ -344,8 +358,7 @@ public:
         for (int i = 0; i < m; ++i)
           lambda[i] = 0.0;
     }
-    if (!direct && (init_z || init_lambda) && opt_.warm_start_from_coarser_mesh && ws &&
-        opt_.coarser_mesh_start == CoarserMeshStart::PrimalDual && multipliersCarryOver(p_, *ws))
+    if (!direct && (init_z || init_lambda) && carry_multipliers_)
       refinedMultipliers(*ws, z_L, z_U, lambda);
     return true;
   }
@@ -789,6 +802,7 @@ private:
   std::vector<std::vector<double>> out_, jac_;
   bool evaluated_ = false;
   int restoration_run_ = 0;  // consecutive iterations in the restoration phase
+  bool carry_multipliers_ = false;
 };
 
 SolveStatus mapStatus(Ipopt::ApplicationReturnStatus s)
@@ -1262,6 +1276,7 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
            multipliersCarryOver(problem, *options.warm_start))
   {
     // primal and dual values carried to the finer mesh (OcpNlp::refinedMultipliers), kept as they are
+    nlp->carryMultipliersFromCoarserMesh();
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     for (const char* push : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_mult_bound_push",
                              "warm_start_slack_bound_push", "warm_start_slack_bound_frac"})
@@ -1308,15 +1323,8 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
 void inheritMesh(OcpProblem& problem, const OcpSolution& solution)
 {
   for (size_t pi = 0; pi < problem.phases.size() && pi < solution.phases.size(); ++pi)
-  {
-    const std::vector<double>& tau = solution.phases[pi].node_tau;
-    PhaseSpec& ph = problem.phases[pi];
-    if (static_cast<int>(tau.size()) != ph.intervals + 1)
-      continue;
-    ph.interval_fractions.clear();
-    for (size_t k = 0; k + 1 < tau.size(); ++k)
-      ph.interval_fractions.push_back(tau[k + 1] - tau[k]);
-  }
+    if (static_cast<int>(solution.phases[pi].node_tau.size()) == problem.phases[pi].intervals + 1)
+      adoptMesh(problem.phases[pi], solution.phases[pi]);
 }
 
 OcpProblem refineMesh(const OcpProblem& problem, const OcpSolution& solution, double split_fraction, int pieces)
@@ -1331,14 +1339,15 @@ OcpProblem refineMesh(const OcpProblem& problem, const OcpSolution& solution, do
   for (size_t pi = 0; pi < problem.phases.size(); ++pi)
   {
     const PhaseSolution& ps = solution.phases[pi];
-    if (ps.interval_errors.size() + 1 != ps.node_tau.size())
+    const std::vector<double> lengths = intervalLengths(ps);
+    if (ps.interval_errors.size() != lengths.size())
       continue;
     std::vector<double> fractions;
-    for (size_t k = 0; k < ps.interval_errors.size(); ++k)
+    for (size_t k = 0; k < lengths.size(); ++k)
     {
       const int n = ps.interval_errors[k] >= split_fraction * largest ? pieces : 1;
       for (int i = 0; i < n; ++i)
-        fractions.push_back((ps.node_tau[k + 1] - ps.node_tau[k]) / n);
+        fractions.push_back(lengths[k] / n);
     }
     refined.phases[pi].intervals = static_cast<int>(fractions.size());
     refined.phases[pi].interval_fractions = fractions;
