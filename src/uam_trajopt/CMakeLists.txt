@@ -24,6 +24,7 @@ add_library(uam_trajopt_core
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
   src/solve_clock.cpp
+  src/mumps_save_size.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)

@@ -59,4 +59,6 @@ bool solveClockActive()
 }
 
 long solveClockReadings() { return t_readings; }
+
+bool insideSolve() { return t_in_solve; }
 }  // namespace uam_trajopt

@@ -295,4 +295,16 @@ TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
   EXPECT_GT(usage.ru_maxrss, 0) << "outside a solve getrusage must be the kernel's";
   EXPECT_EQ(solveClockReadings() - before, during);
 }
+
+// Inside a solve MUMPS's save-size count is skipped (solve_clock.h), one per MUMPS call at least
+// (a factorization and a solve per iteration); the solve's result does not depend on it.
+TEST(SolveClock, SkipsMumpsSaveSizeInsideASolve)
+{
+  const long before = mumpsSaveSizeSkips();
+  const OcpSolution sol = solveStandard("double_integrator", 20, HessianMode::Exact);
+  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
+  EXPECT_GE(mumpsSaveSizeSkips() - before, 2 * sol.iterations) << "the interposition is not in effect";
+  EXPECT_NEAR(sol.objective, 6.0, 1e-6);
+  EXPECT_FALSE(insideSolve());
+}
 }  // namespace
