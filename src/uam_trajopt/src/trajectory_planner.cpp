@@ -541,8 +541,10 @@ double minimumEnergyVerticalDescent(PlanContext& ctx, const MultirotorSetup& s, 
       &data);
   opt.set_xtol_abs(0.5);
   opt.set_maxeval(25);
-  opt.set_initial_step(0.1 * t_min);
-  std::vector<double> x{1.2 * t_min};
+  // from the fastest allowed descent: E(T) rises with T for the EHang (hover power dominates), so
+  // COBYLA stops after three solves (113 -> 91 Ipopt iterations with the fastest descent included)
+  opt.set_initial_step(0.05 * t_min);
+  std::vector<double> x{1.02 * t_min};
   double best = 0.0;
   try
   {
