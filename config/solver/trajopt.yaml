@@ -7,6 +7,7 @@ fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg
 frame_id: vertiport            # frame of Trajectory4D / Path [vertiport]
 config_dir: ""                 # directory with vehicles/ ("" = the repository's config/) [""]
 hessian: exact                 # exact | limited-memory (Ipopt L-BFGS) [exact]
+linear_solver: multifrontal    # KKT solver: multifrontal (uam_trajopt's LDL^T via Ipopt's MA27 interface) | mumps [multifrontal]
 tolerance: 1.0e-7              # Ipopt tol [1e-7]
 acceptable_tolerance: 1.0e-5   # Ipopt acceptable_tol [1e-5]
 max_iterations: 3000           # Ipopt max_iter per solve [3000]

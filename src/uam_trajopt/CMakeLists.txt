@@ -25,6 +25,8 @@ add_library(uam_trajopt_core
   src/trajectory_planner.cpp
   src/solve_clock.cpp
   src/mumps_save_size.cpp
+  src/multifrontal_ldl.cpp
+  src/ipopt_linear_solver.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -49,6 +51,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
     test/test_jet2.cpp
     test/test_standard_problems.cpp
+    test/test_multifrontal_ldl.cpp
   )
   if(TARGET ${PROJECT_NAME}_core_test)
     target_link_libraries(${PROJECT_NAME}_core_test uam_trajopt_core gtest_main)

@@ -5,6 +5,7 @@
 // and the Lagrange cost is integrated by the same Simpson rule (Betts, Practical Methods for
 // Optimal Control, 2nd ed., sec. 4.6.6). Path constraints hold at nodes and midpoints.
 #include <uam_trajopt/ocp.h>
+#include <uam_trajopt/ipopt_linear_solver.h>
 #include <uam_trajopt/solve_clock.h>
 
 #include <coin/IpIpoptApplication.hpp>
@@ -1213,7 +1214,9 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   keepFreedMemoryInProcess();
   OcpSolution sol;
   const auto start = std::chrono::steady_clock::now();
-  const std::string invalid = validateProblem(problem);
+  const std::string invalid = options.linear_solver != "multifrontal" && options.linear_solver != "mumps"
+                                  ? "linear_solver must be multifrontal or mumps, got '" + options.linear_solver + "'"
+                                  : validateProblem(problem);
   if (!invalid.empty())
   {
     sol.status = SolveStatus::InvalidProblem;
@@ -1226,6 +1229,11 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   // declared after the lock, so it is destroyed (MUMPS terminated) before the lock is released.
   static std::mutex ipopt_mutex;
   std::unique_lock<std::mutex> ipopt_lock(ipopt_mutex);
+  // destroyed after the application: frees the factorizations its MA27 interface left behind
+  struct ReleaseFactors
+  {
+    ~ReleaseFactors() { releaseMultifrontalLdlFactors(); }
+  } release_factors;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");
@@ -1234,7 +1242,13 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
   app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
-  app->Options()->SetStringValue("linear_solver", options.linear_solver);
+  if (options.linear_solver == "multifrontal")
+  {
+    registerMultifrontalLdlWithIpopt();
+    app->Options()->SetStringValue("linear_solver", "ma27");
+  }
+  else
+    app->Options()->SetStringValue("linear_solver", options.linear_solver);
   app->Options()->SetStringValue("hessian_approximation",
                                  options.hessian == HessianMode::Exact ? "exact" : "limited-memory");
   app->Options()->SetStringValue("mu_strategy", options.mu_strategy);

@@ -301,7 +301,13 @@ TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
 TEST(SolveClock, SkipsMumpsSaveSizeInsideASolve)
 {
   const long before = mumpsSaveSizeSkips();
-  const OcpSolution sol = solveStandard("double_integrator", 20, HessianMode::Exact);
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 20, sp, error)) << error;
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  options.linear_solver = "mumps";
+  const OcpSolution sol = solveOcp(sp.problem, options);
   ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
   EXPECT_GE(mumpsSaveSizeSkips() - before, 2 * sol.iterations) << "the interposition is not in effect";
   EXPECT_NEAR(sol.objective, 6.0, 1e-6);

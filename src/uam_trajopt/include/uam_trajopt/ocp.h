@@ -177,7 +177,9 @@ struct SolverOptions
   /// thousands of iterations (EHang fixed pitch, CONOP 1 at 23 min: 8 s).
   int max_restoration_iterations = 200;
   int print_level = 0;
-  std::string linear_solver = "mumps";
+  /// KKT linear solver: "multifrontal" (MultifrontalLdl through Ipopt's MA27 interface,
+  /// ipopt_linear_solver.h; 2-8x faster factorizations than MUMPS here) or "mumps".
+  std::string linear_solver = "multifrontal";
   std::string mu_strategy = "adaptive";  ///< Ipopt mu_strategy (adaptive | monotone)
   /// Previous solution used as a warm start. Same structure: primal and dual values are
   /// reused (Ipopt warm_start_init_point); otherwise it is interpolated as initial guess.

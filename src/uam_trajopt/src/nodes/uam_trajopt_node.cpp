@@ -36,6 +36,13 @@ public:
       hessian = "exact";
     }
     o.solver.hessian = hessian == "exact" ? HessianMode::Exact : HessianMode::LimitedMemory;
+    nh_private_.param("linear_solver", o.solver.linear_solver, o.solver.linear_solver);
+    if (o.solver.linear_solver != "multifrontal" && o.solver.linear_solver != "mumps")
+    {
+      ROS_ERROR_NAMED("uam_trajopt", "~linear_solver must be multifrontal or mumps, got '%s'; using multifrontal",
+                      o.solver.linear_solver.c_str());
+      o.solver.linear_solver = "multifrontal";
+    }
     nh_private_.param("tolerance", o.solver.tolerance, o.solver.tolerance);
     nh_private_.param("acceptable_tolerance", o.solver.acceptable_tolerance, o.solver.acceptable_tolerance);
     nh_private_.param("max_iterations", o.solver.max_iterations, o.solver.max_iterations);

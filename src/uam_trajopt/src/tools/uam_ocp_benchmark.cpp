@@ -1,4 +1,5 @@
 // rosrun uam_trajopt uam_ocp_benchmark --problem NAME [--nodes N] [--hessian exact|limited-memory] [--verbose]
+//   [--linear-solver multifrontal|mumps]
 // Solves one standard problem; the last stdout line is a JSON object
 // {problem, nodes, hessian, objective, value_name, value, solve_time_s, iterations, status, ...}.
 #include <uam_trajopt/standard_problems.h>
@@ -16,6 +17,7 @@ void usage()
 {
   std::fprintf(stderr,
                "usage: uam_ocp_benchmark --problem NAME [--nodes N] [--hessian exact|limited-memory] [--verbose]\n"
+               "         [--linear-solver multifrontal|mumps]\n"
                "  NAME: double_integrator | bryson_denham | brachistochrone | goddard\n"
                "  N: number of Hermite-Simpson mesh intervals (default 50)\n");
 }
@@ -46,6 +48,15 @@ int main(int argc, char** argv)
       else
       {
         std::fprintf(stderr, "--hessian: expected exact or limited-memory, got %s\n", h.c_str());
+        return 2;
+      }
+    }
+    else if (a == "--linear-solver")
+    {
+      options.linear_solver = next();
+      if (options.linear_solver != "multifrontal" && options.linear_solver != "mumps")
+      {
+        std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.linear_solver.c_str());
         return 2;
       }
     }

@@ -2,6 +2,7 @@
 //   [--altitude M] [--final-altitude M] [--fixed-pitch] [--output OUT.csv]
 //   extensions: [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]
 //               [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]
+//               [--linear-solver multifrontal|mumps]
 // SPEC 7. OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object.
 #include <uam_trajopt/trajectory_planner.h>
 
@@ -24,6 +25,7 @@ void usage()
                "         [--final-altitude M] [--fixed-pitch] [--output OUT.csv]\n"
                "         [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]\n"
                "         [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]\n"
+               "         [--linear-solver multifrontal|mumps]\n"
                "         [--mission] [--optimize-speed]   (SPEC 2.3 fixed-duration mission, NLopt speed search)\n"
                "         [--max-refinements N] [--refine-split F]   (mesh refinement while RK4 misses the fix)\n");
 }
@@ -119,6 +121,15 @@ int main(int argc, char** argv)
       else
       {
         std::fprintf(stderr, "--hessian: expected exact or limited-memory, got %s\n", h.c_str());
+        return 2;
+      }
+    }
+    else if (a == "--linear-solver")
+    {
+      options.solver.linear_solver = next();
+      if (options.solver.linear_solver != "multifrontal" && options.solver.linear_solver != "mumps")
+      {
+        std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.solver.linear_solver.c_str());
         return 2;
       }
     }

@@ -1,0 +1,31 @@
+/// \file ipopt_linear_solver.h
+/// \brief MultifrontalLdl as Ipopt's linear solver.
+///
+/// Ipopt 3.11 as Debian builds it has MUMPS compiled in and a linear-solver loader for HSL's
+/// MA27, whose four routines an application may hand over itself (LSL_setMA27). This library
+/// hands over MultifrontalLdl behind MA27's calling convention (MA27AD analysis, MA27BD
+/// factorization with the inertia in INFO(15), MA27CD solve), so Ipopt's "ma27" option solves its
+/// KKT systems with it, inertia correction and pivot-tolerance increases (ma27_pivtol,
+/// ma27_pivtolmax) included. SolverOptions::linear_solver "multifrontal" selects it.
+#pragma once
+
+namespace uam_trajopt
+{
+/// Hand MultifrontalLdl to Ipopt as MA27 (idempotent, thread-safe).
+void registerMultifrontalLdlWithIpopt();
+
+/// Free the factorizations Ipopt left behind (call once its application is destroyed: Ipopt frees
+/// only its own MA27 work arrays). Returns how many were freed.
+int releaseMultifrontalLdlFactors();
+
+/// Counters over the process, for tests and benchmarks.
+struct MultifrontalLdlCounters
+{
+  long analyses = 0;
+  long factorizations = 0;
+  long solves = 0;
+  long delayed_pivots = 0;
+  int largest_front = 0;
+};
+MultifrontalLdlCounters multifrontalLdlCounters();
+}  // namespace uam_trajopt

@@ -1,0 +1,508 @@
+// Multifrontal LDL^T with threshold pivoting (see multifrontal_ldl.h).
+#include <uam_trajopt/multifrontal_ldl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace uam_trajopt
+{
+void MultifrontalLdl::analyse(int n, const std::vector<int>& row, const std::vector<int>& col)
+{
+  n_ = n;
+  row_ = row;
+  col_ = col;
+  ordered_ = false;
+  nodes_.clear();
+}
+
+/// Minimum degree on the explicit elimination graph. A node whose diagonal is zero (a constraint
+/// row of a KKT matrix) waits until a neighbour with a nonzero diagonal is eliminated, which
+/// fills its diagonal; so constraint rows come after one of their variables and rarely need
+/// delaying. Then fundamental supernodes (a column joins the one before when it is that column's
+/// parent and their structures nest) and the assembly tree.
+void MultifrontalLdl::order(const double* values)
+{
+  const int n = n_;
+  std::vector<double> diag(n, 0.0);
+  std::vector<int> count(n, 0);
+  for (size_t k = 0; k < row_.size(); ++k)
+    if (row_[k] == col_[k])
+      diag[row_[k]] += values[k];
+    else
+    {
+      ++count[row_[k]];
+      ++count[col_[k]];
+    }
+  std::vector<std::vector<int>> adj(n);
+  for (int i = 0; i < n; ++i)
+    adj[i].reserve(count[i]);
+  for (size_t k = 0; k < row_.size(); ++k)
+    if (row_[k] != col_[k])
+    {
+      adj[row_[k]].push_back(col_[k]);
+      adj[col_[k]].push_back(row_[k]);
+    }
+  for (auto& a : adj)
+  {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  // two lazy bucket queues by degree: nodes with a nonzero diagonal, and the others; an entry is
+  // stale when its node has been eliminated, its degree has changed or it has become ready
+  struct Buckets
+  {
+    std::vector<std::vector<int>> of_degree;
+    size_t lowest = 0;
+    void push(size_t degree, int node)
+    {
+      if (degree >= of_degree.size())
+        of_degree.resize(degree + 1);
+      of_degree[degree].push_back(node);
+      lowest = std::min(lowest, degree);
+    }
+  };
+  Buckets ready, waiting;
+  // dense rows (AMD's rule: degree > max(16, 10 sqrt(n)); the phase durations of a collocation
+  // problem) are ordered last and their adjacency is not kept up to date: merging every
+  // elimination into them made the ordering 20-40 ms on the EHang problems
+  const size_t dense_degree = std::max<size_t>(16, static_cast<size_t>(10.0 * std::sqrt(static_cast<double>(n))));
+  std::vector<char> covered(n), eliminated(n, 0), dense(n, 0);
+  std::vector<int> dense_nodes;
+  for (int i = 0; i < n; ++i)
+  {
+    covered[i] = diag[i] != 0.0;
+    dense[i] = adj[i].size() > dense_degree;
+    if (dense[i])
+      dense_nodes.push_back(i);
+    else
+      (covered[i] ? ready : waiting).push(adj[i].size(), i);
+  }
+  // lowest-degree current entry of a queue, or -1
+  auto popLowest = [&](Buckets& q, bool is_ready) -> int {
+    for (; q.lowest < q.of_degree.size(); ++q.lowest)
+    {
+      std::vector<int>& bucket = q.of_degree[q.lowest];
+      while (!bucket.empty())
+      {
+        const int v = bucket.back();
+        bucket.pop_back();
+        if (!eliminated[v] && adj[v].size() == q.lowest && (is_ready || !covered[v]))
+          return v;
+      }
+    }
+    return -1;
+  };
+  std::vector<int> order, pos(n);
+  std::vector<std::vector<int>> structure(n);
+  order.reserve(n);
+  std::vector<int> mark(n, -1);
+  while (static_cast<int>(order.size() + dense_nodes.size()) < n)
+  {
+    int v = popLowest(ready, true);
+    if (v < 0)
+      v = popLowest(waiting, false);
+    eliminated[v] = 1;
+    pos[v] = static_cast<int>(order.size());
+    order.push_back(v);
+    const std::vector<int>& nb = adj[v];
+    for (const int u : nb)
+    {
+      if (dense[u])
+        continue;
+      // adj[u] := adj[u] + nb - {u, v}
+      std::vector<int>& au = adj[u];
+      size_t kept = 0;
+      for (const int w : au)
+        if (w != v)
+        {
+          mark[w] = u;
+          au[kept++] = w;
+        }
+      au.resize(kept);
+      for (const int w : nb)
+        if (w != u && mark[w] != u)
+        {
+          mark[w] = u;
+          au.push_back(w);
+        }
+      if (covered[v])
+        covered[u] = 1;
+      (covered[u] ? ready : waiting).push(au.size(), u);
+    }
+    structure[v].swap(adj[v]);
+  }
+  for (size_t t = 0; t < dense_nodes.size(); ++t)
+  {
+    const int v = dense_nodes[t];
+    pos[v] = static_cast<int>(order.size());
+    order.push_back(v);
+    structure[v].assign(dense_nodes.begin() + t + 1, dense_nodes.end());
+  }
+  for (auto& st : structure)
+    std::sort(st.begin(), st.end(), [&](int a, int b) { return pos[a] < pos[b]; });
+
+  constexpr size_t kMaxSupernodeColumns = 48;
+  std::vector<int> node_of(n, -1);
+  nodes_.clear();
+  for (int t = 0; t < n; ++t)
+  {
+    const int v = order[t];
+    bool join = false;
+    if (t > 0)
+    {
+      const int p = order[t - 1];
+      join = !structure[p].empty() && structure[p][0] == v && structure[p].size() == structure[v].size() + 1 &&
+             nodes_.back().columns.size() < kMaxSupernodeColumns;
+    }
+    if (!join)
+      nodes_.emplace_back();
+    nodes_.back().columns.push_back(v);
+    node_of[v] = static_cast<int>(nodes_.size()) - 1;
+  }
+  for (size_t s = 0; s < nodes_.size(); ++s)
+  {
+    Supernode& sn = nodes_[s];
+    sn.static_rows = structure[sn.columns.back()];
+    if (!sn.static_rows.empty())
+    {
+      sn.parent = node_of[sn.static_rows.front()];
+      nodes_[sn.parent].children.push_back(static_cast<int>(s));
+    }
+  }
+  for (size_t k = 0; k < row_.size(); ++k)
+  {
+    const int i = row_[k], j = col_[k];
+    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back(static_cast<int>(k));
+  }
+  local_.assign(n, -1);
+  ordered_ = true;
+}
+
+MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double pivot_threshold)
+{
+  if (!ordered_)
+    order(values);
+  const double u = std::min(0.5, std::max(1e-12, pivot_threshold));
+  negative_ = rank_ = delayed_ = two_by_two_ = largest_front_ = 0;
+  std::vector<int> index;
+  for (Supernode& s : nodes_)
+  {
+    index.clear();
+    auto add = [&](int g) {
+      if (local_[g] < 0)
+      {
+        local_[g] = static_cast<int>(index.size());
+        index.push_back(g);
+      }
+    };
+    for (const int c : s.children)
+      for (const int g : nodes_[c].delayed)
+        add(g);
+    for (const int g : s.columns)
+      add(g);
+    const bool root = s.parent < 0;
+    int nfs = static_cast<int>(index.size());
+    for (const int g : s.static_rows)
+      add(g);
+    for (const int c : s.children)
+      for (size_t t = nodes_[c].pivots; t < nodes_[c].index.size(); ++t)
+        add(nodes_[c].index[t]);
+    const int nf = static_cast<int>(index.size());
+    if (root)
+      nfs = nf;
+    largest_front_ = std::max(largest_front_, nf);
+    front_.assign(static_cast<size_t>(nf) * nf, 0.0);
+    double* F = front_.data();
+    for (const int k : s.entries)
+    {
+      const int a = local_[row_[k]], b = local_[col_[k]];
+      F[a + static_cast<size_t>(b) * nf] += values[k];
+      if (a != b)
+        F[b + static_cast<size_t>(a) * nf] += values[k];
+    }
+    for (const int c : s.children)
+    {
+      Supernode& child = nodes_[c];
+      const int m = static_cast<int>(child.index.size()) - child.pivots;
+      for (int q = 0; q < m; ++q)
+      {
+        const size_t lq = static_cast<size_t>(local_[child.index[child.pivots + q]]) * nf;
+        const double* cq = &child.contribution[static_cast<size_t>(q) * m];
+        for (int p = 0; p < m; ++p)
+          F[local_[child.index[child.pivots + p]] + lq] += cq[p];
+      }
+      child.contribution.clear();
+    }
+    s.index = index;
+    for (const int g : index)
+      local_[g] = -1;
+    if (!eliminateFront(s, nf, nfs, root || nf == nfs, u))
+      return Status::Singular;
+    delayed_ += static_cast<int>(s.delayed.size());
+    rank_ += s.pivots;
+  }
+  return rank_ == n_ ? Status::Ok : Status::Singular;
+}
+
+/// Partial LDL^T of the front's fully-summed block [0, nfs). A 1x1 pivot needs
+/// |a_jj| >= u max_i |a_ij|; a 2x2 pivot (j, r) needs |D^-1| [max_i |a_ij|, max_i |a_ir|]^T <= 1/u
+/// (Duff-Reid). Where no fully-summed column passes, the rest is delayed to the parent; a front
+/// with every row fully summed (the root) pivots by Bunch-Kaufman instead, which always finds a
+/// stable pivot unless the remaining matrix is zero (singular).
+bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_summed, double u)
+{
+  double* F = front_.data();
+  auto at = [&](int i, int j) -> double& { return F[i + static_cast<size_t>(j) * nf]; };
+  auto swapIndex = [&](int p, int q) {
+    if (p == q)
+      return;
+    for (int i = 0; i < nf; ++i)
+      std::swap(at(i, p), at(i, q));
+    for (int j = 0; j < nf; ++j)
+      std::swap(at(p, j), at(q, j));
+    std::swap(s.index[p], s.index[q]);
+  };
+  s.block.assign(nfs, 0);
+  s.d.assign(nfs, 0.0);
+  s.e.assign(nfs, 0.0);
+  std::vector<double> l1(nf), l2(nf);
+  auto eliminate1 = [&](int k) {
+    const double d = at(k, k);
+    for (int i = k + 1; i < nf; ++i)
+      l1[i] = at(i, k) / d;
+    for (int q = k + 1; q < nf; ++q)
+    {
+      const double wq = at(q, k);
+      if (wq == 0.0)
+        continue;
+      double* Fq = &at(0, q);
+      for (int p = k + 1; p < nf; ++p)
+        Fq[p] -= l1[p] * wq;
+    }
+    for (int i = k + 1; i < nf; ++i)
+      at(i, k) = l1[i];
+    s.block[k] = 1;
+    s.d[k] = d;
+    if (d < 0.0)
+      ++negative_;
+  };
+  auto eliminate2 = [&](int k) {
+    const double a = at(k, k), b = at(k + 1, k), c = at(k + 1, k + 1), det = a * c - b * b;
+    for (int i = k + 2; i < nf; ++i)
+    {
+      const double w1 = at(i, k), w2 = at(i, k + 1);
+      l1[i] = (c * w1 - b * w2) / det;
+      l2[i] = (a * w2 - b * w1) / det;
+    }
+    for (int q = k + 2; q < nf; ++q)
+    {
+      const double w1 = at(q, k), w2 = at(q, k + 1);
+      if (w1 == 0.0 && w2 == 0.0)
+        continue;
+      double* Fq = &at(0, q);
+      for (int p = k + 2; p < nf; ++p)
+        Fq[p] -= l1[p] * w1 + l2[p] * w2;
+    }
+    for (int i = k + 2; i < nf; ++i)
+    {
+      at(i, k) = l1[i];
+      at(i, k + 1) = l2[i];
+    }
+    at(k + 1, k) = 0.0;
+    s.block[k] = 2;
+    s.block[k + 1] = 0;
+    s.d[k] = a;
+    s.d[k + 1] = c;
+    s.e[k] = b;
+    ++two_by_two_;
+    if (det < 0.0)
+      ++negative_;
+    else if (a < 0.0)
+      negative_ += 2;
+  };
+
+  int k = 0;
+  while (k < nfs)
+  {
+    bool done = false;
+    for (int j = k; j < nfs && !done; ++j)
+    {
+      double cmax = 0.0, rmax = 0.0;
+      int r = -1;
+      for (int i = k; i < nf; ++i)
+      {
+        if (i == j)
+          continue;
+        const double v = std::fabs(at(i, j));
+        cmax = std::max(cmax, v);
+        if (i < nfs && v > rmax)
+        {
+          rmax = v;
+          r = i;
+        }
+      }
+      const double ajj = std::fabs(at(j, j));
+      if (ajj > 0.0 && ajj >= u * cmax)
+      {
+        swapIndex(j, k);
+        eliminate1(k);
+        k += 1;
+        done = true;
+        break;
+      }
+      if (r < 0 || k + 1 >= nfs)
+        continue;
+      const double a = at(j, j), b = at(r, j), c = at(r, r), det = a * c - b * b;
+      if (!(std::fabs(det) > 1e-14 * std::max(std::fabs(a * c), b * b)))
+        continue;
+      double cj = 0.0, cr = 0.0;
+      for (int i = k; i < nf; ++i)
+      {
+        if (i == j || i == r)
+          continue;
+        cj = std::max(cj, std::fabs(at(i, j)));
+        cr = std::max(cr, std::fabs(at(i, r)));
+      }
+      const double t1 = (std::fabs(c) * cj + std::fabs(b) * cr) / std::fabs(det);
+      const double t2 = (std::fabs(b) * cj + std::fabs(a) * cr) / std::fabs(det);
+      if (std::max(t1, t2) * u <= 1.0)
+      {
+        swapIndex(j, k);
+        if (r == k)
+          r = j;
+        swapIndex(r, k + 1);
+        eliminate2(k);
+        k += 2;
+        done = true;
+      }
+    }
+    if (done)
+      continue;
+    if (!all_summed)
+      break;  // delay the rest
+    // Bunch-Kaufman on column k of the remaining (fully summed) matrix
+    constexpr double alpha = 0.6404;  // (1 + sqrt(17)) / 8
+    double lambda = 0.0;
+    int r = -1;
+    for (int i = k + 1; i < nf; ++i)
+      if (std::fabs(at(i, k)) > lambda)
+      {
+        lambda = std::fabs(at(i, k));
+        r = i;
+      }
+    const double akk = std::fabs(at(k, k));
+    if (lambda == 0.0)
+    {
+      if (akk == 0.0)
+        return false;  // zero pivot: singular
+      eliminate1(k);
+      k += 1;
+      continue;
+    }
+    if (akk >= alpha * lambda)
+    {
+      eliminate1(k);
+      k += 1;
+      continue;
+    }
+    double sigma = 0.0;
+    for (int i = k; i < nf; ++i)
+      if (i != r)
+        sigma = std::max(sigma, std::fabs(at(i, r)));
+    if (akk * sigma >= alpha * lambda * lambda)
+    {
+      eliminate1(k);
+      k += 1;
+    }
+    else if (std::fabs(at(r, r)) >= alpha * sigma)
+    {
+      swapIndex(r, k);
+      eliminate1(k);
+      k += 1;
+    }
+    else
+    {
+      swapIndex(r, k + 1);
+      const double det = at(k, k) * at(k + 1, k + 1) - at(k + 1, k) * at(k + 1, k);
+      if (det == 0.0)
+        return false;
+      eliminate2(k);
+      k += 2;
+    }
+  }
+  s.pivots = k;
+  s.L.assign(F, F + static_cast<size_t>(nf) * k);
+  const int m = nf - k;
+  s.contribution.resize(static_cast<size_t>(m) * m);
+  for (int q = 0; q < m; ++q)
+    std::copy(&at(k, k + q), &at(k, k + q) + m, &s.contribution[static_cast<size_t>(q) * m]);
+  s.delayed.assign(s.index.begin() + k, s.index.begin() + nfs);
+  return true;
+}
+
+void MultifrontalLdl::solve(double* b) const
+{
+  for (const Supernode& s : nodes_)
+  {
+    const int nf = static_cast<int>(s.index.size());
+    const int* idx = s.index.data();
+    for (int k = 0; k < s.pivots; ++k)
+    {
+      const double* Lk = &s.L[static_cast<size_t>(k) * nf];
+      if (s.block[k] == 1)
+      {
+        const double x = b[idx[k]];
+        if (x != 0.0)
+          for (int i = k + 1; i < nf; ++i)
+            b[idx[i]] -= Lk[i] * x;
+      }
+      else
+      {
+        const double* Lk1 = Lk + nf;
+        const double x1 = b[idx[k]], x2 = b[idx[k + 1]];
+        for (int i = k + 2; i < nf; ++i)
+          b[idx[i]] -= Lk[i] * x1 + Lk1[i] * x2;
+        ++k;
+      }
+    }
+  }
+  for (const Supernode& s : nodes_)
+    for (int k = 0; k < s.pivots; ++k)
+    {
+      const int g = s.index[k];
+      if (s.block[k] == 1)
+        b[g] /= s.d[k];
+      else
+      {
+        const int h = s.index[k + 1];
+        const double a = s.d[k], c = s.d[k + 1], e = s.e[k], det = a * c - e * e;
+        const double x1 = b[g], x2 = b[h];
+        b[g] = (c * x1 - e * x2) / det;
+        b[h] = (a * x2 - e * x1) / det;
+        ++k;
+      }
+    }
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it)
+  {
+    const Supernode& s = *it;
+    const int nf = static_cast<int>(s.index.size());
+    const int* idx = s.index.data();
+    for (int k = s.pivots - 1; k >= 0; --k)
+    {
+      const bool second = s.block[k] == 0;
+      const int first = second ? k - 1 : k;
+      const int below = first + (second ? 2 : 1);
+      for (int c = first; c <= k; ++c)
+      {
+        const double* Lc = &s.L[static_cast<size_t>(c) * nf];
+        double sum = 0.0;
+        for (int i = below; i < nf; ++i)
+          sum += Lc[i] * b[idx[i]];
+        b[idx[c]] -= sum;
+      }
+      k = first;
+    }
+  }
+}
+}  // namespace uam_trajopt

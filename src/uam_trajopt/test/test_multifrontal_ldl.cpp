@@ -1,0 +1,216 @@
+// MultifrontalLdl against dense linear algebra, and as Ipopt's linear solver.
+#include <gtest/gtest.h>
+#include <uam_trajopt/ipopt_linear_solver.h>
+#include <uam_trajopt/multifrontal_ldl.h>
+#include <uam_trajopt/standard_problems.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+#include <tuple>
+
+namespace
+{
+using namespace uam_trajopt;
+
+/// A matrix as triplets (both triangles and duplicates allowed) and its dense twin.
+struct Triplets
+{
+  int n = 0;
+  std::vector<int> row, col;
+  std::vector<double> value;
+  void add(int i, int j, double v)
+  {
+    row.push_back(i);
+    col.push_back(j);
+    value.push_back(v);
+  }
+  Eigen::MatrixXd dense() const
+  {
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (size_t k = 0; k < row.size(); ++k)
+    {
+      A(row[k], col[k]) += value[k];
+      if (row[k] != col[k])
+        A(col[k], row[k]) += value[k];
+    }
+    return A;
+  }
+};
+
+/// A KKT matrix like Ipopt's: [H + Sigma, J^T; J, -delta I] with H sparse, symmetric and
+/// indefinite, J sparse with a banded (collocation-like) pattern plus one dense column (a phase
+/// duration), every entry of the constraint diagonal present (zero when delta = 0).
+Triplets kktMatrix(unsigned seed, int nx, int nc, double delta, double sigma)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Triplets t;
+  t.n = nx + nc;
+  for (int i = 0; i < nx; ++i)
+  {
+    t.add(i, i, sigma + uni(rng));  // indefinite when sigma < 1
+    for (int j = i + 1; j < std::min(nx, i + 4); ++j)
+      if (uni(rng) > 0.0)
+        (uni(rng) > 0.0 ? t.add(i, j, uni(rng)) : t.add(j, i, uni(rng)));  // either triangle
+  }
+  for (int c = 0; c < nc; ++c)
+  {
+    const int first = (c * (nx - 6)) / std::max(1, nc - 1);
+    for (int j = first; j < first + 6 && j < nx; ++j)
+      if (j == first || uni(rng) > -0.3)
+        t.add(nx + c, j, uni(rng));
+    t.add(nx + c, nx - 1, 0.5 * uni(rng));  // dense column
+    t.add(nx + c, nx + c, -delta);
+  }
+  t.add(0, 0, 0.25);  // a duplicate, summed
+  return t;
+}
+
+int negativeEigenvalues(const Eigen::MatrixXd& A)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+  return static_cast<int>((es.eigenvalues().array() < 0.0).count());
+}
+
+/// (seed, pivot threshold u)
+class RandomKkt : public ::testing::TestWithParam<std::tuple<unsigned, double>>
+{
+};
+
+// Inertia equal to the dense eigenvalues' signs, and the solve accurate to a relative residual of
+// 1e-10, over seeds and pivot thresholds (Ipopt's 1e-8 up to 0.5, where most fronts need 2x2
+// pivots and delays), with delta = 0 (zero constraint diagonal), for several refactorizations of
+// one pattern as Ipopt does them.
+TEST_P(RandomKkt, InertiaAndSolveMatchDenseAlgebra)
+{
+  const unsigned seed = std::get<0>(GetParam());
+  const double u = std::get<1>(GetParam());
+  MultifrontalLdl ldl;
+  bool analysed = false;
+  for (const double sigma : {0.2, 2.0, -0.5})
+  {
+    const Triplets t = kktMatrix(seed, 60, 25, 0.0, sigma);
+    if (!analysed)
+      ldl.analyse(t.n, t.row, t.col);
+    analysed = true;
+    const Eigen::MatrixXd A = t.dense();
+    ASSERT_EQ(ldl.factorize(t.value.data(), u), MultifrontalLdl::Status::Ok) << "seed " << seed;
+    EXPECT_EQ(ldl.rank(), t.n);
+    EXPECT_EQ(ldl.negativeEigenvalues(), negativeEigenvalues(A)) << "seed " << seed << " sigma " << sigma;
+    std::mt19937 rng(seed + 1);
+    std::uniform_real_distribution<double> uni(-1.0, 1.0);
+    Eigen::VectorXd b(t.n);
+    for (int i = 0; i < t.n; ++i)
+      b(i) = uni(rng);
+    Eigen::VectorXd x = b;
+    ldl.solve(x.data());
+    const double residual = (A * x - b).norm() / (A.norm() * x.norm() + b.norm());
+    EXPECT_LT(residual, 1e-10) << "seed " << seed << " sigma " << sigma;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SeedsAndThresholds, RandomKkt,
+                         ::testing::Combine(::testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u),
+                                            ::testing::Values(1e-8, 0.1, 0.5)));
+
+// The strict threshold does exercise the 2x2 pivots and the delays (else the test above would
+// not test them).
+TEST(MultifrontalLdl, StrictThresholdUsesTwoByTwoPivotsAndDelays)
+{
+  int two_by_two = 0, delayed = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed)
+  {
+    const Triplets t = kktMatrix(seed, 60, 25, 0.0, -0.5);
+    MultifrontalLdl ldl;
+    ldl.analyse(t.n, t.row, t.col);
+    ASSERT_EQ(ldl.factorize(t.value.data(), 0.5), MultifrontalLdl::Status::Ok);
+    two_by_two += ldl.twoByTwoPivots();
+    delayed += ldl.delayedPivots();
+  }
+  EXPECT_GT(two_by_two, 0);
+  EXPECT_GT(delayed, 0);
+}
+
+// [[0, 1], [1, 0]]: no 1x1 pivot exists, one 2x2 pivot; inertia (1, 1).
+TEST(MultifrontalLdl, TwoByTwoPivotOfAZeroDiagonal)
+{
+  MultifrontalLdl ldl;
+  ldl.analyse(2, {0, 1, 1}, {0, 0, 1});
+  const double values[] = {0.0, 1.0, 0.0};
+  ASSERT_EQ(ldl.factorize(values, 0.1), MultifrontalLdl::Status::Ok);
+  EXPECT_EQ(ldl.negativeEigenvalues(), 1);
+  double b[] = {2.0, 3.0};  // x = (3, 2)
+  ldl.solve(b);
+  EXPECT_NEAR(b[0], 3.0, 1e-14);
+  EXPECT_NEAR(b[1], 2.0, 1e-14);
+}
+
+// A zero row: singular, reported with the rank, not a crash or a division by zero.
+TEST(MultifrontalLdl, ReportsASingularMatrix)
+{
+  MultifrontalLdl ldl;
+  ldl.analyse(3, {0, 1, 2, 1}, {0, 1, 2, 0});
+  const double values[] = {1.0, 2.0, 0.0, 0.5};
+  EXPECT_EQ(ldl.factorize(values, 1e-8), MultifrontalLdl::Status::Singular);
+  EXPECT_LT(ldl.rank(), 3);
+}
+
+// An arrow matrix (one dense row, AMD's rule) is ordered last and still factorized exactly.
+TEST(MultifrontalLdl, DenseRowOrderedLast)
+{
+  const int n = 400;
+  Triplets t;
+  t.n = n;
+  for (int i = 0; i < n - 1; ++i)
+  {
+    t.add(i, i, i % 3 == 0 ? -2.0 : 3.0);
+    t.add(n - 1, i, 1.0 / (1 + i));
+  }
+  t.add(n - 1, n - 1, 1.0);
+  MultifrontalLdl ldl;
+  ldl.analyse(t.n, t.row, t.col);
+  ASSERT_EQ(ldl.factorize(t.value.data(), 1e-8), MultifrontalLdl::Status::Ok);
+  const Eigen::MatrixXd A = t.dense();
+  EXPECT_EQ(ldl.negativeEigenvalues(), negativeEigenvalues(A));
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0), x = b;
+  ldl.solve(x.data());
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-12);
+}
+
+// Through Ipopt's MA27 interface: the standard problems reach the same optimum in the same
+// iterations as with MUMPS (both solve the same KKT systems to working precision).
+TEST(MultifrontalLdl, IpoptSolvesTheStandardProblemsWithIt)
+{
+  for (const char* name : {"brachistochrone", "goddard"})
+  {
+    StandardProblem sp;
+    std::string error;
+    ASSERT_TRUE(makeStandardProblem(name, 50, sp, error)) << error;
+    SolverOptions options;
+    options.hessian = HessianMode::Exact;
+    options.linear_solver = "mumps";
+    const OcpSolution mumps = solveOcp(sp.problem, options);
+    options.linear_solver = "multifrontal";
+    const long before = multifrontalLdlCounters().factorizations;
+    const OcpSolution ours = solveOcp(sp.problem, options);
+    ASSERT_EQ(ours.status, SolveStatus::Optimal) << name << ": " << ours.message;
+    EXPECT_GE(multifrontalLdlCounters().factorizations - before, ours.iterations) << name;
+    EXPECT_NEAR(ours.objective, mumps.objective, 1e-7 * std::max(1.0, std::fabs(mumps.objective))) << name;
+    EXPECT_NEAR(ours.iterations, mumps.iterations, 2) << name;
+  }
+}
+
+// An unknown linear solver is a clear error, not an Ipopt exception.
+TEST(MultifrontalLdl, UnknownLinearSolverIsReported)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 10, sp, error)) << error;
+  SolverOptions options;
+  options.linear_solver = "ma57";
+  const OcpSolution sol = solveOcp(sp.problem, options);
+  EXPECT_EQ(sol.status, SolveStatus::InvalidProblem);
+  EXPECT_NE(sol.message.find("linear_solver"), std::string::npos) << sol.message;
+}
+}  // namespace
