@@ -175,6 +175,29 @@ void MultifrontalLdl::order(const double* values)
     const int i = row_[k], j = col_[k];
     nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back(static_cast<int>(k));
   }
+  // where each entry lands in its front: columns first, then (delayed pivots), then static rows
+  std::vector<int> column_at(n, -1), static_at(n, -1);
+  for (Supernode& sn : nodes_)
+  {
+    for (size_t t = 0; t < sn.columns.size(); ++t)
+      column_at[sn.columns[t]] = static_cast<int>(t);
+    for (size_t t = 0; t < sn.static_rows.size(); ++t)
+      static_at[sn.static_rows[t]] = static_cast<int>(t);
+    sn.entry_column.resize(sn.entries.size());
+    sn.entry_row.resize(sn.entries.size());
+    for (size_t t = 0; t < sn.entries.size(); ++t)
+    {
+      const int k = sn.entries[t], i = row_[k], j = col_[k];
+      const int owner = pos[i] < pos[j] ? i : j, other = owner == i ? j : i;
+      sn.entry_column[t] = column_at[owner];
+      sn.entry_row[t] = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
+                                                                                   : -1 - static_at[other];
+    }
+    for (const int g : sn.columns)
+      column_at[g] = -1;
+    for (const int g : sn.static_rows)
+      static_at[g] = -1;
+  }
   local_.assign(n, -1);
   ordered_ = true;
 }
@@ -196,13 +219,14 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
         index.push_back(g);
       }
     };
+    for (const int g : s.columns)
+      add(g);
     for (const int c : s.children)
       for (const int g : nodes_[c].delayed)
         add(g);
-    for (const int g : s.columns)
-      add(g);
     const bool root = s.parent < 0;
     int nfs = static_cast<int>(index.size());
+    const int first_static = nfs;
     for (const int g : s.static_rows)
       add(g);
     for (const int c : s.children)
@@ -212,25 +236,33 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     if (root)
       nfs = nf;
     largest_front_ = std::max(largest_front_, nf);
-    front_.assign(static_cast<size_t>(nf) * nf, 0.0);
+    if (front_.size() < static_cast<size_t>(nf) * nf)
+      front_.resize(static_cast<size_t>(nf) * nf);
     double* F = front_.data();
-    for (const int k : s.entries)
+    for (int q = 0; q < nf; ++q)
+      std::fill(F + static_cast<size_t>(q) * nf + q, F + static_cast<size_t>(q + 1) * nf, 0.0);
+    for (size_t t = 0; t < s.entries.size(); ++t)
     {
-      const int a = local_[row_[k]], b = local_[col_[k]];
-      F[a + static_cast<size_t>(b) * nf] += values[k];
-      if (a != b)
-        F[b + static_cast<size_t>(a) * nf] += values[k];
+      const int a = s.entry_column[t], code = s.entry_row[t];
+      const int b = code >= 0 ? code : first_static - 1 - code;
+      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[s.entries[t]];
     }
     for (const int c : s.children)
     {
       Supernode& child = nodes_[c];
       const int m = static_cast<int>(child.index.size()) - child.pivots;
+      relative_.resize(m);
+      for (int p = 0; p < m; ++p)
+        relative_[p] = local_[child.index[child.pivots + p]];
       for (int q = 0; q < m; ++q)
       {
-        const size_t lq = static_cast<size_t>(local_[child.index[child.pivots + q]]) * nf;
+        const int rq = relative_[q];
         const double* cq = &child.contribution[static_cast<size_t>(q) * m];
-        for (int p = 0; p < m; ++p)
-          F[local_[child.index[child.pivots + p]] + lq] += cq[p];
+        for (int p = q; p < m; ++p)
+        {
+          const int rp = relative_[p];
+          F[rp >= rq ? rp + static_cast<size_t>(rq) * nf : rq + static_cast<size_t>(rp) * nf] += cq[p];
+        }
       }
       child.contribution.clear();
     }
@@ -245,43 +277,72 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
   return rank_ == n_ ? Status::Ok : Status::Singular;
 }
 
-/// Partial LDL^T of the front's fully-summed block [0, nfs). A 1x1 pivot needs
-/// |a_jj| >= u max_i |a_ij|; a 2x2 pivot (j, r) needs |D^-1| [max_i |a_ij|, max_i |a_ir|]^T <= 1/u
-/// (Duff-Reid). Where no fully-summed column passes, the rest is delayed to the parent; a front
-/// with every row fully summed (the root) pivots by Bunch-Kaufman instead, which always finds a
-/// stable pivot unless the remaining matrix is zero (singular).
+/// Partial LDL^T of the front's fully-summed block [0, nfs) (the front holds its lower triangle).
+/// A 1x1 pivot needs |a_jj| >= u max_i |a_ij|; a 2x2 pivot (j, r) needs
+/// |D^-1| [max_i |a_ij|, max_i |a_ir|]^T <= 1/u (Duff-Reid). Where no fully-summed column passes,
+/// the rest is delayed to the parent; a front with every row fully summed (the root) pivots by
+/// Bunch-Kaufman instead, which always finds a stable pivot unless the remaining matrix is zero
+/// (singular).
 bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_summed, double u)
 {
   double* F = front_.data();
   auto at = [&](int i, int j) -> double& { return F[i + static_cast<size_t>(j) * nf]; };
+  auto sym = [&](int i, int j) { return i >= j ? at(i, j) : at(j, i); };
+  // symmetric interchange of rows and columns p and q in the lower triangle
   auto swapIndex = [&](int p, int q) {
     if (p == q)
       return;
-    for (int i = 0; i < nf; ++i)
-      std::swap(at(i, p), at(i, q));
-    for (int j = 0; j < nf; ++j)
+    if (p > q)
+      std::swap(p, q);
+    for (int j = 0; j < p; ++j)
       std::swap(at(p, j), at(q, j));
+    std::swap(at(p, p), at(q, q));
+    for (int i = p + 1; i < q; ++i)
+      std::swap(at(i, p), at(q, i));
+    for (int i = q + 1; i < nf; ++i)
+      std::swap(at(i, p), at(i, q));
     std::swap(s.index[p], s.index[q]);
+  };
+  // max over rows i in [k, nf), i != j (and != skip) of |a_ij|; r: the fully-summed row attaining it
+  auto columnMax = [&](int k, int j, int skip, int* r, double* rmax) {
+    double cmax = 0.0;
+    for (int i = k; i < nf; ++i)
+    {
+      if (i == j || i == skip)
+        continue;
+      const double v = std::fabs(i > j ? at(i, j) : at(j, i));
+      cmax = std::max(cmax, v);
+      if (r && i < nfs && v > *rmax)
+      {
+        *rmax = v;
+        *r = i;
+      }
+    }
+    return cmax;
   };
   s.block.assign(nfs, 0);
   s.d.assign(nfs, 0.0);
   s.e.assign(nfs, 0.0);
-  std::vector<double> l1(nf), l2(nf);
+  l1_.resize(nf);
+  l2_.resize(nf);
+  double* l1 = l1_.data();
+  double* l2 = l2_.data();
   auto eliminate1 = [&](int k) {
     const double d = at(k, k);
+    double* Fk = &at(0, k);
     for (int i = k + 1; i < nf; ++i)
-      l1[i] = at(i, k) / d;
+      l1[i] = Fk[i] / d;
     for (int q = k + 1; q < nf; ++q)
     {
-      const double wq = at(q, k);
+      const double wq = Fk[q];
       if (wq == 0.0)
         continue;
       double* Fq = &at(0, q);
-      for (int p = k + 1; p < nf; ++p)
+      for (int p = q; p < nf; ++p)
         Fq[p] -= l1[p] * wq;
     }
     for (int i = k + 1; i < nf; ++i)
-      at(i, k) = l1[i];
+      Fk[i] = l1[i];
     s.block[k] = 1;
     s.d[k] = d;
     if (d < 0.0)
@@ -289,25 +350,26 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
   };
   auto eliminate2 = [&](int k) {
     const double a = at(k, k), b = at(k + 1, k), c = at(k + 1, k + 1), det = a * c - b * b;
+    double* Fk = &at(0, k);
+    double* Fk1 = &at(0, k + 1);
     for (int i = k + 2; i < nf; ++i)
     {
-      const double w1 = at(i, k), w2 = at(i, k + 1);
-      l1[i] = (c * w1 - b * w2) / det;
-      l2[i] = (a * w2 - b * w1) / det;
+      l1[i] = (c * Fk[i] - b * Fk1[i]) / det;
+      l2[i] = (a * Fk1[i] - b * Fk[i]) / det;
     }
     for (int q = k + 2; q < nf; ++q)
     {
-      const double w1 = at(q, k), w2 = at(q, k + 1);
+      const double w1 = Fk[q], w2 = Fk1[q];
       if (w1 == 0.0 && w2 == 0.0)
         continue;
       double* Fq = &at(0, q);
-      for (int p = k + 2; p < nf; ++p)
+      for (int p = q; p < nf; ++p)
         Fq[p] -= l1[p] * w1 + l2[p] * w2;
     }
     for (int i = k + 2; i < nf; ++i)
     {
-      at(i, k) = l1[i];
-      at(i, k + 1) = l2[i];
+      Fk[i] = l1[i];
+      Fk1[i] = l2[i];
     }
     at(k + 1, k) = 0.0;
     s.block[k] = 2;
@@ -328,20 +390,9 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
     bool done = false;
     for (int j = k; j < nfs && !done; ++j)
     {
-      double cmax = 0.0, rmax = 0.0;
+      double rmax = 0.0;
       int r = -1;
-      for (int i = k; i < nf; ++i)
-      {
-        if (i == j)
-          continue;
-        const double v = std::fabs(at(i, j));
-        cmax = std::max(cmax, v);
-        if (i < nfs && v > rmax)
-        {
-          rmax = v;
-          r = i;
-        }
-      }
+      const double cmax = columnMax(k, j, -1, &r, &rmax);
       const double ajj = std::fabs(at(j, j));
       if (ajj > 0.0 && ajj >= u * cmax)
       {
@@ -353,17 +404,10 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       }
       if (r < 0 || k + 1 >= nfs)
         continue;
-      const double a = at(j, j), b = at(r, j), c = at(r, r), det = a * c - b * b;
+      const double a = at(j, j), b = sym(r, j), c = at(r, r), det = a * c - b * b;
       if (!(std::fabs(det) > 1e-14 * std::max(std::fabs(a * c), b * b)))
         continue;
-      double cj = 0.0, cr = 0.0;
-      for (int i = k; i < nf; ++i)
-      {
-        if (i == j || i == r)
-          continue;
-        cj = std::max(cj, std::fabs(at(i, j)));
-        cr = std::max(cr, std::fabs(at(i, r)));
-      }
+      const double cj = columnMax(k, j, r, nullptr, nullptr), cr = columnMax(k, r, j, nullptr, nullptr);
       const double t1 = (std::fabs(c) * cj + std::fabs(b) * cr) / std::fabs(det);
       const double t2 = (std::fabs(b) * cj + std::fabs(a) * cr) / std::fabs(det);
       if (std::max(t1, t2) * u <= 1.0)
@@ -406,10 +450,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       k += 1;
       continue;
     }
-    double sigma = 0.0;
-    for (int i = k; i < nf; ++i)
-      if (i != r)
-        sigma = std::max(sigma, std::fabs(at(i, r)));
+    const double sigma = columnMax(k, r, -1, nullptr, nullptr);
     if (akk * sigma >= alpha * lambda * lambda)
     {
       eliminate1(k);
@@ -436,7 +477,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
   const int m = nf - k;
   s.contribution.resize(static_cast<size_t>(m) * m);
   for (int q = 0; q < m; ++q)
-    std::copy(&at(k, k + q), &at(k, k + q) + m, &s.contribution[static_cast<size_t>(q) * m]);
+    std::copy(&at(k + q, k + q), &at(k, k + q) + m, &s.contribution[static_cast<size_t>(q) * m + q]);
   s.delayed.assign(s.index.begin() + k, s.index.begin() + nfs);
   return true;
 }

@@ -492,6 +492,23 @@ void ReducedMultirotorDynamics::buildMaps()
   point_columns_ = states_;
   point_columns_.insert(point_columns_.end(), controls_.begin(), controls_.end());
   point_columns_.insert(point_columns_.end(), algebraic_.begin(), algebraic_.end());
+  // full point [x, h, Vx, Vh, theta, T, dtheta, dT, v_i]: x and the rate controls enter affinely
+  nonlinear_columns_.clear();
+  for (size_t c = 0; c < point_columns_.size(); ++c)
+    if (point_columns_[c] != 0 && point_columns_[c] != 6 && point_columns_[c] != 7)
+      nonlinear_columns_.push_back(static_cast<int>(c));
+}
+
+void ReducedMultirotorDynamics::hessian(const double* w, const double* weights, double* H) const
+{
+  differenceHessian(w, weights, H, nonlinear_columns_);
+  const int n = numPointVariables();
+  const double weight_L = weights[numOutputs() - 1];
+  for (size_t c = 0; c < point_columns_.size(); ++c)
+    if (point_columns_[c] == 6)
+      H[c * n + c] = 2.0 * full_->pitchRateWeight() * weight_L;
+    else if (point_columns_[c] == 7)
+      H[c * n + c] = 2.0 * full_->thrustRateWeight() * weight_L;
 }
 
 int ReducedMultirotorDynamics::stateIndex(int full_index) const

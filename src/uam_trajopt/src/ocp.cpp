@@ -887,9 +887,19 @@ const char* toString(SolveStatus status)
 
 void PhaseDynamics::hessian(const double* w, const double* weights, double* H) const
 {
+  std::vector<int> all(numPointVariables());
+  for (size_t c = 0; c < all.size(); ++c)
+    all[c] = static_cast<int>(c);
+  differenceHessian(w, weights, H, all);
+}
+
+void PhaseDynamics::differenceHessian(const double* w, const double* weights, double* H,
+                                      const std::vector<int>& columns) const
+{
   const int n = numPointVariables(), m = numOutputs();
+  std::fill(H, H + n * n, 0.0);
   std::vector<double> wp(w, w + n), out(m), jp(m * n), jm(m * n);
-  for (int c = 0; c < n; ++c)
+  for (const int c : columns)
   {
     const double step = 1e-6 * std::max(1.0, std::fabs(w[c]));
     wp[c] = w[c] + step;
@@ -897,7 +907,7 @@ void PhaseDynamics::hessian(const double* w, const double* weights, double* H) c
     wp[c] = w[c] - step;
     evaluate(wp.data(), out.data(), jm.data());
     wp[c] = w[c];
-    for (int r = 0; r < n; ++r)
+    for (const int r : columns)
     {
       double s = 0.0;
       for (int o = 0; o < m; ++o)
@@ -905,9 +915,10 @@ void PhaseDynamics::hessian(const double* w, const double* weights, double* H) c
       H[r * n + c] = s / (2.0 * step);
     }
   }
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < r; ++c)
-      H[r * n + c] = H[c * n + r] = 0.5 * (H[r * n + c] + H[c * n + r]);
+  for (const int r : columns)
+    for (const int c : columns)
+      if (c < r)
+        H[r * n + c] = H[c * n + r] = 0.5 * (H[r * n + c] + H[c * n + r]);
 }
 
 void PhaseSpec::initialize(std::shared_ptr<const PhaseDynamics> phase_dynamics, const std::string& phase_name,

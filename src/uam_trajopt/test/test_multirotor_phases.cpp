@@ -43,6 +43,32 @@ TEST_P(ReducedShapes, JacobianMatchesCentralDifferences)
   uam_trajopt_test::expectJacobianMatchesCentralDifferences(d, w);
 }
 
+// The Hessian that differences only the non-affine variables equals the one that differences all
+// of them, for weights on every output. Tolerance: 1e-6 relative to the largest entry.
+TEST_P(ReducedShapes, HessianEqualsDifferencingEveryVariable)
+{
+  auto model = ehangModel();
+  auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
+  const ReducedMultirotorDynamics d(full, GetParam(), 500.0, 20.0, 20000.0);
+  const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
+  std::vector<double> w;
+  for (const std::vector<int>* map : {&d.stateMap(), &d.controlMap(), &d.algebraicMap()})
+    for (int j : *map)
+      w.push_back(full_point[j]);
+  const int n = d.numPointVariables(), m = d.numOutputs();
+  std::vector<double> weights(m);
+  for (int o = 0; o < m; ++o)
+    weights[o] = 0.3 + 0.7 * std::sin(1.0 + o);  // every output weighted, signs mixed
+  std::vector<double> reduced(n * n), all(n * n);
+  d.hessian(w.data(), weights.data(), reduced.data());
+  d.PhaseDynamics::hessian(w.data(), weights.data(), all.data());
+  double scale = 0.0;
+  for (double v : all)
+    scale = std::max(scale, std::fabs(v));
+  for (int k = 0; k < n * n; ++k)
+    EXPECT_NEAR(reduced[k], all[k], 1e-6 * std::max(1.0, scale)) << "entry " << k / n << "," << k % n;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllShapes, ReducedShapes,
                          ::testing::Values(MultirotorPhaseShape::Free, MultirotorPhaseShape::Steady,
                                            MultirotorPhaseShape::Level, MultirotorPhaseShape::Vertical));

@@ -57,14 +57,17 @@ private:
     int parent = -1;
     std::vector<int> children;
     std::vector<int> entries;  ///< pattern entries assembled here (owned by one of the columns)
+    /// per entry: local position of its column, and of its row (>= 0 one of the columns, < 0
+    /// static row -1 - code, placed after the fully-summed block)
+    std::vector<int> entry_column, entry_row;
     // numeric data of the last factorization
     std::vector<int> index;      ///< front indices in pivot order (pivots first)
     int pivots = 0;              ///< eliminated here
     std::vector<int> block;      ///< per pivot position: 1, 2 (first of a 2x2), 0 (second of one)
     std::vector<double> d;       ///< per pivot position: D(k,k)
     std::vector<double> e;       ///< per pivot position: D(k+1,k) at the first of a 2x2, else 0
-    std::vector<double> L;       ///< front x pivots, column major
-    std::vector<double> contribution;  ///< Schur complement passed to the parent (full, col major)
+    std::vector<double> L;       ///< front x pivots, column major (below each pivot block)
+    std::vector<double> contribution;  ///< Schur complement passed to the parent (lower, col major)
     std::vector<int> delayed;          ///< fully-summed indices passed up uneliminated
   };
 
@@ -77,6 +80,8 @@ private:
   std::vector<Supernode> nodes_;
   std::vector<int> local_;  ///< global -> local index of the front being assembled (-1 if none)
   std::vector<double> front_;
+  std::vector<int> relative_;  ///< a child's contribution rows in the parent's front
+  std::vector<double> l1_, l2_;  ///< columns of L being formed
   int negative_ = 0, rank_ = 0, delayed_ = 0, two_by_two_ = 0, largest_front_ = 0;
 };
 }  // namespace uam_trajopt

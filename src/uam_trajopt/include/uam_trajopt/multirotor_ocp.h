@@ -33,6 +33,9 @@ public:
   int numIntegratedStates() const override { return 4; }
   void evaluate(const double* w, double* out, double* jacobian) const override;
   const uam_vehicle_models::MultirotorModel& model() const { return *model_; }
+  /// Weights of the rate regularization w_theta dtheta^2 + w_T dT^2 in L [W s^2/rad^2, W s^2/N^2].
+  double pitchRateWeight() const { return pitch_rate_weight_; }
+  double thrustRateWeight() const { return thrust_rate_weight_; }
 
   void toProfile(const double* w, const double* out, ProfilePoint& pt) const override;
   double alongTrack(const PhaseSolution& phase, int point) const override;
@@ -72,6 +75,10 @@ public:
   int numPathConstraints() const override { return static_cast<int>(path_.size()); }
   int numIntegratedStates() const override { return num_integrated_; }
   void evaluate(const double* w, double* out, double* jacobian) const override;
+  /// The outputs are affine in x and in the rate controls, but for the rate cost w u^2 in L: only
+  /// the other variables are differenced (PhaseDynamics::differenceHessian), the rate controls'
+  /// diagonal is 2 w weight_L. A third fewer evaluations than differencing every variable.
+  void hessian(const double* w, const double* weights, double* H) const override;
 
   MultirotorPhaseShape shape() const { return shape_; }
   /// Full-model point indices of this model's states, controls and algebraic variables, and
@@ -96,6 +103,7 @@ public:
 private:
   static constexpr int kFullVars = 9, kFullOutputs = 12;  ///< MultirotorPhaseDynamics point / outputs
   void buildMaps();
+  std::vector<int> nonlinear_columns_;  ///< point variables that are differenced in hessian()
   std::shared_ptr<const MultirotorPhaseDynamics> full_;
   MultirotorPhaseShape shape_;
   std::vector<int> states_, controls_, algebraic_, path_;

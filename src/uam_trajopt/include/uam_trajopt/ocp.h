@@ -44,6 +44,11 @@ public:
   /// H = sum_i weights_i d^2 out_i / dw^2, dense numPointVariables()^2, row-major.
   /// The default differentiates evaluate()'s analytic Jacobian by central differences.
   virtual void hessian(const double* w, const double* weights, double* H) const;
+
+protected:
+  /// hessian() by central differences of the analytic Jacobian in the point variables `columns`
+  /// only; the rows and columns of the others are left 0 (for variables every output is affine in).
+  void differenceHessian(const double* w, const double* weights, double* H, const std::vector<int>& columns) const;
 };
 
 /// PhaseDynamics from a functor templated on the scalar type,
