@@ -145,6 +145,7 @@ void MultifrontalLdl::order(const double* values)
   constexpr size_t kMaxSupernodeColumns = 48;
   std::vector<int> node_of(n, -1);
   nodes_.clear();
+  nodes_.reserve(n);
   for (int t = 0; t < n; ++t)
   {
     const int v = order[t];
@@ -328,10 +329,10 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
   double* l1 = l1_.data();
   double* l2 = l2_.data();
   auto eliminate1 = [&](int k) {
-    const double d = at(k, k);
+    const double d = at(k, k), inv_d = 1.0 / d;
     double* Fk = &at(0, k);
     for (int i = k + 1; i < nf; ++i)
-      l1[i] = Fk[i] / d;
+      l1[i] = Fk[i] * inv_d;
     for (int q = k + 1; q < nf; ++q)
     {
       const double wq = Fk[q];
@@ -352,10 +353,11 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
     const double a = at(k, k), b = at(k + 1, k), c = at(k + 1, k + 1), det = a * c - b * b;
     double* Fk = &at(0, k);
     double* Fk1 = &at(0, k + 1);
+    const double ic = c / det, ib = b / det, ia = a / det;  // D^-1 = [c -b; -b a] / det
     for (int i = k + 2; i < nf; ++i)
     {
-      l1[i] = (c * Fk[i] - b * Fk1[i]) / det;
-      l2[i] = (a * Fk1[i] - b * Fk[i]) / det;
+      l1[i] = ic * Fk[i] - ib * Fk1[i];
+      l2[i] = ia * Fk1[i] - ib * Fk[i];
     }
     for (int q = k + 2; q < nf; ++q)
     {
