@@ -31,7 +31,8 @@ echo "[run] scenario ${scenario}: roslaunch launch/${scenario}.launch (master po
 start=$(date +%s)
 echo "[run] the sim is the launch's required node: when every aircraft has landed it ends, and roslaunch"
 echo "[run] prints 'REQUIRED process [uam_sim-N] has died ... finished cleanly' and stops the rest (expected)"
-roslaunch -p "${port}" "launch/${scenario}.launch" bag:="${bag}" summary_file:="${summary}" "$@"
+launch_log="${bag%.bag}_launch.log"
+roslaunch -p "${port}" "launch/${scenario}.launch" bag:="${bag}" summary_file:="${summary}" "$@" 2>&1 | tee "${launch_log}"
 echo "[run] launch finished after $(( $(date +%s) - start )) s wall"
 # rosbag record closes the bag on SIGINT from roslaunch; wait for the .active file to be renamed.
 for _ in $(seq 1 60); do
@@ -52,3 +53,12 @@ echo "[run] aircraft:  ${prefix}_aircraft.csv"
 echo "[run] summary:   ${prefix}_summary.json   (sim's own: ${summary})"
 echo "[run] traffic:   ${prefix}_traffic.csv   (re-run: make run SCENARIO=${scenario} ... or roslaunch launch/${scenario}.launch traffic_file:=${prefix}_traffic.csv)"
 echo "[run] plots:     ${prefix}_altitude_speed.png ${prefix}_landing_timeline.png ${prefix}_energy.png"
+echo "[run] log:       ${launch_log}"
+# A node that crashed (not the sim, whose end stops the launch) makes the run a failure, although
+# the sim's fallback trajectories still landed every aircraft.
+crashed=$(grep -a '\] process has died \[pid' "${launch_log}" | sed 's/\x1b\[[0-9;]*m//g' || true)
+if [ -n "${crashed}" ]; then
+  echo "[run] ERROR: a node crashed during the run (its aircraft flew the sim's fallback):" >&2
+  echo "${crashed}" >&2
+  exit 1
+fi

@@ -1,6 +1,7 @@
 # uam_trajopt node private parameters (rosparam load into ~). Defaults in brackets are the
 # values used when a key is absent (uam_trajopt::PlannerOptions).
-num_threads: 2                 # concurrent solves (AsyncSpinner threads) [2]
+num_threads: 2                 # planning threads = concurrent solves (service calls: as many AsyncSpinner threads) [2];
+                               # with linear_solver mumps the solves still run one at a time (MUMPS is not thread-safe)
 default_conop: 1               # CONOP for trajectories planned from /uam/rta (0..5) [1]: nominal level
                                # cruise, delay in the descent (CONOP 0 climbs to ~3 km at late RTAs)
 fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg) variant [false]

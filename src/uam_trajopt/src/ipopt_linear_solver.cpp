@@ -26,16 +26,17 @@ using uam_trajopt::MultifrontalLdl;
 
 constexpr int kTag = 0x4d464c44;  // marks IKEEP / IW words written here
 
-std::mutex g_mutex;
-std::vector<std::unique_ptr<MultifrontalLdl>> g_solvers;
+// Ipopt calls MA27 from the thread that runs the solve, so each thread keeps its own
+// factorizations: solves in different threads never see (or free) each other's.
+thread_local std::vector<std::unique_ptr<MultifrontalLdl>> t_solvers;
+std::mutex g_counters_mutex;
 uam_trajopt::MultifrontalLdlCounters g_counters;
 
 MultifrontalLdl* solverOf(const int* words)
 {
   if (words[0] != kTag || words[1] < 0)
     return nullptr;
-  std::lock_guard<std::mutex> lock(g_mutex);
-  return static_cast<size_t>(words[1]) < g_solvers.size() ? g_solvers[words[1]].get() : nullptr;
+  return static_cast<size_t>(words[1]) < t_solvers.size() ? t_solvers[words[1]].get() : nullptr;
 }
 
 void ma27id(int* icntl, double* cntl)
@@ -64,10 +65,10 @@ void ma27ad(int* N, int* NZ, const int* IRN, const int* ICN, int*, int*, int* IK
   }
   auto solver = std::make_unique<MultifrontalLdl>();
   solver->analyse(n, row, col);
-  std::lock_guard<std::mutex> lock(g_mutex);
   IKEEP[0] = kTag;
-  IKEEP[1] = static_cast<int>(g_solvers.size());
-  g_solvers.push_back(std::move(solver));
+  IKEEP[1] = static_cast<int>(t_solvers.size());
+  t_solvers.push_back(std::move(solver));
+  std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.analyses;
   *NSTEPS = 1;
   INFO[4] = std::max(1, nz);  // "real workspace": Ipopt's values array only
@@ -95,7 +96,7 @@ void ma27bd(int*, int*, const int*, const int*, double* A, int*, int* IW, int* L
     INFO[0] = 3;  // rank deficient: Ipopt perturbs the KKT system and factorizes again
     INFO[1] = solver->rank();
   }
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.factorizations;
   g_counters.delayed_pivots += solver->delayedPivots();
   g_counters.largest_front = std::max(g_counters.largest_front, solver->largestFront());
@@ -107,7 +108,7 @@ void ma27cd(int*, double*, int*, int* IW, int*, double*, int*, double* RHS, int*
   if (!solver)
     return;
   solver->solve(RHS);
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.solves;
 }
 }  // namespace
@@ -122,15 +123,14 @@ void registerMultifrontalLdlWithIpopt()
 
 int releaseMultifrontalLdlFactors()
 {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  const int n = static_cast<int>(g_solvers.size());
-  g_solvers.clear();
+  const int n = static_cast<int>(t_solvers.size());
+  t_solvers.clear();
   return n;
 }
 
 MultifrontalLdlCounters multifrontalLdlCounters()
 {
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::mutex> lock(g_counters_mutex);
   return g_counters;
 }
 }  // namespace uam_trajopt

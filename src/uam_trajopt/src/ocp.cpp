@@ -1235,11 +1235,14 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     return sol;
   }
   Ipopt::SmartPtr<OcpNlp> nlp = new OcpNlp(problem, options, sol);
-  // MUMPS, Ipopt's only linear solver here, keeps global state and is not thread-safe
-  // (coin-or/Ipopt#298, #733): one Ipopt application exists at a time in this process; it is
-  // declared after the lock, so it is destroyed (MUMPS terminated) before the lock is released.
-  static std::mutex ipopt_mutex;
-  std::unique_lock<std::mutex> ipopt_lock(ipopt_mutex);
+  // MUMPS keeps global state and is not thread-safe (coin-or/Ipopt#298, #733): one Ipopt
+  // application with MUMPS exists at a time in this process; it is declared after the lock, so it
+  // is destroyed (MUMPS terminated) before the lock is released. MultifrontalLdl solves run in
+  // parallel (ipopt_linear_solver.h).
+  static std::mutex mumps_mutex;
+  std::unique_lock<std::mutex> mumps_lock(mumps_mutex, std::defer_lock);
+  if (options.linear_solver == "mumps")
+    mumps_lock.lock();
   // destroyed after the application: frees the factorizations its MA27 interface left behind
   struct ReleaseFactors
   {
@@ -1335,7 +1338,8 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   if (Ipopt::IsValid(app->Statistics()))
     sol.iterations = app->Statistics()->IterationCount();
   app = nullptr;
-  ipopt_lock.unlock();  // unpacking and re-integration run concurrently
+  if (mumps_lock.owns_lock())
+    mumps_lock.unlock();  // unpacking and re-integration run concurrently
   if (!sol.primal.empty())
   {
     unpack(problem, nlp->layout(), sol);

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include <random>
+#include <thread>
 #include <tuple>
 
 namespace
@@ -199,6 +200,46 @@ TEST(MultifrontalLdl, IpoptSolvesTheStandardProblemsWithIt)
     EXPECT_NEAR(ours.objective, mumps.objective, 1e-7 * std::max(1.0, std::fabs(mumps.objective))) << name;
     EXPECT_NEAR(ours.iterations, mumps.iterations, 2) << name;
   }
+}
+
+// Solves in parallel threads (the node's planning threads) are independent: each thread keeps its
+// own factorizations, so one finishing (and freeing its own) never touches another's. Every
+// parallel solve reproduces the sequential objective and iteration count exactly.
+TEST(MultifrontalLdl, ParallelSolvesMatchSequentialOnes)
+{
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"goddard", 50}, {"brachistochrone", 40}, {"bryson_denham", 30}, {"goddard", 30}};
+  std::vector<StandardProblem> problems(cases.size());
+  std::vector<OcpSolution> sequential(cases.size());
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  options.linear_solver = "multifrontal";
+  for (size_t i = 0; i < cases.size(); ++i)
+  {
+    std::string error;
+    ASSERT_TRUE(makeStandardProblem(cases[i].first, cases[i].second, problems[i], error)) << error;
+    sequential[i] = solveOcp(problems[i].problem, options);
+    ASSERT_EQ(sequential[i].status, SolveStatus::Optimal) << cases[i].first;
+  }
+  constexpr int kRounds = 3;
+  std::vector<std::vector<OcpSolution>> parallel(cases.size(), std::vector<OcpSolution>(kRounds));
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < cases.size(); ++i)
+    threads.emplace_back([&, i] {
+      for (int round = 0; round < kRounds; ++round)
+        parallel[i][round] = solveOcp(problems[i].problem, options);
+    });
+  for (auto& t : threads)
+    t.join();
+  for (size_t i = 0; i < cases.size(); ++i)
+    for (int round = 0; round < kRounds; ++round)
+    {
+      const OcpSolution& p = parallel[i][round];
+      ASSERT_EQ(p.status, SolveStatus::Optimal) << cases[i].first << " round " << round << ": " << p.message;
+      EXPECT_EQ(p.iterations, sequential[i].iterations) << cases[i].first;
+      EXPECT_EQ(p.objective, sequential[i].objective) << cases[i].first;
+    }
+  EXPECT_EQ(releaseMultifrontalLdlFactors(), 0) << "a solve left factorizations behind in this thread";
 }
 
 // An unknown linear solver is a clear error, not an Ipopt exception.

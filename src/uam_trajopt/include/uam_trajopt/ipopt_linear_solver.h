@@ -6,7 +6,9 @@
 /// hands over MultifrontalLdl behind MA27's calling convention (MA27AD analysis, MA27BD
 /// factorization with the inertia in INFO(15), MA27CD solve), so Ipopt's "ma27" option solves its
 /// KKT systems with it, inertia correction and pivot-tolerance increases (ma27_pivtol,
-/// ma27_pivtolmax) included. SolverOptions::linear_solver "multifrontal" selects it.
+/// ma27_pivtolmax) included. SolverOptions::linear_solver "multifrontal" selects it. Unlike MUMPS
+/// (global state, one solve per process at a time) it lets solves run in parallel threads: Ipopt
+/// 3.11 keeps its only shared counter (TaggedObject's tag) thread-local.
 #pragma once
 
 namespace uam_trajopt
@@ -14,8 +16,9 @@ namespace uam_trajopt
 /// Hand MultifrontalLdl to Ipopt as MA27 (idempotent, thread-safe).
 void registerMultifrontalLdlWithIpopt();
 
-/// Free the factorizations Ipopt left behind (call once its application is destroyed: Ipopt frees
-/// only its own MA27 work arrays). Returns how many were freed.
+/// Free the factorizations Ipopt left behind in this thread (call once its application is
+/// destroyed: Ipopt frees only its own MA27 work arrays). Each thread keeps its own, so solves in
+/// several threads at once are independent. Returns how many were freed.
 int releaseMultifrontalLdlFactors();
 
 /// Counters over the process, for tests and benchmarks.

@@ -167,8 +167,8 @@ private:
   void planRta(const uam_msgs::RtaAssignment& a)
   {
     // The scheduler answers every ETA update, mostly with an unchanged RTA: re-solving those would
-    // queue solves behind each other (Ipopt runs one at a time) and deliver trajectories long after
-    // their RTA changed. Solve only when the arrival time of this aircraft changes.
+    // queue solves behind each other (num_threads run at once; with linear_solver mumps, one) and
+    // deliver trajectories long after their RTA changed. Solve only when the arrival time changes.
     const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
     if (!claimArrival(a.aircraft_id, arrival))
     {
