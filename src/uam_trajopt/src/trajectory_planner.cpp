@@ -222,12 +222,18 @@ public:
     // gaps and the boundary comes out early (EHang CONOP 5: 1785 s, on finer meshes 1910-1914 s).
     // Solve again on the mesh the solved durations ask for (one-interval phases, steady and exact,
     // keep theirs), as the RTA solves do; from the problem's own guess (started from the coarse
-    // solution, interpolated, CONOP 2 stalled at the CPU limit).
+    // solution, interpolated, CONOP 2 stalled at the CPU limit). Not when every phase already had
+    // at least the intervals its duration asks for (guessed durations too long: the fixed-pitch
+    // CONOPs 0 and 1, whose fastest descent is short): that answer is as accurate, or more.
     MeshSizes sized = mesh;
     const std::vector<int> used = intervalsOf(sol);
+    bool too_coarse = false;
     for (size_t i = 0; i < sol.phases.size(); ++i)
+    {
       sized.fixed.push_back(used[i] == 1 ? 1 : mesh.intervalsFor(sol.phases[i].duration, i));
-    if (sized.fixed != used)
+      too_coarse = too_coarse || used[i] < sized.fixed[i];
+    }
+    if (too_coarse)
     {
       const OcpSolution resized = solve(build_minimum_time(sized).problem);
       if (!resized.ok())
