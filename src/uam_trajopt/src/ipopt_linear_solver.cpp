@@ -51,6 +51,11 @@ void ma27ad(int* N, int* NZ, const int* IRN, const int* ICN, int*, int*, int* IK
 {
   std::fill(INFO, INFO + 20, 0);
   const int n = *N, nz = *NZ;
+  if (n < 1 || nz < 0)
+  {
+    INFO[0] = -1;  // nothing to analyse: Ipopt reports a linear-solver error instead of a crash
+    return;
+  }
   std::vector<int> row(nz), col(nz);
   for (int k = 0; k < nz; ++k)
   {

@@ -102,6 +102,10 @@ void MultifrontalLdl::order(const double* values)
     int v = popLowest(ready, true);
     if (v < 0)
       v = popLowest(waiting, false);
+    if (v < 0)  // cannot happen (every change of a node re-queues it); never index with -1
+      for (int i = 0; i < n && v < 0; ++i)
+        if (!eliminated[i] && !dense[i])
+          v = i;
     eliminated[v] = 1;
     pos[v] = static_cast<int>(order.size());
     order.push_back(v);
