@@ -207,12 +207,37 @@ void MultifrontalLdl::order(const double* values)
   ordered_ = true;
 }
 
+/// Symmetric equilibration S A S, S = diag(s) > 0 (Ruiz: s_i /= sqrt(max_j |(S A S)_ij|), three
+/// passes), so that the threshold tests compare entries of like size; S A S has the inertia of A.
+/// Ipopt's KKT matrices mix barrier terms near 1e10 with O(1) entries: unscaled, Ipopt's raised
+/// pivot tolerance (1e-6 .. 1e-4) delayed most pivots to a root front of 1000 rows.
+void MultifrontalLdl::equilibrate(const double* values)
+{
+  scale_.assign(n_, 1.0);
+  std::vector<double> largest(n_);
+  for (int pass = 0; pass < 3; ++pass)
+  {
+    std::fill(largest.begin(), largest.end(), 0.0);
+    for (size_t k = 0; k < row_.size(); ++k)
+    {
+      const int i = row_[k], j = col_[k];
+      const double v = std::fabs(values[k]) * scale_[i] * scale_[j];
+      largest[i] = std::max(largest[i], v);
+      largest[j] = std::max(largest[j], v);
+    }
+    for (int i = 0; i < n_; ++i)
+      if (largest[i] > 0.0 && std::isfinite(largest[i]))
+        scale_[i] /= std::sqrt(largest[i]);
+  }
+}
+
 MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double pivot_threshold)
 {
   if (!ordered_)
     order(values);
   const double u = std::min(0.5, std::max(1e-12, pivot_threshold));
   negative_ = rank_ = delayed_ = two_by_two_ = largest_front_ = 0;
+  equilibrate(values);
   std::vector<int> index;
   for (Supernode& s : nodes_)
   {
@@ -250,7 +275,8 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     {
       const int a = s.entry_column[t], code = s.entry_row[t];
       const int b = code >= 0 ? code : first_static - 1 - code;
-      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[s.entries[t]];
+      const int k = s.entries[t];
+      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[k] * scale_[row_[k]] * scale_[col_[k]];
     }
     for (const int c : s.children)
     {
@@ -490,6 +516,9 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
 
 void MultifrontalLdl::solve(double* b) const
 {
+  // A x = b  <=>  (S A S) (S^-1 x) = S b
+  for (int i = 0; i < n_; ++i)
+    b[i] *= scale_[i];
   for (const Supernode& s : nodes_)
   {
     const int nf = static_cast<int>(s.index.size());
@@ -551,5 +580,7 @@ void MultifrontalLdl::solve(double* b) const
       k = first;
     }
   }
+  for (int i = 0; i < n_; ++i)
+    b[i] *= scale_[i];
 }
 }  // namespace uam_trajopt

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <random>
 #include <thread>
 #include <tuple>
@@ -131,6 +132,37 @@ TEST(MultifrontalLdl, StrictThresholdUsesTwoByTwoPivotsAndDelays)
   }
   EXPECT_GT(two_by_two, 0);
   EXPECT_GT(delayed, 0);
+}
+
+// A KKT matrix scaled by D = diag(10^U(-4, 4)) (Ipopt's barrier terms span that much): with the
+// pivot tolerance Ipopt raises to (1e-4) the equilibration keeps the fronts as small as for the
+// unscaled matrix (unscaled, most pivots were delayed into one root front), the inertia right
+// and the solve accurate to 1e-10 relative residual.
+TEST(MultifrontalLdl, BadlyScaledMatrixKeepsItsFronts)
+{
+  for (unsigned seed = 1; seed <= 4; ++seed)
+  {
+    Triplets t = kktMatrix(seed, 60, 25, 0.0, 0.2);
+    MultifrontalLdl plain;
+    plain.analyse(t.n, t.row, t.col);
+    ASSERT_EQ(plain.factorize(t.value.data(), 1e-4), MultifrontalLdl::Status::Ok);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> exponent(-4.0, 4.0);
+    std::vector<double> d(t.n);
+    for (double& di : d)
+      di = std::pow(10.0, exponent(rng));
+    for (size_t k = 0; k < t.value.size(); ++k)
+      t.value[k] *= d[t.row[k]] * d[t.col[k]];
+    MultifrontalLdl ldl;
+    ldl.analyse(t.n, t.row, t.col);
+    ASSERT_EQ(ldl.factorize(t.value.data(), 1e-4), MultifrontalLdl::Status::Ok) << "seed " << seed;
+    EXPECT_LE(ldl.largestFront(), plain.largestFront() + 4) << "seed " << seed;
+    const Eigen::MatrixXd A = t.dense();
+    EXPECT_EQ(ldl.negativeEigenvalues(), negativeEigenvalues(A)) << "seed " << seed;
+    Eigen::VectorXd b = Eigen::VectorXd::Ones(t.n), x = b;
+    ldl.solve(x.data());
+    EXPECT_LT((A * x - b).norm() / (A.norm() * x.norm() + b.norm()), 1e-10) << "seed " << seed;
+  }
 }
 
 // [[0, 1], [1, 0]]: no 1x1 pivot exists, one 2x2 pivot; inertia (1, 1).

@@ -72,6 +72,7 @@ private:
   };
 
   void order(const double* values);
+  void equilibrate(const double* values);
   bool eliminateFront(Supernode& s, int nf, int nfs, bool all_summed, double u);
 
   int n_ = 0;
@@ -79,6 +80,7 @@ private:
   bool ordered_ = false;
   std::vector<Supernode> nodes_;
   std::vector<int> local_;  ///< global -> local index of the front being assembled (-1 if none)
+  std::vector<double> scale_;  ///< symmetric equilibration S of the last factorization
   std::vector<double> front_;
   std::vector<int> relative_;  ///< a child's contribution rows in the parent's front
   std::vector<double> l1_, l2_;  ///< columns of L being formed
