@@ -182,9 +182,13 @@ public:
   int iterations = 0;
 
   /// One Ipopt solve; warm_from_coarser_mesh: `warm` solves this problem on a coarser mesh.
-  OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr, bool warm_from_coarser_mesh = false)
+  /// restoration_limit >= 0 overrides SolverOptions::max_restoration_iterations.
+  OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr, bool warm_from_coarser_mesh = false,
+                    int restoration_limit = -1)
   {
     SolverOptions so = opt.solver;
+    if (restoration_limit >= 0)
+      so.max_restoration_iterations = restoration_limit;
     so.warm_start = warm;
     so.warm_start_from_coarser_mesh = warm_from_coarser_mesh;
     OcpSolution s = solveOcp(p, so);
@@ -431,12 +435,27 @@ void refineUntilReintegrationHolds(PlanContext& ctx, const FlightOcp& f, double 
 /// The RTA solve and its answer: the post-processed trajectory when Ipopt succeeds; otherwise
 /// INFEASIBLE_RTA if the RTA is before the earliest feasible arrival (computed now if needed),
 /// else Ipopt's status and text.
+/// Restoration iterations in a row that end a tentative RTA solve (solveRta, maybe_infeasible).
+constexpr int kTentativeRestorationIterations = 5;
+
 template <class Earliest>
 void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, double x_fix_m, double h_fix_m,
-              double rta_s, const Earliest& earliest)
+              double rta_s, const Earliest& earliest, bool maybe_infeasible = false)
 {
   TrajectoryResult& res = ctx.res;
-  const OcpSolution sol = ctx.solve(f.problem, warm);
+  // An RTA that may be infeasible is tried first with a short leash in Ipopt's feasibility
+  // restoration (where infeasible requests end up and feasible grid requests never go): a
+  // feasible one is solved at once, without first solving its earliest arrival; one that fails
+  // is judged by the earliest arrival, and solved again in full if that says it is feasible.
+  OcpSolution sol = ctx.solve(f.problem, warm, false, maybe_infeasible ? kTentativeRestorationIterations : -1);
+  if (maybe_infeasible && !sol.ok())
+  {
+    res.earliest_feasible_arrival_s = earliest();
+    const bool infeasible =
+        std::isfinite(res.earliest_feasible_arrival_s) && rta_s < res.earliest_feasible_arrival_s * (1.0 + 1e-4);
+    if (!infeasible)
+      sol = ctx.solve(f.problem, warm);
+  }
   res.rta_solve_time_s = sol.solve_time_s;
   res.status = statusOf(sol);
   res.message = sol.message;
@@ -620,12 +639,13 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
   // (one min-time solve, cached per geometry) answers those at once instead of Ipopt failing slowly.
   const bool fixed_tod = conop == Conop::FixedTod || conop == Conop::Split;
   // Within 25 % of the time at the fastest level speed (far below VMO with fixed pitch) an RTA may be
-  // infeasible, and Ipopt takes seconds to find that out (fixed pitch, CONOP 0 at 21 min: 6 s); the
-  // earliest arrival first answers it in one minimum-time solve.
+  // infeasible, and Ipopt takes seconds to find that out in its restoration phase (fixed pitch, CONOP
+  // 0 at 21 min: 6 s): such an RTA is solved tentatively (solveRta), the earliest arrival only if
+  // that fails.
   const double level_speed =
       std::min(vmax, s.model->maxLevelSpeed(s.mission.pitch_max_rad, s.mission.initial_altitude_m));
   const bool near_fastest = rta < 1.25 * s.mission.distance_m / std::max(1.0, level_speed);
-  if (ctx.opt.always_compute_earliest || fixed_tod || near_fastest || rta < lower_bound)
+  if (ctx.opt.always_compute_earliest || fixed_tod || rta < lower_bound)
   {
     res.earliest_feasible_arrival_s = earliest();
     if (rta < lower_bound || (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s))
@@ -651,7 +671,8 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
     if (coarse.ok())
       ws = &coarse;
   }
-  solveRta(ctx, f, ws, s.mission.distance_m, s.mission.final_altitude_m, rta, earliest);
+  solveRta(ctx, f, ws, s.mission.distance_m, s.mission.final_altitude_m, rta, earliest,
+           near_fastest && !std::isfinite(res.earliest_feasible_arrival_s));
 }
 
 }  // namespace
