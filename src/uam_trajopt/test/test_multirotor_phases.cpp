@@ -23,45 +23,43 @@ std::shared_ptr<const um::MultirotorModel> ehangModel()
   return std::make_shared<um::MultirotorModel>(um::MultirotorParams());
 }
 
+/// The shape under test at a deterministic point: the full point [x, h, Vx, Vh, theta, T, dtheta,
+/// dT, v_i] of a slow descending deceleration, restricted to the shape's own variables.
 class ReducedShapes : public ::testing::TestWithParam<MultirotorPhaseShape>
 {
+protected:
+  ReducedShapes()
+    : full_(std::make_shared<MultirotorPhaseDynamics>(ehangModel(), 90.0, 0.5))
+    , d_(full_, GetParam(), 500.0, 20.0, 20000.0)
+  {
+    const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
+    for (const std::vector<int>* map : {&d_.stateMap(), &d_.controlMap(), &d_.algebraicMap()})
+      for (int j : *map)
+        w_.push_back(full_point[j]);
+  }
+  std::shared_ptr<const MultirotorPhaseDynamics> full_;
+  const ReducedMultirotorDynamics d_;
+  std::vector<double> w_;
 };
 
 // Analytic Jacobian (chain rule through the shape's map) against central differences of
-// evaluate(), at a deterministic point per shape. Tolerance: 1e-6 relative to the entry size + 1e-6.
+// evaluate(). Tolerance: 1e-6 relative to the entry size + 1e-6.
 TEST_P(ReducedShapes, JacobianMatchesCentralDifferences)
 {
-  auto model = ehangModel();
-  auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
-  const ReducedMultirotorDynamics d(full, GetParam(), 500.0, 20.0, 20000.0);
-  // full point [x, h, Vx, Vh, theta, T, dtheta, dT, v_i] of a slow descending deceleration
-  const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
-  std::vector<double> w;
-  for (const std::vector<int>* map : {&d.stateMap(), &d.controlMap(), &d.algebraicMap()})
-    for (int j : *map)
-      w.push_back(full_point[j]);
-  uam_trajopt_test::expectJacobianMatchesCentralDifferences(d, w);
+  uam_trajopt_test::expectJacobianMatchesCentralDifferences(d_, w_);
 }
 
 // The Hessian that differences only the non-affine variables equals the one that differences all
 // of them, for weights on every output. Tolerance: 1e-6 relative to the largest entry.
 TEST_P(ReducedShapes, HessianEqualsDifferencingEveryVariable)
 {
-  auto model = ehangModel();
-  auto full = std::make_shared<MultirotorPhaseDynamics>(model, 90.0, 0.5);
-  const ReducedMultirotorDynamics d(full, GetParam(), 500.0, 20.0, 20000.0);
-  const double full_point[9] = {1234.0, 321.0, 12.0, -1.5, 0.08, 2400.0, 0.01, 3.0, 6.0};
-  std::vector<double> w;
-  for (const std::vector<int>* map : {&d.stateMap(), &d.controlMap(), &d.algebraicMap()})
-    for (int j : *map)
-      w.push_back(full_point[j]);
-  const int n = d.numPointVariables(), m = d.numOutputs();
+  const int n = d_.numPointVariables(), m = d_.numOutputs();
   std::vector<double> weights(m);
   for (int o = 0; o < m; ++o)
     weights[o] = 0.3 + 0.7 * std::sin(1.0 + o);  // every output weighted, signs mixed
   std::vector<double> reduced(n * n), all(n * n);
-  d.hessian(w.data(), weights.data(), reduced.data());
-  d.PhaseDynamics::hessian(w.data(), weights.data(), all.data());
+  d_.hessian(w_.data(), weights.data(), reduced.data());
+  d_.PhaseDynamics::hessian(w_.data(), weights.data(), all.data());
   double scale = 0.0;
   for (double v : all)
     scale = std::max(scale, std::fabs(v));
