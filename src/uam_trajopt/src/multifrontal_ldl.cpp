@@ -190,11 +190,14 @@ void MultifrontalLdl::order(const double* values)
       static_at[sn.static_rows[t]] = static_cast<int>(t);
     sn.entry_column.resize(sn.entries.size());
     sn.entry_row.resize(sn.entries.size());
+    sn.entry_scale.resize(2 * sn.entries.size());
     for (size_t t = 0; t < sn.entries.size(); ++t)
     {
       const int k = sn.entries[t], i = row_[k], j = col_[k];
       const int owner = pos[i] < pos[j] ? i : j, other = owner == i ? j : i;
       sn.entry_column[t] = column_at[owner];
+      sn.entry_scale[2 * t] = i;
+      sn.entry_scale[2 * t + 1] = j;
       sn.entry_row[t] = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
                                                                                    : -1 - static_at[other];
     }
@@ -214,20 +217,20 @@ void MultifrontalLdl::order(const double* values)
 void MultifrontalLdl::equilibrate(const double* values)
 {
   scale_.assign(n_, 1.0);
-  std::vector<double> largest(n_);
+  largest_.resize(n_);
   for (int pass = 0; pass < 3; ++pass)
   {
-    std::fill(largest.begin(), largest.end(), 0.0);
+    std::fill(largest_.begin(), largest_.end(), 0.0);
     for (size_t k = 0; k < row_.size(); ++k)
     {
       const int i = row_[k], j = col_[k];
       const double v = std::fabs(values[k]) * scale_[i] * scale_[j];
-      largest[i] = std::max(largest[i], v);
-      largest[j] = std::max(largest[j], v);
+      largest_[i] = std::max(largest_[i], v);
+      largest_[j] = std::max(largest_[j], v);
     }
     for (int i = 0; i < n_; ++i)
-      if (largest[i] > 0.0 && std::isfinite(largest[i]))
-        scale_[i] /= std::sqrt(largest[i]);
+      if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
+        scale_[i] /= std::sqrt(largest_[i]);
   }
 }
 
@@ -275,8 +278,8 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     {
       const int a = s.entry_column[t], code = s.entry_row[t];
       const int b = code >= 0 ? code : first_static - 1 - code;
-      const int k = s.entries[t];
-      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[k] * scale_[row_[k]] * scale_[col_[k]];
+      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] +=
+          values[s.entries[t]] * scale_[s.entry_scale[2 * t]] * scale_[s.entry_scale[2 * t + 1]];
     }
     for (const int c : s.children)
     {

@@ -60,6 +60,7 @@ private:
     /// per entry: local position of its column, and of its row (>= 0 one of the columns, < 0
     /// static row -1 - code, placed after the fully-summed block)
     std::vector<int> entry_column, entry_row;
+    std::vector<int> entry_scale;  ///< per entry: its global row and column (the scaling factors)
     // numeric data of the last factorization
     std::vector<int> index;      ///< front indices in pivot order (pivots first)
     int pivots = 0;              ///< eliminated here
@@ -81,6 +82,7 @@ private:
   std::vector<Supernode> nodes_;
   std::vector<int> local_;  ///< global -> local index of the front being assembled (-1 if none)
   std::vector<double> scale_;  ///< symmetric equilibration S of the last factorization
+  std::vector<double> largest_;  ///< equilibrate(): the largest scaled entry of each row
   std::vector<double> front_;
   std::vector<int> relative_;  ///< a child's contribution rows in the parent's front
   std::vector<double> l1_, l2_;  ///< columns of L being formed
