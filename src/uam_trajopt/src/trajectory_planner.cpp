@@ -443,19 +443,17 @@ void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, dou
               double rta_s, const Earliest& earliest, bool maybe_infeasible = false)
 {
   TrajectoryResult& res = ctx.res;
+  auto beforeEarliest = [&] {
+    res.earliest_feasible_arrival_s = earliest();
+    return std::isfinite(res.earliest_feasible_arrival_s) && rta_s < res.earliest_feasible_arrival_s * (1.0 + 1e-4);
+  };
   // An RTA that may be infeasible is tried first with a short leash in Ipopt's feasibility
   // restoration (where infeasible requests end up and feasible grid requests never go): a
   // feasible one is solved at once, without first solving its earliest arrival; one that fails
   // is judged by the earliest arrival, and solved again in full if that says it is feasible.
   OcpSolution sol = ctx.solve(f.problem, warm, false, maybe_infeasible ? kTentativeRestorationIterations : -1);
-  if (maybe_infeasible && !sol.ok())
-  {
-    res.earliest_feasible_arrival_s = earliest();
-    const bool infeasible =
-        std::isfinite(res.earliest_feasible_arrival_s) && rta_s < res.earliest_feasible_arrival_s * (1.0 + 1e-4);
-    if (!infeasible)
-      sol = ctx.solve(f.problem, warm);
-  }
+  if (maybe_infeasible && !sol.ok() && !beforeEarliest())
+    sol = ctx.solve(f.problem, warm);
   res.rta_solve_time_s = sol.solve_time_s;
   res.status = statusOf(sol);
   res.message = sol.message;
@@ -465,8 +463,7 @@ void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, dou
     refineUntilReintegrationHolds(ctx, f, x_fix_m, h_fix_m);
     return;
   }
-  res.earliest_feasible_arrival_s = earliest();
-  if (std::isfinite(res.earliest_feasible_arrival_s) && rta_s < res.earliest_feasible_arrival_s * (1.0 + 1e-4))
+  if (beforeEarliest())
   {
     res.status = PlanStatus::InfeasibleRta;
     res.message = "time_to_arrival earlier than the earliest feasible arrival (Ipopt: " + sol.message + ")";
