@@ -1220,12 +1220,14 @@ void keepFreedMemoryInProcess()
 }
 }  // namespace
 
+bool knownLinearSolver(const std::string& name) { return name == "multifrontal" || name == "mumps"; }
+
 OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
 {
   keepFreedMemoryInProcess();
   OcpSolution sol;
   const auto start = std::chrono::steady_clock::now();
-  const std::string invalid = options.linear_solver != "multifrontal" && options.linear_solver != "mumps"
+  const std::string invalid = !knownLinearSolver(options.linear_solver)
                                   ? "linear_solver must be multifrontal or mumps, got '" + options.linear_solver + "'"
                                   : validateProblem(problem);
   if (!invalid.empty())

@@ -184,7 +184,7 @@ struct SolverOptions
   int print_level = 0;
   /// KKT linear solver: "multifrontal" (MultifrontalLdl through Ipopt's MA27 interface,
   /// ipopt_linear_solver.h; 2-8x faster factorizations than MUMPS here) or "mumps".
-  std::string linear_solver = "multifrontal";
+  std::string linear_solver = "multifrontal";  ///< see knownLinearSolver()
   std::string mu_strategy = "adaptive";  ///< Ipopt mu_strategy (adaptive | monotone)
   /// Previous solution used as a warm start. Same structure: primal and dual values are
   /// reused (Ipopt warm_start_init_point); otherwise it is interpolated as initial guess.
@@ -249,6 +249,9 @@ struct OcpSolution
 
   bool ok() const { return status == SolveStatus::Optimal || status == SolveStatus::Acceptable; }
 };
+
+/// True for a name SolverOptions::linear_solver accepts: "multifrontal" or "mumps".
+bool knownLinearSolver(const std::string& name);
 
 /// Validate, transcribe and solve. Never throws on solver failure (status says).
 OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options = SolverOptions());

@@ -37,7 +37,7 @@ public:
     }
     o.solver.hessian = hessian == "exact" ? HessianMode::Exact : HessianMode::LimitedMemory;
     nh_private_.param("linear_solver", o.solver.linear_solver, o.solver.linear_solver);
-    if (o.solver.linear_solver != "multifrontal" && o.solver.linear_solver != "mumps")
+    if (!knownLinearSolver(o.solver.linear_solver))
     {
       ROS_ERROR_NAMED("uam_trajopt", "~linear_solver must be multifrontal or mumps, got '%s'; using multifrontal",
                       o.solver.linear_solver.c_str());

@@ -54,7 +54,7 @@ int main(int argc, char** argv)
     else if (a == "--linear-solver")
     {
       options.linear_solver = next();
-      if (options.linear_solver != "multifrontal" && options.linear_solver != "mumps")
+      if (!uam_trajopt::knownLinearSolver(options.linear_solver))
       {
         std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.linear_solver.c_str());
         return 2;

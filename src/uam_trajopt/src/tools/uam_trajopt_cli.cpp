@@ -127,7 +127,7 @@ int main(int argc, char** argv)
     else if (a == "--linear-solver")
     {
       options.solver.linear_solver = next();
-      if (options.solver.linear_solver != "multifrontal" && options.solver.linear_solver != "mumps")
+      if (!uam_trajopt::knownLinearSolver(options.solver.linear_solver))
       {
         std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.solver.linear_solver.c_str());
         return 2;
