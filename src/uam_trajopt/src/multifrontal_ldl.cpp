@@ -190,14 +190,14 @@ void MultifrontalLdl::order(const double* values)
       static_at[sn.static_rows[t]] = static_cast<int>(t);
     sn.entry_column.resize(sn.entries.size());
     sn.entry_row.resize(sn.entries.size());
-    sn.entry_scale.resize(2 * sn.entries.size());
+    sn.entry_global.resize(2 * sn.entries.size());
     for (size_t t = 0; t < sn.entries.size(); ++t)
     {
       const int k = sn.entries[t], i = row_[k], j = col_[k];
       const int owner = pos[i] < pos[j] ? i : j, other = owner == i ? j : i;
       sn.entry_column[t] = column_at[owner];
-      sn.entry_scale[2 * t] = i;
-      sn.entry_scale[2 * t + 1] = j;
+      sn.entry_global[2 * t] = i;
+      sn.entry_global[2 * t + 1] = j;
       sn.entry_row[t] = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
                                                                                    : -1 - static_at[other];
     }
@@ -241,9 +241,9 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
   const double u = std::min(0.5, std::max(1e-12, pivot_threshold));
   negative_ = rank_ = delayed_ = two_by_two_ = largest_front_ = 0;
   equilibrate(values);
-  std::vector<int> index;
   for (Supernode& s : nodes_)
   {
+    std::vector<int>& index = s.index;  // the front's indices, built in place
     index.clear();
     auto add = [&](int g) {
       if (local_[g] < 0)
@@ -279,7 +279,7 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
       const int a = s.entry_column[t], code = s.entry_row[t];
       const int b = code >= 0 ? code : first_static - 1 - code;
       F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] +=
-          values[s.entries[t]] * scale_[s.entry_scale[2 * t]] * scale_[s.entry_scale[2 * t + 1]];
+          values[s.entries[t]] * scale_[s.entry_global[2 * t]] * scale_[s.entry_global[2 * t + 1]];
     }
     for (const int c : s.children)
     {
@@ -300,10 +300,9 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
       }
       child.contribution.clear();
     }
-    s.index = index;
     for (const int g : index)
       local_[g] = -1;
-    if (!eliminateFront(s, nf, nfs, root || nf == nfs, u))
+    if (!eliminateFront(s, nf, nfs, nf == nfs, u))
       return Status::Singular;
     delayed_ += static_cast<int>(s.delayed.size());
     rank_ += s.pivots;

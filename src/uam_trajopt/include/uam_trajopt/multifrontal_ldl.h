@@ -60,7 +60,7 @@ private:
     /// per entry: local position of its column, and of its row (>= 0 one of the columns, < 0
     /// static row -1 - code, placed after the fully-summed block)
     std::vector<int> entry_column, entry_row;
-    std::vector<int> entry_scale;  ///< per entry: its global row and column (the scaling factors)
+    std::vector<int> entry_global;  ///< per entry: its global row and column (for the scaling)
     // numeric data of the last factorization
     std::vector<int> index;      ///< front indices in pivot order (pivots first)
     int pivots = 0;              ///< eliminated here
