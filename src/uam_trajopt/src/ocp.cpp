@@ -1264,13 +1264,15 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     app->Options()->SetStringValue("linear_solver", "ma27");
   }
   else
-    app->Options()->SetStringValue("linear_solver", options.linear_solver);
+  {
+    app->Options()->SetStringValue("linear_solver", "mumps");
+    // QAMD ordering (MUMPS ICNTL(7) = 6; it detects the dense rows of the phase durations): 10-30 %
+    // faster factorizations than the automatic choice on the EHang grid, same iterations and results
+    app->Options()->SetIntegerValue("mumps_pivot_order", 6);
+  }
   app->Options()->SetStringValue("hessian_approximation",
                                  options.hessian == HessianMode::Exact ? "exact" : "limited-memory");
   app->Options()->SetStringValue("mu_strategy", options.mu_strategy);
-  // QAMD ordering (MUMPS ICNTL(7) = 6; it detects the dense rows of the phase durations): 10-30 %
-  // faster factorizations than the automatic choice on the EHang grid, same iterations and results
-  app->Options()->SetIntegerValue("mumps_pivot_order", 6);
   for (const auto& kv : options.ipopt_options)
   {
     char* end = nullptr;
