@@ -267,6 +267,17 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   return ph;
 }
 
+/// Fastest steady VRS-safe glide that loses `drop_m` over `distance_m` [m/s], at most `v_max`:
+/// V sin(alpha) <= 0 in steady flight needs -V_h >= V_x D_x / (m g), so the altitude lost over the
+/// distance is at least distance V_x^2 (0.5 rho C_D F_x) / (m g).
+double glideSpeed(const um::MultirotorModel& m, double drop_m, double distance_m, double v_max)
+{
+  const um::MultirotorParams& p = m.params();
+  const double k = 0.5 * m.density(0.0) * p.drag_coefficient * p.flat_plate_front_m2;
+  const double v = std::sqrt(std::max(0.0, drop_m) * m.weight_N() / std::max(1e-6, distance_m * k));
+  return std::max(1.0, std::min(v_max, v));
+}
+
 void fix(Eigen::VectorXd& lo, Eigen::VectorXd& hi, int i, double v)
 {
   lo(i) = v;
@@ -628,16 +639,45 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
     d.guess_end = end;
     return d;
   };
+  // hover above the pad at altitude_m for a free duration (>= 0)
+  auto padHover = [&](double altitude_m, double duration) {
+    PhaseBuild hv = phaseBuild(FlightPhase::Hover, PhaseShape::Hover, 0);
+    hv.altitude_m = altitude_m;
+    hv.x_m = D;
+    hv.duration_lower = 0.0;
+    hv.duration_upper = Tmax;
+    hv.guess_duration = std::max(0.0, duration);
+    hv.guess_start = hv.guess_end = Eigen::Vector4d(D, altitude_m, 0.0, 0.0);
+    return hv;
+  };
+  // A descent from a fixed TOD cannot climb (V sin(alpha) <= 0), and the fastest steady glide over
+  // the fixed distance (glideSpeed: about 10 m/s for the EHang) absorbs only so much time; the rest
+  // is spent stopped or sinking slowly. So the descent may arrive early and hold over the fix until
+  // the RTA, a hover phase of free duration >= 0: the delay the glide does not absorb is then a phase
+  // duration, not a stop that Ipopt has to move across the descent's mesh (CONOP 2 at 25-30 min:
+  // 200-300 RTA-solve iterations without it, about 20 with). Guess: that glide, then the hover for
+  // the rest of the `available` seconds (RTA solves only).
+  auto fixedTodDescent = [&](double available) {
+    const double glide = std::min(available, std::max(60.0, d3 / glideSpeed(*model, h0 - hf, d3, V0)));
+    b.push_back(freeDescent(D - d3, V0, glide));
+    if (objective == OcpObjective::Energy)
+      b.push_back(padHover(hf, available - glide));
+  };
   const double t_cruise_tod = (D - d3) / std::max(1.0, V0);
   switch (conop)
   {
     case Conop::Free:
     case Conop::DescentAbsorbs:
-    case Conop::FixedTod:
     {
       const PhaseShape shape = conop == Conop::Free ? PhaseShape::Free : PhaseShape::LevelFixed;
       b.push_back(cruise(shape, D - d3, V0, t_cruise_tod));
       b.push_back(freeDescent(D - d3, V0, std::max(60.0, T - t_cruise_tod)));
+      break;
+    }
+    case Conop::FixedTod:
+    {
+      b.push_back(cruise(PhaseShape::LevelFixed, D - d3, V0, t_cruise_tod));
+      fixedTodDescent(std::max(60.0, T - t_cruise_tod));
       break;
     }
     case Conop::CruiseAbsorbs:
@@ -656,14 +696,7 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
       tr.guess_start = Eigen::Vector4d(x_dec, h0, V0, 0.0);
       tr.guess_end = Eigen::Vector4d(D, h0, 0.0, 0.0);
       b.push_back(tr);
-      PhaseBuild hv = phaseBuild(FlightPhase::Hover, PhaseShape::Hover, 0);
-      hv.altitude_m = h0;
-      hv.x_m = D;
-      hv.duration_lower = 0.0;
-      hv.duration_upper = Tmax;
-      hv.guess_duration = std::max(0.0, T - b[0].guess_duration - m.transition_s - m.vertical_descent_s);
-      hv.guess_start = hv.guess_end = Eigen::Vector4d(D, h0, 0.0, 0.0);
-      b.push_back(hv);
+      b.push_back(padHover(h0, T - b[0].guess_duration - m.transition_s - m.vertical_descent_s));
       b.push_back(verticalDescent());
       break;
     }
@@ -672,7 +705,7 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
       const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
       const double delay_half = 0.5 * (T - t_nc - t_nd);
       b.push_back(cruise(PhaseShape::LevelFree, D - d3, V0, std::max(10.0, t_nc + delay_half)));
-      b.push_back(freeDescent(D - d3, V0, std::max(60.0, t_nd + delay_half)));
+      fixedTodDescent(std::max(60.0, t_nd + delay_half));
       break;
     }
   }
@@ -693,10 +726,12 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
   }
   if (conop == Conop::Split)
   {
-    // equal split of the delay: (T_c - t_nc) - (T_d - t_nd) = 0
+    // equal split of the delay: (T_c - t_nc) - (T_d + T_hover - t_nd) = 0
     const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
     LinearEventConstraint split;
-    split.terms = {{0, EndpointKind::Duration, 0, 1.0}, {1, EndpointKind::Duration, 0, -1.0}};
+    split.terms = {{0, EndpointKind::Duration, 0, 1.0}};
+    for (size_t i = 1; i < f.problem.phases.size(); ++i)
+      split.terms.push_back({static_cast<int>(i), EndpointKind::Duration, 0, -1.0});
     split.lower = split.upper = t_nc - t_nd;
     split.scale = std::max(1.0, T);
     f.problem.events.push_back(split);

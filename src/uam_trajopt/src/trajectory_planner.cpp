@@ -360,8 +360,8 @@ void postProcess(const FlightOcp& f, const OcpSolution& sol, double x_fix_m, dou
     res.tod_time_s = res.profile.back().t;
     res.tod_x_m = res.profile.back().x;
   }
-  // re-integration: the RK4 end state against the fix (altitude from the last phase, along-track
-  // position from the last phase that carries it)
+  // re-integration: the RK4 end state against the fix (altitude and along-track position each from
+  // the last phase that carries it: a phase that holds one constant shows no error of its own)
   double x_end = 0.0, h_end = 0.0;
   for (size_t i = 0; i < sol.phases.size(); ++i)
   {
@@ -377,7 +377,8 @@ void postProcess(const FlightOcp& f, const OcpSolution& sol, double x_fix_m, dou
     }
     if (!mapper || mapper->carriesAlongTrack())
       x_end = x;
-    h_end = h;
+    if (!mapper || mapper->carriesAltitude())
+      h_end = h;
   }
   res.reintegration_error_distance_m = std::isfinite(x_fix_m) ? std::fabs(x_end - x_fix_m) : 0.0;
   res.reintegration_error_altitude_m = std::fabs(h_end - h_fix_m);

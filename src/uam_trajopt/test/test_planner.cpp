@@ -121,9 +121,9 @@ TEST(Planner, Conop0IsALowerBoundAndBookkeepingIsConsistent)
   EXPECT_GT(c4.phaseDuration(FlightPhase::Hover), 300.0);  // the delay is hovered away
 }
 
-// CONOP 2 at 25 min: the stop after the TOD and the 10 m/s glide that follows leave the RK4
-// re-integration (SPEC 3: within 2 m of the fix altitude and 1 % of the distance) off by about 6 m
-// on the uniform mesh; mesh refinement brings it within both, at the same energy (0.1 %), and a
+// CONOP 2 at 25 min: the 10 m/s glide and its flare to the fix leave the RK4 re-integration
+// (SPEC 3: within 2 m of the fix altitude and 1 % of the distance) off by about 2.3 m on the
+// uniform mesh; mesh refinement brings it within both, at the same energy (0.1 %), and a
 // warm re-solve after a 10 s RTA change keeps the refined mesh (direct primal-dual warm start).
 TEST(Planner, MeshRefinementBringsTheReintegrationWithinTheSpecTolerance)
 {
@@ -147,6 +147,33 @@ TEST(Planner, MeshRefinementBringsTheReintegrationWithinTheSpecTolerance)
   ASSERT_TRUE(warm.solution && refined.solution);
   EXPECT_EQ(warm.solution->phases.back().node_tau.size(), refined.solution->phases.back().node_tau.size());
   EXPECT_LT(warm.iterations, refined.iterations / 3);
+}
+
+// CONOP 2 (fixed TOD): the descent cannot climb and its fastest steady glide over the 9445 m takes
+// about 950 s, so a later RTA hovers the rest over the fix. That hover is its own phase: at 25 and
+// 30 min the glide is the same (within 1 s and 0.1 % of its energy) and the hover 300 s longer.
+// The fix altitude check is the descent's own re-integrated end (the hover holds the altitude
+// constant and so cannot show an error).
+TEST(Planner, FixedTodDescentHoversTheRemainingDelayOverTheFix)
+{
+  const TrajectoryResult early = planner().plan(ehang(2, 1500));
+  const TrajectoryResult late = planner().plan(ehang(2, 1800));
+  for (const TrajectoryResult* r : {&early, &late})
+  {
+    ASSERT_EQ(r->status, PlanStatus::Optimal) << r->message;
+    ASSERT_EQ(r->phases.size(), 3u);
+    EXPECT_EQ(r->phases[1].phase, FlightPhase::Descent);
+    EXPECT_EQ(r->phases[2].phase, FlightPhase::Hover);
+    ASSERT_TRUE(r->solution);
+    const double descent_end_h_m = r->solution->phases[1].reintegrated_final_state(1);  // [x, h, ...]
+    EXPECT_NEAR(r->reintegration_error_altitude_m, std::fabs(descent_end_h_m - 5.0), 1e-9);
+    EXPECT_GT(r->reintegration_error_altitude_m, 0.0);
+    EXPECT_LE(r->reintegration_error_altitude_m, 2.0);
+  }
+  EXPECT_NEAR(late.phases[1].duration_s, early.phases[1].duration_s, 1.0);
+  EXPECT_NEAR(late.phases[1].energy_J, early.phases[1].energy_J, 1e-3 * early.phases[1].energy_J);
+  EXPECT_NEAR(late.phases[2].duration_s - early.phases[2].duration_s, 300.0, 1.0);
+  EXPECT_GT(early.phases[2].duration_s, 100.0);
 }
 
 // CONOP 0 at 28 min refines its mesh twice; carrying the multipliers to the refined mesh (the

@@ -99,6 +99,7 @@ public:
   double alongTrack(const PhaseSolution& phase, int point) const override;
   void alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const override;
   bool carriesAlongTrack() const override { return stateIndex(0) >= 0; }
+  bool carriesAltitude() const override { return stateIndex(1) >= 0; }
 
 private:
   static constexpr int kFullVars = 9, kFullOutputs = 12;  ///< MultirotorPhaseDynamics point / outputs

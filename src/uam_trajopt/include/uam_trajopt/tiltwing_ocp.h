@@ -41,6 +41,7 @@ public:
   double alongTrack(const PhaseSolution& phase, int point) const override;
   void alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const override;
   bool carriesAlongTrack() const override { return kind_ != FlightPhase::Descent; }
+  bool carriesAltitude() const override { return kind_ == FlightPhase::Descent; }
 
 private:
   std::shared_ptr<const uam_vehicle_models::TiltWingModel> model_;

@@ -184,6 +184,8 @@ public:
   virtual void alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const = 0;
   /// False if the phase's states do not include the along-track position (it is a constant).
   virtual bool carriesAlongTrack() const { return true; }
+  /// False if the phase's states do not include the altitude (it is a constant).
+  virtual bool carriesAltitude() const { return true; }
 };
 
 /// Builds and solves the arrival OCPs. Thread-safe: plan() may run concurrently.
