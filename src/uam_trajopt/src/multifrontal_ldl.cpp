@@ -14,6 +14,23 @@ void MultifrontalLdl::analyse(int n, const std::vector<int>& row, const std::vec
   col_ = col;
   ordered_ = false;
   nodes_.clear();
+  // the entries grouped by their lower-triangle column, for equilibrate()
+  const int nnz = static_cast<int>(row.size());
+  by_column_start_.assign(n + 1, 0);
+  for (int k = 0; k < nnz; ++k)
+    ++by_column_start_[std::min(row[k], col[k]) + 1];
+  for (int j = 0; j < n; ++j)
+    by_column_start_[j + 1] += by_column_start_[j];
+  by_column_row_.resize(nnz);
+  by_column_entry_.resize(nnz);
+  std::vector<int> next(by_column_start_.begin(), by_column_start_.end() - 1);
+  for (int k = 0; k < nnz; ++k)
+  {
+    const int t = next[std::min(row[k], col[k])]++;
+    by_column_row_[t] = std::max(row[k], col[k]);
+    by_column_entry_[t] = k;
+  }
+  by_column_abs_.resize(nnz);
 }
 
 /// Minimum degree on the explicit elimination graph. A node whose diagonal is zero (a constraint
@@ -216,17 +233,29 @@ void MultifrontalLdl::order(const double* values)
 /// pivot tolerance (1e-6 .. 1e-4) delayed most pivots to a root front of 1000 rows.
 void MultifrontalLdl::equilibrate(const double* values)
 {
+  // symmetric Ruiz scaling in the max norm, three passes: s_i /= sqrt(max_j |s_i a_ij s_j|).
+  // The entries are walked column by column of the lower triangle, so a column's maximum stays in
+  // a register and the absolute values are read in order.
+  const int nnz = static_cast<int>(by_column_entry_.size());
+  for (int t = 0; t < nnz; ++t)
+    by_column_abs_[t] = std::fabs(values[by_column_entry_[t]]);
   scale_.assign(n_, 1.0);
   largest_.resize(n_);
   for (int pass = 0; pass < 3; ++pass)
   {
     std::fill(largest_.begin(), largest_.end(), 0.0);
-    for (size_t k = 0; k < row_.size(); ++k)
+    for (int j = 0; j < n_; ++j)
     {
-      const int i = row_[k], j = col_[k];
-      const double v = std::fabs(values[k]) * scale_[i] * scale_[j];
-      largest_[i] = std::max(largest_[i], v);
-      largest_[j] = std::max(largest_[j], v);
+      const double sj = scale_[j];
+      double column_max = largest_[j];
+      for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
+      {
+        const int i = by_column_row_[t];
+        const double v = by_column_abs_[t] * scale_[i] * sj;
+        column_max = std::max(column_max, v);
+        largest_[i] = std::max(largest_[i], v);
+      }
+      largest_[j] = std::max(largest_[j], column_max);
     }
     for (int i = 0; i < n_; ++i)
       if (largest_[i] > 0.0 && std::isfinite(largest_[i]))

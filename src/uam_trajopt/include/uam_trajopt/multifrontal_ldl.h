@@ -81,6 +81,10 @@ private:
   bool ordered_ = false;
   std::vector<Supernode> nodes_;
   std::vector<int> local_;  ///< global -> local index of the front being assembled (-1 if none)
+  /// the pattern grouped by lower-triangle column j: entries [start[j], start[j+1]) with their
+  /// row (>= j) and pattern index, and a buffer of their absolute values (equilibrate())
+  std::vector<int> by_column_start_, by_column_row_, by_column_entry_;
+  std::vector<double> by_column_abs_;
   std::vector<double> scale_;  ///< symmetric equilibration S of the last factorization
   std::vector<double> largest_;  ///< equilibrate(): the largest scaled entry of each row
   std::vector<double> front_;
