@@ -269,7 +269,8 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
 
 /// Fastest steady VRS-safe glide that loses `drop_m` over `distance_m` [m/s], at most `v_max`:
 /// V sin(alpha) <= 0 in steady flight needs -V_h >= V_x D_x / (m g), so the altitude lost over the
-/// distance is at least distance V_x^2 (0.5 rho C_D F_x) / (m g).
+/// distance is at least distance V_x^2 (0.5 rho C_D F_x) / (m g). At sea-level density: an initial
+/// guess, not a bound.
 double glideSpeed(const um::MultirotorModel& m, double drop_m, double distance_m, double v_max)
 {
   const um::MultirotorParams& p = m.params();
