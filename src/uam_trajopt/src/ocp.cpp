@@ -654,14 +654,18 @@ public:
 
   /// Stops a solve that has stayed in Ipopt's feasibility restoration for more than
   /// SolverOptions::max_restoration_iterations iterations in a row (an infeasible request wanders
-  /// there until the CPU limit; feasible ones leave it within tens of iterations).
+  /// there until the CPU limit; feasible ones leave it within tens of iterations), or for more than
+  /// max_total_restoration_iterations in all.
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override
   {
-    restoration_run_ = mode == Ipopt::RestorationPhaseMode ? restoration_run_ + 1 : 0;
-    if (opt_.max_restoration_iterations > 0 && restoration_run_ > opt_.max_restoration_iterations)
+    const bool restoring = mode == Ipopt::RestorationPhaseMode;
+    restoration_run_ = restoring ? restoration_run_ + 1 : 0;
+    restoration_total_ += restoring ? 1 : 0;
+    if ((opt_.max_restoration_iterations > 0 && restoration_run_ > opt_.max_restoration_iterations) ||
+        (opt_.max_total_restoration_iterations > 0 && restoration_total_ > opt_.max_total_restoration_iterations))
     {
       sol_.stopped_in_restoration = true;
       return false;
@@ -802,7 +806,8 @@ private:
   Layout L_;
   std::vector<std::vector<double>> out_, jac_;
   bool evaluated_ = false;
-  int restoration_run_ = 0;  // consecutive iterations in the restoration phase
+  int restoration_run_ = 0;    // consecutive iterations in the restoration phase
+  int restoration_total_ = 0;  // iterations in the restoration phase in all
   bool carry_multipliers_ = false;
 };
 
@@ -1340,8 +1345,11 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   sol.status = mapStatus(status);
   sol.message = ipoptStatusText(status);
   if (sol.stopped_in_restoration)
-    sol.message = "stopped after " + std::to_string(options.max_restoration_iterations) +
-                  " iterations in Ipopt's restoration phase (no feasible point found)";
+    sol.message = "stopped in Ipopt's restoration phase (no feasible point found) after " +
+                  std::to_string(options.max_restoration_iterations) + " iterations there in a row" +
+                  (options.max_total_restoration_iterations > 0
+                       ? " or " + std::to_string(options.max_total_restoration_iterations) + " in all"
+                       : std::string());
   sol.structure = structureOf(problem);
   if (Ipopt::IsValid(app->Statistics()))
     sol.iterations = app->Statistics()->IterationCount();

@@ -182,13 +182,13 @@ public:
   int iterations = 0;
 
   /// One Ipopt solve; warm_from_coarser_mesh: `warm` solves this problem on a coarser mesh.
-  /// restoration_limit >= 0 overrides SolverOptions::max_restoration_iterations.
+  /// total_restoration_limit > 0 sets SolverOptions::max_total_restoration_iterations.
   OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr, bool warm_from_coarser_mesh = false,
-                    int restoration_limit = -1)
+                    int total_restoration_limit = 0)
   {
     SolverOptions so = opt.solver;
-    if (restoration_limit >= 0)
-      so.max_restoration_iterations = restoration_limit;
+    if (total_restoration_limit > 0)
+      so.max_total_restoration_iterations = total_restoration_limit;
     so.warm_start = warm;
     so.warm_start_from_coarser_mesh = warm_from_coarser_mesh;
     OcpSolution s = solveOcp(p, so);
@@ -436,7 +436,10 @@ void refineUntilReintegrationHolds(PlanContext& ctx, const FlightOcp& f, double 
 /// The RTA solve and its answer: the post-processed trajectory when Ipopt succeeds; otherwise
 /// INFEASIBLE_RTA if the RTA is before the earliest feasible arrival (computed now if needed),
 /// else Ipopt's status and text.
-/// Restoration iterations in a row that end a tentative RTA solve (solveRta, maybe_infeasible).
+/// Restoration iterations (in all) that end a tentative RTA solve (solveRta, maybe_infeasible).
+/// Infeasible fixed-pitch requests went in and out of restoration, never 5 iterations in a row,
+/// for 195-245 iterations before a limit of 5 in a row stopped them (CONOP 0 at 21-23 min; 18-44
+/// restoration iterations in all); no feasible grid request enters restoration.
 constexpr int kTentativeRestorationIterations = 5;
 
 template <class Earliest>
@@ -452,7 +455,7 @@ void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, dou
   // restoration (where infeasible requests end up and feasible grid requests never go): a
   // feasible one is solved at once, without first solving its earliest arrival; one that fails
   // is judged by the earliest arrival, and solved again in full if that says it is feasible.
-  OcpSolution sol = ctx.solve(f.problem, warm, false, maybe_infeasible ? kTentativeRestorationIterations : -1);
+  OcpSolution sol = ctx.solve(f.problem, warm, false, maybe_infeasible ? kTentativeRestorationIterations : 0);
   if (maybe_infeasible && !sol.ok() && !beforeEarliest())
     sol = ctx.solve(f.problem, warm);
   res.rta_solve_time_s = sol.solve_time_s;

@@ -167,7 +167,8 @@ TEST(NonUniformMesh, EqualFractionsAreTheUniformMesh)
 }
 
 // The double integrator with |u| <= 1 cannot cover x = 1 in 1 s from rest to rest (at most 0.25):
-// Ipopt goes into feasibility restoration, and max_restoration_iterations stops it there.
+// Ipopt goes into feasibility restoration, and max_restoration_iterations (in a row) or
+// max_total_restoration_iterations (in all) stops it there.
 TEST(StandardProblems, RestorationLimitStopsAnInfeasibleSolve)
 {
   StandardProblem sp;
@@ -182,6 +183,13 @@ TEST(StandardProblems, RestorationLimitStopsAnInfeasibleSolve)
   EXPECT_FALSE(sol.ok());
   EXPECT_TRUE(sol.stopped_in_restoration) << sol.message;
   EXPECT_NE(sol.message.find("restoration"), std::string::npos) << sol.message;
+  // the budget in all (the planner's tentative solves) stops it too, without the one in a row
+  options.max_restoration_iterations = 0;
+  options.max_total_restoration_iterations = 3;
+  const OcpSolution total = solveOcp(sp.problem, options);
+  EXPECT_FALSE(total.ok());
+  EXPECT_TRUE(total.stopped_in_restoration) << total.message;
+  EXPECT_NE(total.message.find("3 in all"), std::string::npos) << total.message;
 }
 
 TEST(NonUniformMesh, BadIntervalFractionsAreRejected)

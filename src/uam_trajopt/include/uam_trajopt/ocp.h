@@ -181,6 +181,9 @@ struct SolverOptions
   /// restoration phase; 0 = no limit. Infeasible early-RTA requests used to wander there for
   /// thousands of iterations (EHang fixed pitch, CONOP 1 at 23 min: 8 s).
   int max_restoration_iterations = 200;
+  /// Stop (status Failed) after this many iterations in the restoration phase in all, in a row or
+  /// not; 0 = no limit. For tentative solves of requests that may be infeasible (the planner).
+  int max_total_restoration_iterations = 0;
   int print_level = 0;
   /// KKT linear solver: "multifrontal" (MultifrontalLdl through Ipopt's MA27 interface,
   /// ipopt_linear_solver.h; 2-8x faster factorizations than MUMPS here) or "mumps".
@@ -236,7 +239,8 @@ struct OcpSolution
   double objective = 0.0;
   int iterations = 0;
   double solve_time_s = 0.0;
-  bool stopped_in_restoration = false;  ///< stopped by SolverOptions::max_restoration_iterations
+  /// stopped by SolverOptions::max_restoration_iterations or max_total_restoration_iterations
+  bool stopped_in_restoration = false;
   double max_defect = 0.0;              ///< largest scaled collocation defect
   double max_constraint_violation = 0.0;  ///< largest unscaled constraint violation
   std::vector<PhaseSolution> phases;
