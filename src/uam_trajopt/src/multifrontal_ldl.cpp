@@ -182,6 +182,7 @@ void MultifrontalLdl::order(const double* values)
     nodes_.back().columns.push_back(v);
     node_of[v] = static_cast<int>(nodes_.size()) - 1;
   }
+  amalgamate(structure, node_of);
   for (size_t s = 0; s < nodes_.size(); ++s)
   {
     Supernode& sn = nodes_[s];
@@ -225,6 +226,52 @@ void MultifrontalLdl::order(const double* values)
   }
   local_.assign(n, -1);
   ordered_ = true;
+}
+
+/// Relaxed supernodes (Duff and Reid's nemin, Ashcraft and Grimes): a supernode with fewer than
+/// kAmalgamateColumns columns joins its parent when the parent has fewer too. Most fundamental
+/// supernodes of a KKT matrix are single columns (1056 of 1284 on an EHang KKT, n = 3014), and
+/// a front's bookkeeping cost more than its arithmetic; the merged front computes a few zeros.
+/// The child's structure lies in its parent's front, so the merged front is the parent's plus the
+/// child's columns (eliminated first).
+void MultifrontalLdl::amalgamate(const std::vector<std::vector<int>>& structure, std::vector<int>& node_of)
+{
+  const int m = static_cast<int>(nodes_.size());
+  std::vector<int> parent(m, -1), merged_into(m, -1);
+  std::vector<size_t> columns(m);
+  for (int s = 0; s < m; ++s)
+  {
+    const std::vector<int>& rows = structure[nodes_[s].columns.back()];
+    parent[s] = rows.empty() ? -1 : node_of[rows.front()];
+    columns[s] = nodes_[s].columns.size();
+  }
+  for (int s = 0; s < m; ++s)  // children before parents: a parent comes later in the order
+  {
+    const int p = parent[s];
+    if (p >= 0 && columns[s] < kAmalgamateColumns && columns[p] < kAmalgamateColumns)
+    {
+      merged_into[s] = p;
+      columns[p] += columns[s];
+    }
+  }
+  std::vector<int> representative(m), new_index(m, -1);
+  for (int s = m - 1; s >= 0; --s)
+    representative[s] = merged_into[s] < 0 ? s : representative[merged_into[s]];
+  std::vector<Supernode> merged;
+  for (int s = 0; s < m; ++s)
+    if (merged_into[s] < 0)
+    {
+      new_index[s] = static_cast<int>(merged.size());
+      merged.emplace_back();
+    }
+  for (int s = 0; s < m; ++s)  // columns in pivot order: the absorbed children's first
+  {
+    Supernode& into = merged[new_index[representative[s]]];
+    into.columns.insert(into.columns.end(), nodes_[s].columns.begin(), nodes_[s].columns.end());
+  }
+  for (int& node : node_of)
+    node = new_index[representative[node]];
+  nodes_.swap(merged);
 }
 
 /// Symmetric equilibration S A S, S = diag(s) > 0 (Ruiz: s_i /= sqrt(max_j |(S A S)_ij|), three

@@ -12,6 +12,7 @@
 /// interface (ipopt_linear_solver.h).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace uam_trajopt
@@ -73,6 +74,8 @@ private:
   };
 
   void order(const double* values);
+  void amalgamate(const std::vector<std::vector<int>>& structure, std::vector<int>& node_of);
+  static constexpr std::size_t kAmalgamateColumns = 8;  ///< amalgamate(): nemin
   void equilibrate(const double* values);
   bool eliminateFront(Supernode& s, int nf, int nfs, bool all_summed, double u);
 
