@@ -154,7 +154,7 @@ struct MeshSizes
   int max_intervals = 150;
   std::vector<int> fixed;  ///< if sized like the phases: intervals per phase (warm starts)
   /// Rate regularization weights [W/(rad/s)^2] and [W/(N/s)^2] (0 = derive from hover power:
-  /// a rate of 0.02 rad/s, or 1 % of the weight per second, costs 1 % of hover power).
+  /// a rate of 0.02 rad/s, or 1 % of the weight per second, costs 2 % of hover power).
   double pitch_rate_weight = 0.0;
   double thrust_rate_weight = 0.0;
   int intervalsFor(double duration_s, size_t phase) const;
