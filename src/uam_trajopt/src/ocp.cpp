@@ -1345,11 +1345,15 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   sol.status = mapStatus(status);
   sol.message = ipoptStatusText(status);
   if (sol.stopped_in_restoration)
-    sol.message = "stopped in Ipopt's restoration phase (no feasible point found) after " +
-                  std::to_string(options.max_restoration_iterations) + " iterations there in a row" +
-                  (options.max_total_restoration_iterations > 0
-                       ? " or " + std::to_string(options.max_total_restoration_iterations) + " in all"
-                       : std::string());
+  {
+    std::string limits;
+    if (options.max_restoration_iterations > 0)
+      limits = std::to_string(options.max_restoration_iterations) + " iterations there in a row";
+    if (options.max_total_restoration_iterations > 0)
+      limits += (limits.empty() ? "" : " or ") + std::to_string(options.max_total_restoration_iterations) +
+                " in all";
+    sol.message = "stopped in Ipopt's restoration phase (no feasible point found) after " + limits;
+  }
   sol.structure = structureOf(problem);
   if (Ipopt::IsValid(app->Statistics()))
     sol.iterations = app->Statistics()->IterationCount();
