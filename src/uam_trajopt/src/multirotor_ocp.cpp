@@ -667,6 +667,8 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
       b.push_back(padHover(hf, available - glide));
   };
   const double t_cruise_tod = (D - d3) / std::max(1.0, V0);
+  // CONOP 5: nominal cruise and descent times at V_nom, from which the delay is split equally
+  const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
   switch (conop)
   {
     case Conop::Free:
@@ -705,7 +707,6 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
     }
     case Conop::Split:
     {
-      const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
       const double delay_half = 0.5 * (T - t_nc - t_nd);
       b.push_back(cruise(PhaseShape::LevelFree, D - d3, V0, std::max(10.0, t_nc + delay_half)));
       fixedTodDescent(std::max(60.0, t_nd + delay_half));
@@ -730,7 +731,6 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
   if (conop == Conop::Split)
   {
     // equal split of the delay: (T_c - t_nc) - (T_d + T_hover - t_nd) = 0
-    const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
     LinearEventConstraint split;
     split.terms = {{0, EndpointKind::Duration, 0, 1.0}};
     for (size_t i = 1; i < f.problem.phases.size(); ++i)

@@ -433,15 +433,15 @@ void refineUntilReintegrationHolds(PlanContext& ctx, const FlightOcp& f, double 
   }
 }
 
+/// Restoration iterations (in all) that end a tentative RTA solve (solveRta, maybe_infeasible).
+/// Infeasible fixed-pitch requests went in and out of restoration for 195-245 iterations before
+/// they first stayed there 5 in a row (CONOP 0 at 21-23 min; 18-44 restoration iterations in all);
+/// no feasible grid request enters restoration.
+constexpr int kTentativeRestorationIterations = 5;
+
 /// The RTA solve and its answer: the post-processed trajectory when Ipopt succeeds; otherwise
 /// INFEASIBLE_RTA if the RTA is before the earliest feasible arrival (computed now if needed),
 /// else Ipopt's status and text.
-/// Restoration iterations (in all) that end a tentative RTA solve (solveRta, maybe_infeasible).
-/// Infeasible fixed-pitch requests went in and out of restoration, never 5 iterations in a row,
-/// for 195-245 iterations before a limit of 5 in a row stopped them (CONOP 0 at 21-23 min; 18-44
-/// restoration iterations in all); no feasible grid request enters restoration.
-constexpr int kTentativeRestorationIterations = 5;
-
 template <class Earliest>
 void solveRta(PlanContext& ctx, const FlightOcp& f, const OcpSolution* warm, double x_fix_m, double h_fix_m,
               double rta_s, const Earliest& earliest, bool maybe_infeasible = false)
