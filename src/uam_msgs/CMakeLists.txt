@@ -10,6 +10,8 @@ add_message_files(FILES
   Schedule.msg
   Trajectory4DPoint.msg
   Trajectory4D.msg
+  SchedulerEpoch.msg
+  WorkerHeartbeat.msg
 )
 add_service_files(FILES OptimizeTrajectory.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)

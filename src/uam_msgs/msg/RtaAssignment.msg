@@ -3,7 +3,7 @@
 uint8 STATUS_SCHEDULED=0    # RTA within [earliest, latest]
 uint8 STATUS_LATE=1         # the latest time cannot be met: advisory to hold or divert (lateness says by how much)
 uint8 STATUS_WITHDRAWN=2    # the aircraft was withdrawn from the schedule; rta is meaningless
-uint8 STATUS_REJECTED=3     # the request was malformed (message says why); rta is meaningless
+uint8 STATUS_REJECTED=3     # the request was malformed or shed (message says why); rta is meaningless
 
 std_msgs/Header header      # stamp: time the schedule was computed (ROS time); frame_id: "vertiport"
 string aircraft_id
@@ -22,5 +22,8 @@ float64 delay               # rta - eta [s]
 float64 lateness            # max(0, rta - latest) [s]
 bool frozen                 # inside the frozen horizon: will not change any more
 uint32 revision             # increments each time this aircraft's assignment changes
+uint64 scheduler_epoch      # scheduler instance (its start, wall-clock ns since 1970): changes on a restart
+time request_stamp          # header.stamp of the newest request this message answers (zero: unsolicited change)
+uint32 requests_answered    # requests of this aircraft this message answers (several within one batch); 0 = none
 
 VehicleState state          # start state copied from the request (for the trajectory optimizer)

@@ -10,4 +10,7 @@ float64 approach_bearing        # direction from the vertiport to the start poin
 float64 energy                  # total energy [J]
 float64 tod_along_track         # top of descent, along-track from the start [m]
 duration tod_time               # top of descent, time from the start [s]
+uint32 rta_revision             # RtaAssignment.revision this trajectory was planned for (0 = a service call)
+uint64 scheduler_epoch          # RtaAssignment.scheduler_epoch it was planned for (0 = a service call)
+string planner                  # the trajectory worker that planned it (node name)
 Trajectory4DPoint[] points      # samples at a fixed step plus the collocation points, increasing time
