@@ -5,11 +5,17 @@ uint8 STATUS_LATE=1         # the latest time cannot be met: advisory to hold or
 uint8 STATUS_WITHDRAWN=2    # the aircraft was withdrawn from the schedule; rta is meaningless
 uint8 STATUS_REJECTED=3     # the request was malformed or shed (message says why); rta is meaningless
 
+uint8 ADVISORY_NONE=0             # nothing to do beyond flying the RTA
+uint8 ADVISORY_HOLD_OR_DIVERT=1   # LATE: the latest time cannot be met (hold or divert)
+uint8 ADVISORY_DISPLACED=2        # the frozen slot this aircraft held went to a committed aircraft: fly the new rta
+uint8 ADVISORY_COMMIT_REFUSED=3   # another aircraft committed to this slot first: leave the descent, fly the new rta
+
 std_msgs/Header header      # stamp: time the schedule was computed (ROS time); frame_id: "vertiport"
 string aircraft_id
 string vehicle_type
 uint8 status                # one of STATUS_*
 string message              # human-readable reason / detail
+uint8 advisory              # one of ADVISORY_* (docs/reliability.md "Committed slots and conflicts")
 
 time eta                    # ETA at MF1 as requested (ROS time)
 time earliest               # earliest time used by the scheduler (ROS time)
