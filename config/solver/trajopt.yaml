@@ -6,6 +6,11 @@ default_conop: 1               # CONOP for trajectories planned from /uam/rta (0
                                # cruise, delay in the descent (CONOP 0 climbs to ~3 km at late RTAs)
 fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg) variant [false]
 frame_id: vertiport            # frame of Trajectory4D / Path [vertiport]
+# Trajectory workers (docs/reliability.md): N nodes share /uam/rta by rendezvous hashing of the
+# aircraft id over the workers heard on /uam/trajopt_workers.
+heartbeat_period_s: 0.5        # WorkerHeartbeat period [s, wall clock] [0.5]
+worker_timeout_s: 2.0          # a worker silent this long loses its aircraft to the others [s, wall clock] [2.0]
+rta_queue_size: 1000           # /uam/rta subscriber queue: intake never drops a burst [1000]
 config_dir: ""                 # directory with vehicles/ ("" = the repository's config/) [""]
 hessian: exact                 # exact | limited-memory (Ipopt L-BFGS) [exact]
 linear_solver: multifrontal    # KKT solver: multifrontal (uam_trajopt's LDL^T via Ipopt's MA27 interface) | mumps [multifrontal]
@@ -19,6 +24,10 @@ target_interval_s: 15.0        # Hermite-Simpson interval length aimed at [s] [1
 min_intervals: 6               # intervals per phase, lower clamp [6]
 max_intervals: 150             # intervals per phase, upper clamp [150]
 max_time_to_arrival_s: 7200.0  # latest accepted time to arrival [s] [7200]
+max_distance_to_go_m: 500000.0 # longer distance_to_go is BAD_REQUEST [m] [500000]: far beyond every
+                               # configured vehicle's range (EHang 184 ~35 km, Vahana ~100 km)
+min_distance_to_go_m: 100.0    # shorter non-zero distance_to_go is BAD_REQUEST [m] [100]; multirotors also
+                               # need the distance to stop from the initial speed at the pitch bound
 tod_glide_angle_deg: 3.0       # CONOP 2/5 fixed-TOD path angle [deg] [3]
 transition_time_factor: 2.0    # CONOP 4 deceleration lasts factor * V / (g tan(pitch_max)) [2]
 sample_step_s: 1.0             # Trajectory4D sample step (plus the collocation points) [s] [1]

@@ -3,7 +3,7 @@ project(uam_trajopt)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs uam_msgs uam_vehicle_models)
+find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs diagnostic_updater uam_msgs uam_vehicle_models)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED ipopt)
@@ -12,7 +12,7 @@ pkg_check_modules(NLOPT REQUIRED nlopt)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_trajopt_core uam_trajopt_ros
-  CATKIN_DEPENDS roscpp nav_msgs uam_msgs uam_vehicle_models
+  CATKIN_DEPENDS roscpp nav_msgs diagnostic_updater uam_msgs uam_vehicle_models
   DEPENDS EIGEN3
 )
 
@@ -27,6 +27,7 @@ add_library(uam_trajopt_core
   src/mumps_save_size.cpp
   src/multifrontal_ldl.cpp
   src/ipopt_linear_solver.cpp
+  src/worker_pool.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -61,6 +62,11 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_planner_test)
     target_link_libraries(${PROJECT_NAME}_planner_test uam_trajopt_core gtest_main)
   endif()
+  catkin_add_gtest(${PROJECT_NAME}_worker_pool_test test/test_worker_pool.cpp test/test_request_validation.cpp)
+  if(TARGET ${PROJECT_NAME}_worker_pool_test)
+    target_link_libraries(${PROJECT_NAME}_worker_pool_test uam_trajopt_core gtest_main)
+  endif()
   find_package(rostest REQUIRED)
   add_rostest(test/trajopt_service.test DEPENDENCIES uam_trajopt_node)
+  add_rostest(test/trajopt_workers.test DEPENDENCIES uam_trajopt_node)
 endif()

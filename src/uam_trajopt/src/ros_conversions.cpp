@@ -1,13 +1,33 @@
-// uam_msgs conversions of the planner's requests and results (SPEC 3 4D placement, SPEC 7).
+// uam_msgs conversions of the planner's requests and results (4D placement along the approach bearing).
 #include <uam_trajopt/ros_conversions.h>
 
 #include <cmath>
+#include <cstdint>
 
 namespace uam_trajopt
 {
-TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req)
+ros::Time rosTimeFromSec(double seconds)
+{
+  if (!(seconds > 0.0))
+    return ros::Time(0, 0);
+  if (seconds >= kMaxClockTime_s)
+    return ros::Time(static_cast<uint32_t>(kMaxClockTime_s), 0);
+  return ros::Time(seconds);
+}
+
+ros::Time addSecondsClamped(const ros::Time& time, double seconds)
+{
+  const double sum = time.toSec() + seconds;
+  if (!(sum > 0.0) || sum >= kMaxClockTime_s || !(std::fabs(seconds) < 2.0e9))
+    return rosTimeFromSec(sum);
+  return time + ros::Duration(seconds);  // exact in nanoseconds where it can be
+}
+
+TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req, const ros::Time& now)
 {
   TrajectoryRequest r;
+  r.start_time_s = req.start_time.isZero() ? now.toSec() : req.start_time.toSec();
+  r.approach_bearing_rad = req.approach_bearing;
   r.vehicle_type = req.vehicle_type;
   r.conop = req.conop;
   r.distance_m = req.distance_to_go;
@@ -32,22 +52,28 @@ TrajectoryRequest requestFromRta(const uam_msgs::RtaAssignment& a, int conop, bo
   // The trajectory ends at the final fix above the pad: that is the scheduler's landing time
   // (RTA at MF1 plus the vertical descent); older schedulers leave it zero.
   const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
-  r.time_to_arrival_s = (arrival - a.state.header.stamp).toSec();
+  // in integer nanoseconds: a ros::Duration of the difference may overflow (and throw)
+  r.time_to_arrival_s =
+      static_cast<double>(static_cast<std::int64_t>(arrival.toNSec()) - static_cast<std::int64_t>(a.state.header.stamp.toNSec())) *
+      1e-9;
+  r.start_time_s = a.state.header.stamp.toSec();
+  r.approach_bearing_rad = a.state.approach_bearing;
   r.fixed_pitch = fixed_pitch;
   return r;
 }
 
 uam_msgs::Trajectory4D toTrajectory4D(const TrajectoryResult& result, const TrajectoryRequest& request,
-                                      double approach_bearing_rad, const ros::Time& start_time,
-                                      const std::string& aircraft_id, const std::string& frame_id)
+                                      const ros::Time& start_time, const std::string& aircraft_id,
+                                      const std::string& frame_id)
 {
+  const double approach_bearing_rad = request.approach_bearing_rad;
   uam_msgs::Trajectory4D t;
   t.header.stamp = start_time;
   t.header.frame_id = frame_id;
   t.aircraft_id = aircraft_id;
   t.vehicle_type = request.vehicle_type;
   t.conop = static_cast<uint8_t>(request.conop);
-  t.rta = start_time + ros::Duration(request.time_to_arrival_s);
+  t.rta = addSecondsClamped(start_time, request.time_to_arrival_s);
   t.approach_bearing = approach_bearing_rad;
   t.energy = result.energy_J;
   t.tod_along_track = result.tod_x_m;
@@ -87,7 +113,7 @@ nav_msgs::Path toPath(const uam_msgs::Trajectory4D& trajectory)
   {
     geometry_msgs::PoseStamped pose;
     pose.header.frame_id = trajectory.header.frame_id;
-    pose.header.stamp = trajectory.header.stamp + p.time_from_start;
+    pose.header.stamp = addSecondsClamped(trajectory.header.stamp, p.time_from_start.toSec());
     pose.pose.position = p.position;
     pose.pose.orientation.w = 1.0;
     path.poses.push_back(pose);

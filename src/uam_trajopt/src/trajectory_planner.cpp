@@ -62,7 +62,7 @@ double TrajectoryResult::phaseDuration(FlightPhase phase) const
   return d;
 }
 
-std::string validateRequest(const TrajectoryRequest& r)
+std::string validateRequest(const TrajectoryRequest& r, const PlannerOptions& o)
 {
   if (r.vehicle_type.empty())
     return "vehicle_type is empty";
@@ -71,7 +71,8 @@ std::string validateRequest(const TrajectoryRequest& r)
                                                    {"initial_speed", r.initial_speed_mps},
                                                    {"final_altitude", r.final_altitude_m},
                                                    {"time_to_arrival", r.time_to_arrival_s},
-                                                   {"cruise_speed", r.cruise_speed_mps}};
+                                                   {"cruise_speed", r.cruise_speed_mps},
+                                                   {"start_time", r.start_time_s}};
   for (const auto& f : fields)
   {
     if (!std::isfinite(f.second))
@@ -79,8 +80,19 @@ std::string validateRequest(const TrajectoryRequest& r)
     if (f.second < 0.0)
       return std::string(f.first) + " is negative (" + std::to_string(f.second) + ")";
   }
+  if (!std::isfinite(r.approach_bearing_rad))
+    return "approach_bearing is not a finite number";
   if (!(r.time_to_arrival_s > 0.0))
     return "time_to_arrival must be positive";
+  if (r.distance_m > o.max_distance_to_go_m)
+    return "distance_to_go " + std::to_string(r.distance_m) + " m beyond max_distance_to_go_m " +
+           std::to_string(o.max_distance_to_go_m) + " m";
+  if (r.distance_m > 0.0 && r.distance_m < o.min_distance_to_go_m)
+    return "distance_to_go " + std::to_string(r.distance_m) + " m below min_distance_to_go_m " +
+           std::to_string(o.min_distance_to_go_m) + " m";
+  if (r.start_time_s + r.time_to_arrival_s > kMaxClockTime_s)
+    return "start_time + time_to_arrival (" + std::to_string(r.start_time_s + r.time_to_arrival_s) +
+           " s) beyond the largest ROS time " + std::to_string(kMaxClockTime_s) + " s";
   if (r.conop < 0 || r.conop >= kNumConops)
     return "conop " + std::to_string(r.conop) + " is not one of 0..5";
   if (r.cruise_mode != static_cast<int>(CruiseMode::ConstantSpeed) &&
@@ -515,6 +527,10 @@ MultirotorSetup setupMultirotor(const um::VehicleConfig& cfg, const TrajectoryRe
            m.distance_m <= m.fixedTodDistance())
     s.bad = "distance_to_go shorter than the 3 deg TOD distance " + std::to_string(m.fixedTodDistance()) + " m";
   const double a_dec = um::kGravity_mps2 * std::tan(m.pitch_max_rad);
+  const double stopping_m = m.initial_speed_mps * m.initial_speed_mps / (2.0 * std::max(1e-3, a_dec));
+  if (s.bad.empty() && m.distance_m < stopping_m)
+    s.bad = "distance_to_go " + std::to_string(m.distance_m) + " m shorter than the " + std::to_string(stopping_m) +
+            " m needed to stop from initial_speed " + std::to_string(m.initial_speed_mps) + " m/s at the pitch bound";
   m.transition_s = o.transition_time_factor * m.initial_speed_mps / std::max(1e-3, a_dec);
   return s;
 }
@@ -792,7 +808,7 @@ TrajectoryResult TrajectoryPlanner::plan(const TrajectoryRequest& request, const
   const auto start = std::chrono::steady_clock::now();
   TrajectoryResult res;
   PlanContext ctx(options_, *impl_, res);
-  const std::string bad = validateRequest(request);
+  const std::string bad = validateRequest(request, options_);
   if (!bad.empty())
   {
     res.status = PlanStatus::BadRequest;

@@ -90,6 +90,57 @@ class TrajoptServiceTest(unittest.TestCase):
         res = self.call(self.request(vehicle_type="no_such_aircraft"))
         self.assertEqual(res.status, OptimizeTrajectoryResponse.UNKNOWN_VEHICLE)
 
+    def test_nan_and_inf_bearing_are_bad_requests(self):
+        for bearing in (float("nan"), float("inf"), float("-inf")):
+            res = self.call(self.request(approach_bearing=bearing))
+            self.assertEqual(res.status, OptimizeTrajectoryResponse.BAD_REQUEST, (bearing, res.message))
+            self.assertIn("approach_bearing", res.message)
+            self.assertEqual(len(res.trajectory.points), 0)
+
+    def test_distance_beyond_the_maximum_is_bad_request(self):
+        res = self.call(self.request(distance_to_go=1e12))
+        self.assertEqual(res.status, OptimizeTrajectoryResponse.BAD_REQUEST, res.message)
+        self.assertIn("distance_to_go", res.message)
+        self.assertIn("max_distance_to_go_m", res.message)
+
+    def test_distance_too_short_is_bad_request_not_solver_failed(self):
+        res = self.call(self.request(conop=1, distance_to_go=1.0, time_to_arrival=300.0))
+        self.assertEqual(res.status, OptimizeTrajectoryResponse.BAD_REQUEST, res.message)
+        self.assertIn("distance_to_go", res.message)
+        self.assertIn("min_distance_to_go_m", res.message)
+
+    def test_arrival_beyond_the_end_of_ros_time_is_bad_request(self):
+        res = self.call(self.request(start_time=rospy.Time(4294967295 - 100), time_to_arrival=1500.0))
+        self.assertEqual(res.status, OptimizeTrajectoryResponse.BAD_REQUEST, res.message)
+        self.assertIn("start_time", res.message)
+
+    def test_rta_with_nan_bearing_publishes_no_trajectory(self):
+        """An RTA whose state has a NaN bearing is answered by no trajectory (the node logs it); the
+        next good RTA of the same aircraft is planned."""
+        received = []
+        got = threading.Event()
+
+        def on_trajectory(msg):
+            if msg.aircraft_id == "RTA4":
+                received.append(msg)
+                got.set()
+
+        sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
+        pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
+        wait_for_connections(pub, sub)
+        base = rospy.Time.now()
+        pub.publish(rta_assignment("RTA4", base, base + rospy.Duration(1200.0), bearing_rad=float("nan")))
+        pub.publish(rta_assignment("RTA4", base, base + rospy.Duration(1250.0), bearing_rad=float("inf")))
+        self.assertFalse(got.wait(3.0), "a trajectory for a NaN / Inf bearing")
+        pub.publish(rta_assignment("RTA4", base, base + rospy.Duration(1300.0), bearing_rad=1.0))
+        self.assertTrue(got.wait(120.0), "no Trajectory4D for the good RTA")
+        self.assertEqual(len(received), 1)
+        self.assertEqual(received[0].rta, base + rospy.Duration(1300.0))
+        self.assertTrue(all(math.isfinite(p.position.x) and math.isfinite(p.position.y) for p in received[0].points))
+        self.assertEqual(received[0].planner, "/uam_trajopt")
+        sub.unregister()
+        pub.unregister()
+
     def test_too_early_rta_is_infeasible_with_earliest_time(self):
         res = self.call(self.request(time_to_arrival=300.0))
         self.assertEqual(res.status, OptimizeTrajectoryResponse.INFEASIBLE_RTA, res.message)

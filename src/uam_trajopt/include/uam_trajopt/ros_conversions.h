@@ -1,6 +1,7 @@
 /// @file ros_conversions.h
 /// @brief uam_msgs <-> TrajectoryPlanner types, and placing the 2D profile in the vertiport ENU
-/// frame along the approach bearing (SPEC 3, last paragraph). Needs message headers, no master.
+/// frame along the approach bearing. Needs message headers, no master. No function here throws
+/// on an out-of-range time: the requests carry the times, validateRequest() judges them.
 #pragma once
 
 #include <uam_msgs/OptimizeTrajectory.h>
@@ -15,19 +16,29 @@
 
 namespace uam_trajopt
 {
-/// Service request -> planner request (field by field, same units).
-TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req);
+/// ROS time of `seconds`, clamped to the representable range [0, kMaxClockTime_s] (NaN -> 0);
+/// never throws (ros::Time(double) does outside that range).
+ros::Time rosTimeFromSec(double seconds);
+
+/// time + seconds, clamped like rosTimeFromSec (exact ros::Time arithmetic inside the range).
+ros::Time addSecondsClamped(const ros::Time& time, double seconds);
+
+/// Service request -> planner request (field by field, same units); start_time_s is
+/// req.start_time, or `now` when that is zero.
+TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req, const ros::Time& now);
 
 /// Planner request for an RTA assignment: start state from a.state, time to arrival
-/// a.rta - a.state.header.stamp, CONOP and pitch variant from the node's parameters.
+/// (landing_time, or rta when that is zero) - a.state.header.stamp in double seconds, CONOP and
+/// pitch variant from the node's parameters.
 TrajectoryRequest requestFromRta(const uam_msgs::RtaAssignment& a, int conop, bool fixed_pitch);
 
 /// Trajectory4D of a planned profile. The start point lies `result.distance_m` from the
-/// vertiport along `approach_bearing_rad` (ENU, 0 = east, CCW); along-track x maps to
-/// position (D - x) (cos b, sin b), altitude to z. start_time: ROS time of t = 0.
+/// vertiport along request.approach_bearing_rad (ENU, 0 = east, CCW); along-track x maps to
+/// position (D - x) (cos b, sin b), altitude to z. start_time: ROS time of t = 0. rta_revision,
+/// scheduler_epoch and planner stay zero / empty (the caller knows them).
 uam_msgs::Trajectory4D toTrajectory4D(const TrajectoryResult& result, const TrajectoryRequest& request,
-                                      double approach_bearing_rad, const ros::Time& start_time,
-                                      const std::string& aircraft_id, const std::string& frame_id);
+                                      const ros::Time& start_time, const std::string& aircraft_id,
+                                      const std::string& frame_id);
 
 /// nav_msgs/Path of a Trajectory4D (rviz).
 nav_msgs::Path toPath(const uam_msgs::Trajectory4D& trajectory);

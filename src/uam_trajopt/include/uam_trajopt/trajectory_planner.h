@@ -75,7 +75,15 @@ struct TrajectoryRequest
   /// fixed mission duration, altitude initial_altitude -> same, 0.1 m/s at both ends, range
   /// free, level cruise at cruise_speed in between.
   bool fixed_duration_mission = false;
+  /// Direction from the vertiport to the start point [rad] (placement only; must be finite).
+  double approach_bearing_rad = 0.0;
+  /// Start time on the caller's clock (ROS time) [s]: start_time_s + time_to_arrival_s must lie
+  /// within [0, kMaxClockTime_s].
+  double start_time_s = 0.0;
 };
+
+/// Largest representable clock time (ros::Time holds unsigned 32-bit seconds) [s].
+constexpr double kMaxClockTime_s = 4294967295.0;
 
 /// SolverOptions with the exact-Hessian mode (the faster one on the EHang set, README.md).
 inline SolverOptions exactHessian()
@@ -99,6 +107,12 @@ struct PlannerOptions
   double coarse_mesh_factor = 1.0;
   SolverOptions solver = exactHessian();  ///< Ipopt settings (Hessian mode, tolerances, CPU limit)
   double max_time_to_arrival_s = 7200.0; ///< latest accepted RTA (endurance bound) [s]
+  /// Longest accepted distance_to_go [m]: 500 km, far beyond the range of every configured vehicle
+  /// (EHang 184 about 35 km, Vahana about 100 km); longer requests are BAD_REQUEST.
+  double max_distance_to_go_m = 500000.0;
+  /// Shortest accepted non-zero distance_to_go [m] for every vehicle; multirotors further need the
+  /// distance to stop from the initial speed at the pitch bound (BAD_REQUEST below either).
+  double min_distance_to_go_m = 100.0;
   double tod_glide_angle_deg = 3.0;      ///< CONOP 2/5 TOD path angle [deg]
   /// CONOP 4 deceleration to hover lasts transition_time_factor * V / (g tan(pitch_max)) [s].
   double transition_time_factor = 2.0;
@@ -211,8 +225,11 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-/// Nonsense check of a request (NaN, negative distance, unknown CONOP, ...): empty when fine,
-/// else a message naming the field.
-std::string validateRequest(const TrajectoryRequest& request);
+/// Nonsense check of a request at the boundary (shared by the node, the service and the CLI):
+/// NaN/Inf in any float field, negative distance/altitude/speed/time, distance_to_go outside
+/// [options.min_distance_to_go_m, options.max_distance_to_go_m] (0 = vehicle default), unknown
+/// CONOP or cruise mode, start_time_s + time_to_arrival_s outside [0, kMaxClockTime_s].
+/// Empty when fine, else a message naming the field (and the limit).
+std::string validateRequest(const TrajectoryRequest& request, const PlannerOptions& options = PlannerOptions());
 
 }  // namespace uam_trajopt
