@@ -453,11 +453,16 @@ private:
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   {
-    std::size_t queued = 0, in_progress = 0;
+    std::size_t queued = 0, in_progress = 0, owned = 0, live_workers = 0;
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
       queued = order_.size();
       in_progress = in_progress_.size();
+    }
+    {
+      std::lock_guard<std::mutex> lock(pool_mutex_);
+      owned = owned_;
+      live_workers = live_workers_;
     }
     std::lock_guard<std::mutex> lock(stats_mutex_);
     if (callback_errors_ > 0)
@@ -467,8 +472,8 @@ private:
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "planning");
     stat.add("queue length", queued);
     stat.add("in progress", in_progress);
-    stat.add("owned aircraft", owned_);
-    stat.add("live workers", live_workers_);
+    stat.add("owned aircraft", owned);
+    stat.add("live workers", live_workers);
     stat.add("solves ok", solves_ok_);
     stat.add("solves failed", solves_failed_);
     stat.add("trajectories published", planned_count_);
