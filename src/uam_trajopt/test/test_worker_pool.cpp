@@ -251,3 +251,31 @@ INSTANTIATE_TEST_SUITE_P(SeedsAndWorkerCounts, WorkerPoolTest,
                          ::testing::Combine(::testing::Values(1u, 42u, 2026u), ::testing::Values(1, 2, 3, 5, 8)));
 INSTANTIATE_TEST_SUITE_P(SeedsAndWorkerCounts, WorkerPoolTakeoverTest,
                          ::testing::Combine(::testing::Values(1u, 42u, 2026u), ::testing::Values(2, 3, 5, 8)));
+
+TEST(WorkerPool, ARestartedWorkerPlansWhatItOwnsAndNobodyPlanned)
+{
+  // a fresh pool (restart) learns the schedule and the trajectories of the other worker
+  const std::vector<std::string> workers{"/uam_trajopt", "/uam_trajopt_1"};
+  WorkerPool restarted(workers[0]);
+  restarted.heard(workers[1], 100.0);
+  std::mt19937 rng(7);
+  std::set<std::string> expected;
+  for (const auto& id : aircraftIds(rng, 60))
+  {
+    const AssignmentKey key{9, 2};
+    restarted.assignment(id, key, false);
+    const bool mine = rendezvousOwner(workers, id) == workers[0];
+    if (!mine || id.back() % 2 == 0)
+      restarted.planned(id, key);  // planned before the restart (by either worker)
+    else
+      expected.insert(id);
+  }
+  const auto listed = restarted.toPlan(100.5);
+  EXPECT_EQ(std::set<std::string>(listed.begin(), listed.end()), expected);
+  EXPECT_FALSE(expected.empty());
+  // a trajectory for an older revision does not count
+  const std::string id = *expected.begin();
+  restarted.planned(id, AssignmentKey{9, 1});
+  const auto still = restarted.toPlan(100.5);
+  EXPECT_EQ(std::count(still.begin(), still.end(), id), 1);
+}
