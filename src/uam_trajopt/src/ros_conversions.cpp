@@ -53,9 +53,9 @@ TrajectoryRequest requestFromRta(const uam_msgs::RtaAssignment& a, int conop, bo
   // (RTA at MF1 plus the vertical descent); older schedulers leave it zero.
   const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
   // in integer nanoseconds: a ros::Duration of the difference may overflow (and throw)
-  r.time_to_arrival_s =
-      static_cast<double>(static_cast<std::int64_t>(arrival.toNSec()) - static_cast<std::int64_t>(a.state.header.stamp.toNSec())) *
-      1e-9;
+  const std::int64_t arrival_ns = static_cast<std::int64_t>(arrival.toNSec());
+  const std::int64_t start_ns = static_cast<std::int64_t>(a.state.header.stamp.toNSec());
+  r.time_to_arrival_s = static_cast<double>(arrival_ns - start_ns) * 1e-9;
   r.start_time_s = a.state.header.stamp.toSec();
   r.approach_bearing_rad = a.state.approach_bearing;
   r.fixed_pitch = fixed_pitch;

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """rostest: two trajectory workers share the RTAs by rendezvous hashing; when one is SIGKILLed, the
-survivor plans every aircraft's latest revision within worker_timeout_s + the solves."""
+survivor plans every aircraft's latest revision within worker_timeout_s + the solves; with every
+worker dead, a newly started one plans every assignment of the latched schedule."""
 import os
 import signal
+import subprocess
 import threading
 import time
 import unittest
@@ -157,10 +159,7 @@ class TrajoptWorkersTest(unittest.TestCase):
                 self.assertEqual(self.planners(a, 1), [owner(WORKERS, a)], a)
 
         # SIGKILL the victim, then revision 2 for every aircraft
-        master = rosgraph.Master("/test_trajopt_workers")
-        code, _, pid = ServerProxy(rosnode.get_api_uri(master, VICTIM)).getPid("/test_trajopt_workers")
-        self.assertEqual(code, 1)
-        os.kill(pid, signal.SIGKILL)
+        self.kill(VICTIM)
         killed_at = time.time()
         self.publish(aircraft, 2, 1230.0)
         # stated takeover time: the timeout, one heartbeat tick, and every solve of the survivor
@@ -177,6 +176,35 @@ class TrajoptWorkersTest(unittest.TestCase):
                       last - killed_at, takeover_s)
         self.assertLess(last - killed_at, takeover_s)
         self.assertTrue(self.wait_for(lambda: self.live_workers.get(SURVIVOR) == 1, 5.0), self.live_workers)
+
+        # every worker dead; revision 3 only on the latched schedule; a started worker plans it all
+        self.kill(SURVIVOR)
+        now = rospy.Time.now()
+        schedule = Schedule()
+        schedule.header.stamp = now
+        schedule.scheduler_epoch = EPOCH
+        schedule.sequence = 3
+        for i, aircraft_id in enumerate(aircraft):
+            schedule.assignments.append(
+                assignment(aircraft_id, now, now + rospy.Duration(1260.0 + 20.0 * i), 3, i))
+        self.schedule_pub.publish(schedule)
+        restarted = subprocess.Popen(["rosrun", "uam_trajopt", "uam_trajopt_node", "__name:=uam_trajopt_restarted"])
+        try:
+            self.assertTrue(self.wait_for(lambda: all(self.planners(a, 3) for a in aircraft), 60.0),
+                            "the started worker planned not every aircraft from the latched schedule")
+            with self.lock:
+                for a in aircraft:
+                    self.assertEqual(self.planners(a, 3), ["/uam_trajopt_restarted"], a)
+        finally:
+            restarted.terminate()
+            restarted.wait()
+
+    def kill(self, node_name):
+        """SIGKILL a node: its pid from its XML-RPC API (getPid)."""
+        master = rosgraph.Master("/test_trajopt_workers")
+        code, _, pid = ServerProxy(rosnode.get_api_uri(master, node_name)).getPid("/test_trajopt_workers")
+        self.assertEqual(code, 1)
+        os.kill(pid, signal.SIGKILL)
 
 
 if __name__ == "__main__":

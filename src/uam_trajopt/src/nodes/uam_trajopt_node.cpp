@@ -71,7 +71,8 @@ public:
     nh_private_.param("frame_id", frame_id_, std::string("vertiport"));
     if (default_conop_ < 0 || default_conop_ >= kNumConops)
       throw std::invalid_argument("~default_conop must be one of 0..5, got " + std::to_string(default_conop_));
-    const int rta_queue = checkedParam(nh_private_, "rta_queue_size", 1000, [](int v) { return v >= 1; }, "must be >= 1");
+    const int rta_queue =
+        checkedParam(nh_private_, "rta_queue_size", 1000, [](int v) { return v >= 1; }, "must be >= 1");
 
     trajectory_pub_ = nh_.advertise<uam_msgs::Trajectory4D>("/uam/trajectories", 20);
     path_pub_ = nh_private_.advertise<nav_msgs::Path>("path", 20);
@@ -88,8 +89,8 @@ public:
     trajectory_sub_ = intake.subscribe("/uam/trajectories", 1000, &TrajoptNode::onTrajectory, this);
     schedule_sub_ = intake.subscribe("/uam/schedule", 5, &TrajoptNode::onSchedule, this);
     rta_sub_ = intake.subscribe("/uam/rta", static_cast<uint32_t>(rta_queue), &TrajoptNode::onRta, this);
-    heartbeat_timer_ =
-        intake.createWallTimer(ros::WallDuration(pool_.params().heartbeat_period_s), &TrajoptNode::onHeartbeatTimer, this);
+    heartbeat_timer_ = intake.createWallTimer(ros::WallDuration(pool_.params().heartbeat_period_s),
+                                              &TrajoptNode::onHeartbeatTimer, this);
     diagnostics_.setHardwareID(worker_id_);
     diagnostics_.add("trajectory worker", this, &TrajoptNode::diagnose);
     intake_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &intake_queue_);
@@ -275,7 +276,7 @@ private:
       if (!pool_.assignment(a->aircraft_id, key, withdrawn))
         return;  // older than the assignment held
       latest_[a->aircraft_id] = a;
-      owned = !withdrawn && pool_.owns(a->aircraft_id, wallNow());
+      owned = !withdrawn && membershipKnown() && pool_.owns(a->aircraft_id, wallNow());
       if (owned)
         pool_.attempted(a->aircraft_id, key);
     }
@@ -332,7 +333,7 @@ private:
             names += (names.empty() ? "" : " ") + w;
           ROS_INFO_NAMED("uam_trajopt", "%s: %zu live workers: %s", worker_id_.c_str(), live.size(), names.c_str());
         }
-        for (const std::string& id : pool_.toPlan(now))
+        for (const std::string& id : membershipKnown() ? pool_.toPlan(now) : std::vector<std::string>())
         {
           auto it = latest_.find(id);
           if (it == latest_.end())
@@ -351,8 +352,8 @@ private:
       heartbeat_pub_.publish(hb);
       for (const auto& a : take)
       {
-        ROS_INFO_NAMED("uam_trajopt", "%s: takes over %s (revision %u)", worker_id_.c_str(), a->aircraft_id.c_str(),
-                       a->revision);
+        ROS_INFO_NAMED("uam_trajopt", "%s: queues %s (revision %u): owned, no trajectory yet", worker_id_.c_str(),
+                       a->aircraft_id.c_str(), a->revision);
         enqueue(a);
       }
       diagnostics_.update();
@@ -440,6 +441,11 @@ private:
                    a.aircraft_id.c_str(), a.revision, result.energy_J * 1e-6, result.tod_x_m, result.solve_time_s);
   }
 
+  /// False during the first worker_timeout_s after the start: until every live worker has been
+  /// heard, this worker would believe it owns aircraft that others plan. Assignments received
+  /// meanwhile are recorded and queued by the first heartbeat tick after it.
+  bool membershipKnown() const { return wallNow() - start_wall_s_ >= pool_.params().worker_timeout_s; }
+
   void countSolve(const TrajectoryResult& result)
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -526,6 +532,7 @@ private:
 
   ros::NodeHandle nh_, nh_private_;
   const std::string worker_id_;  ///< node name: the hashing key and Trajectory4D.planner
+  const double start_wall_s_ = wallNow();  ///< [s, wall clock]
   std::unique_ptr<TrajectoryPlanner> planner_;
   ros::Publisher trajectory_pub_, path_pub_, heartbeat_pub_;
   ros::ServiceServer service_;
