@@ -24,8 +24,8 @@ target_interval_s: 15.0        # Hermite-Simpson interval length aimed at [s] [1
 min_intervals: 6               # intervals per phase, lower clamp [6]
 max_intervals: 150             # intervals per phase, upper clamp [150]
 max_time_to_arrival_s: 7200.0  # latest accepted time to arrival [s] [7200]
-max_distance_to_go_m: 500000.0 # longer distance_to_go is BAD_REQUEST [m] [500000]: far beyond every
-                               # configured vehicle's range (EHang 184 ~35 km, Vahana ~100 km)
+max_distance_to_go_m: 1.0e6    # longer distance_to_go is BAD_REQUEST [m] [1e6]: beyond what any vehicle
+                               # flies within max_time_to_arrival_s (Vahana at VMO 80 m/s for 2 h: 576 km)
 min_distance_to_go_m: 100.0    # shorter non-zero distance_to_go is BAD_REQUEST [m] [100]; multirotors also
                                # need the distance to stop from the initial speed at the pitch bound
 tod_glide_angle_deg: 3.0       # CONOP 2/5 fixed-TOD path angle [deg] [3]

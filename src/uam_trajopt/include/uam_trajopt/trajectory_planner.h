@@ -107,9 +107,9 @@ struct PlannerOptions
   double coarse_mesh_factor = 1.0;
   SolverOptions solver = exactHessian();  ///< Ipopt settings (Hessian mode, tolerances, CPU limit)
   double max_time_to_arrival_s = 7200.0; ///< latest accepted RTA (endurance bound) [s]
-  /// Longest accepted distance_to_go [m]: 500 km, far beyond the range of every configured vehicle
-  /// (EHang 184 about 35 km, Vahana about 100 km); longer requests are BAD_REQUEST.
-  double max_distance_to_go_m = 500000.0;
+  /// Longest accepted distance_to_go [m]: 1000 km, beyond what any configured vehicle flies within
+  /// max_time_to_arrival_s (Vahana at its VMO of 80 m/s for 2 h: 576 km); longer is BAD_REQUEST.
+  double max_distance_to_go_m = 1.0e6;
   /// Shortest accepted non-zero distance_to_go [m] for every vehicle; multirotors further need the
   /// distance to stop from the initial speed at the pitch bound (BAD_REQUEST below either).
   double min_distance_to_go_m = 100.0;
