@@ -30,6 +30,7 @@ add_library(uam_scheduler_core
   src/io.cpp
   src/traffic.cpp
   src/rta_stability.cpp
+  src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
@@ -57,6 +58,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_io.cpp
     test/test_rta_stability.cpp
     test/test_traffic.cpp
+    test/test_arrival_manager.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
