@@ -12,7 +12,7 @@ exact_time_limit_s: 2.0     # exact method: CBC wall-clock limit per reschedule 
 # A longer horizon lands more aircraft on optimized trajectories at a slightly longer makespan
 # (measured for 120 / 300 / 600 s: README.md, scenario results).
 freeze_horizon_s: 600.0
-timer_period_s: 5.0         # periodic rescheduling, 0 = only on requests [s]
+timer_period_s: 5.0         # periodic step on ROS time (retirement, frozen horizon), 0 = only on requests [s]
 retire_after_s: 60.0        # forget aircraft this long after their landing time [s]
 rta_change_tolerance_s: 0.001  # RTA changes below this are not republished [s]
 # RTA hysteresis (src/uam_scheduler/include/uam_scheduler/rta_stability.h): an aircraft keeps its RTA
@@ -39,3 +39,13 @@ cruise_to_vmo_ratio_winged: 0.625
 latest_margin_min_s: 900.0  # L = ETA + U, U uniform in [min, max] (deterministic per id and seed)
 latest_margin_max_s: 1200.0
 seed: 1
+# Input validation and load (the arrival manager, docs/reliability.md):
+known_vehicle_types: [ehang184, vahana, phantom4]  # accepted vehicle_type names (config/vehicles/); others REJECTED
+max_past_s: 3600.0          # reject eta / earliest / latest / slot_rta older than now - this [s]
+max_future_s: 86400.0       # reject eta / earliest / latest / slot_rta newer than now + this [s]
+max_tracked_aircraft: 10000 # new aircraft beyond this many are shed: REJECTED "capacity: ...", counted, warned
+# Intake and batching: requests queue on their own thread; one reschedule per batch answers them all.
+request_queue_size: 20000   # subscriber queue of /uam/eta_requests [messages]
+rta_queue_size: 20000       # publisher queue of /uam/rta [messages]
+batch_period_s: 0.05        # wall-clock period of the batch step (runs only when requests are queued) [s]
+startup_collect_s: 1.0      # no scheduling during this wall time after start: a re-announcement lands in one batch [s]

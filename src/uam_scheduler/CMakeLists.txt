@@ -6,7 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models)
+find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models diagnostic_updater)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED cbc)
 find_package(yaml-cpp REQUIRED)
@@ -14,7 +14,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_scheduler_core
-  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models
+  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models diagnostic_updater
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${CBC_INCLUDE_DIRS})
@@ -65,4 +65,5 @@ if(CATKIN_ENABLE_TESTING)
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
+  add_rostest(test/scheduler_load.test DEPENDENCIES uam_scheduler_node)
 endif()

@@ -9,6 +9,8 @@
   <depend>roscpp</depend>
   <depend>uam_msgs</depend>
   <depend>uam_vehicle_models</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>yaml-cpp</depend>
   <build_depend>pkg-config</build_depend>
   <depend>coinor-libcbc-dev</depend>

@@ -3,7 +3,10 @@
 the RTAs: separations respected (every pair on a pad, emergent t_v of the leader: wingless 173 s,
 winged 151 s, tolerance 1 ms), windows respected or LATE reported with its lateness (tolerance 1 ms),
 every request answered exactly once per change, withdraw and frozen horizon honoured; dynamic operation:
-FCFS key = earliest announced ETA, a pinned window (earliest == latest) freezes the slot, no RTA before now."""
+FCFS key = earliest announced ETA, ACTION_COMMIT fixes the slot, no RTA before now; bad messages (an ETA
+at the end of ROS time, in 1970, empty / unknown vehicle type, NaN in the state) are answered REJECTED
+naming the problem and the node stays up (same epoch) and schedules the next valid request."""
+import math
 import threading
 import unittest
 
@@ -22,9 +25,9 @@ class SchedulerNodeTest(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.answers = []
         cls.schedule = None
-        rospy.Subscriber("/uam/rta", RtaAssignment, cls.on_rta, queue_size=100)
+        rospy.Subscriber("/uam/rta", RtaAssignment, cls.on_rta, queue_size=10000)
         rospy.Subscriber("/uam/schedule", Schedule, cls.on_schedule, queue_size=10)
-        cls.pub = rospy.Publisher("/uam/eta_requests", EtaRequest, queue_size=100)
+        cls.pub = rospy.Publisher("/uam/eta_requests", EtaRequest, queue_size=10000)
         deadline = rospy.Time.now() + rospy.Duration(20.0)
         while cls.pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
             rospy.sleep(0.1)
@@ -41,7 +44,7 @@ class SchedulerNodeTest(unittest.TestCase):
             cls.schedule = msg
 
     def request(self, aircraft_id, eta_s, vehicle="ehang184", earliest_s=None, latest_s=None,
-                action=EtaRequest.ACTION_UPDATE, vehicle_class=None, priority=0):
+                action=EtaRequest.ACTION_UPDATE, vehicle_class=None, priority=0, slot_rta=None, slot_pad=0):
         msg = EtaRequest()
         msg.header.stamp = rospy.Time.now()
         msg.header.frame_id = "vertiport"
@@ -54,6 +57,9 @@ class SchedulerNodeTest(unittest.TestCase):
         msg.eta = self.t0 + rospy.Duration(eta_s) if eta_s is not None else rospy.Time(0)
         msg.earliest = self.t0 + rospy.Duration(earliest_s) if earliest_s is not None else rospy.Time(0)
         msg.latest = self.t0 + rospy.Duration(latest_s) if latest_s is not None else rospy.Time(0)
+        if slot_rta is not None:
+            msg.slot_rta = slot_rta
+            msg.slot_pad = slot_pad
         return msg
 
     def send_and_collect(self, msg, settle_s=0.4):
@@ -167,7 +173,7 @@ class SchedulerNodeTest(unittest.TestCase):
         return {a.aircraft_id: a for a in self.latest_schedule().assignments}
 
     def test_stability(self):
-        """Dynamic operation: the FCFS key is the earliest announced ETA, a pinned window freezes the
+        """Dynamic operation: the FCFS key is the earliest announced ETA, ACTION_COMMIT fixes the
         slot, and no RTA lies before now. Far from test_requests' aircraft (20000 s on); withdrawn at the end."""
         # b0 first, then s1 and s2 (same class, so their order only follows the FCFS key: 173 s apart).
         self.answered_once(self.request("b0", 20000, earliest_s=20000, latest_s=23000))
@@ -185,10 +191,11 @@ class SchedulerNodeTest(unittest.TestCase):
             self.assertEqual(after[i].pad, before[i].pad, i)
         self.check_schedule(self.latest_schedule())
 
-        # s2 is committed to its slot (earliest == latest == its RTA): frozen there, and a priority
+        # s2 commits to its slot (ACTION_COMMIT with its RTA and pad): frozen there, and a priority
         # arrival that would like that time goes around it.
         slot = (after["s2"].rta - self.t0).to_sec()
-        a, _ = self.answered_once(self.request("s2", slot, earliest_s=slot, latest_s=slot))
+        a, _ = self.answered_once(self.request("s2", slot, action=EtaRequest.ACTION_COMMIT,
+                                               slot_rta=after["s2"].rta, slot_pad=after["s2"].pad))
         self.assertTrue(a.frozen)
         self.assertAlmostEqual(a.rta.to_sec(), after["s2"].rta.to_sec(), delta=TOL)
         self.assertEqual(a.pad, after["s2"].pad)
@@ -207,6 +214,35 @@ class SchedulerNodeTest(unittest.TestCase):
 
         for i in ("b0", "s1", "s2", "p2", "stale"):
             self.answered_once(self.request(i, 20000, action=EtaRequest.ACTION_WITHDRAW), RtaAssignment.STATUS_WITHDRAWN)
+
+    def test_bad_messages(self):
+        """Each malformed request is answered REJECTED with a message naming the problem; the node
+        stays up (same scheduler epoch) and schedules the valid request sent after them."""
+        end_of_time = self.request("bad_end", 0)
+        end_of_time.eta = rospy.Time(4294967295, 0)
+        nineteen_seventy = self.request("bad_1970", 0)
+        nineteen_seventy.eta = rospy.Time(1, 0)
+        nan_state = self.request("bad_nan", 900)
+        nan_state.state.altitude = float("nan")
+        inf_state = self.request("bad_inf", 900)
+        inf_state.state.ground_speed = float("inf")
+        cases = [(end_of_time, "eta"), (nineteen_seventy, "eta"), (self.request("bad_empty", 900, vehicle=""), "vehicle_type"),
+                 (self.request("bad_type", 900, vehicle="zeppelin"), "unknown vehicle_type"),
+                 (nan_state, "state.altitude"), (inf_state, "state.ground_speed")]
+        epochs = set()
+        for msg, named in cases:
+            a, _ = self.answered_once(msg, RtaAssignment.STATUS_REJECTED)
+            self.assertIn(named, a.message)
+            self.assertEqual(a.requests_answered, 1)
+            epochs.add(a.scheduler_epoch)
+        unknown_soc = self.request("good_after_bad", 30000)
+        unknown_soc.state.state_of_charge = float("nan")  # NaN = unknown: allowed
+        a, _ = self.answered_once(unknown_soc, RtaAssignment.STATUS_SCHEDULED)
+        self.assertTrue(math.isnan(a.state.state_of_charge))
+        epochs.add(a.scheduler_epoch)
+        self.assertEqual(len(epochs), 1, "the scheduler restarted")
+        self.answered_once(self.request("good_after_bad", 30000, action=EtaRequest.ACTION_WITHDRAW),
+                           RtaAssignment.STATUS_WITHDRAWN)
 
 
 if __name__ == "__main__":

@@ -1,11 +1,12 @@
 #include "uam_scheduler/scheduler_node.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
+#include <uam_msgs/SchedulerEpoch.h>
 #include <uam_vehicle_models/vehicle.h>
 
 namespace uam_scheduler
@@ -13,8 +14,7 @@ namespace uam_scheduler
 namespace
 {
 const char* kLogger = "uam_scheduler";
-constexpr double kSameTime_s = 1e-3;   // two times closer than this are the same slot [s]
-constexpr size_t kRecentSlots = 8;     // slots remembered per aircraft
+constexpr double kLogPeriod_s = 5.0;  // throttle of repeated warnings [s]
 
 template <typename T>
 T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
@@ -31,11 +31,140 @@ double positiveOrZero(const ros::NodeHandle& nh, const std::string& name, double
     throw std::runtime_error("parameter ~" + name + " must be a finite number >= 0 (got " + std::to_string(v) + ")");
   return v;
 }
+
+int intInRange(const ros::NodeHandle& nh, const std::string& name, int fallback, int low, int high)
+{
+  const int v = param(nh, name, fallback);
+  if (v < low || v > high)
+    throw std::runtime_error("parameter ~" + name + " must be in " + std::to_string(low) + ".." + std::to_string(high) +
+                             " (got " + std::to_string(v) + ")");
+  return v;
+}
+
+ros::Time safeRosTime(double t_s)
+{
+  ros::Time t;
+  return toRosTime(t_s, &t) ? t : ros::Time(0);
+}
+
+double wallNow_s()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }  // namespace
+
+bool toRosTime(double t_s, ros::Time* out)
+{
+  if (!insideRosTimeRange(t_s))
+    return false;
+  double whole = std::floor(t_s);
+  uint64_t nsec = static_cast<uint64_t>(std::llround((t_s - whole) * 1e9));
+  if (nsec >= 1000000000ull)
+  {
+    whole += 1.0;
+    nsec -= 1000000000ull;
+  }
+  if (whole > kRosTimeMax_s)
+    return false;
+  *out = ros::Time(static_cast<uint32_t>(whole), static_cast<uint32_t>(nsec));
+  return true;
+}
+
+std::string validateVehicleState(const uam_msgs::VehicleState& s)
+{
+  const std::pair<const char*, double> fields[] = {
+    { "distance_to_go", s.distance_to_go }, { "along_track", s.along_track },
+    { "altitude", s.altitude },             { "ground_speed", s.ground_speed },
+    { "vertical_speed", s.vertical_speed }, { "approach_bearing", s.approach_bearing },
+    { "position.x", s.position.x },         { "position.y", s.position.y },
+    { "position.z", s.position.z },         { "velocity.x", s.velocity.x },
+    { "velocity.y", s.velocity.y },         { "velocity.z", s.velocity.z },
+    { "power", s.power },                   { "energy_used", s.energy_used },
+  };
+  for (const auto& f : fields)
+    if (!std::isfinite(f.second))
+      return std::string("state.") + f.first + " is not a finite number (" + std::to_string(f.second) + ")";
+  if (std::isinf(s.state_of_charge))
+    return "state.state_of_charge is infinite (NaN means unknown)";
+  return "";
+}
+
+ArrivalRequest toArrivalRequest(const uam_msgs::EtaRequest& msg)
+{
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  ArrivalRequest r;
+  r.aircraft_id = msg.aircraft_id;
+  r.vehicle_type = msg.vehicle_type;
+  r.vehicle_class = msg.vehicle_class;
+  r.priority = msg.priority;
+  r.slot_pad = msg.slot_pad;
+  r.last_revision = msg.last_revision;
+  r.stamp_s = msg.header.stamp.toSec();
+  const bool commit = msg.action == uam_msgs::EtaRequest::ACTION_COMMIT;
+  const auto time = [&](const char* name, const ros::Time& t, double if_zero) {
+    if (t.nsec >= 1000000000u && r.boundary_error.empty())
+      r.boundary_error = std::string(name) + ".nsecs must be < 1e9 (got " + std::to_string(t.nsec) + ")";
+    return t.isZero() ? if_zero : t.toSec();
+  };
+  r.eta_s = time("eta", msg.eta, commit ? kNaN : 0.0);
+  r.earliest_s = time("earliest", msg.earliest, kNaN);
+  r.latest_s = time("latest", msg.latest, kNaN);
+  r.slot_rta_s = commit ? time("slot_rta", msg.slot_rta, 0.0) : kNaN;
+  time("header.stamp", msg.header.stamp, 0.0);
+  switch (msg.action)
+  {
+    case uam_msgs::EtaRequest::ACTION_UPDATE:
+      r.action = RequestAction::Update;
+      break;
+    case uam_msgs::EtaRequest::ACTION_WITHDRAW:
+      r.action = RequestAction::Withdraw;
+      break;
+    case uam_msgs::EtaRequest::ACTION_COMMIT:
+      r.action = RequestAction::Commit;
+      break;
+    default:
+      r.boundary_error = "unknown action " + std::to_string(msg.action);
+  }
+  if (r.boundary_error.empty() && r.action == RequestAction::Update && msg.eta.isZero())
+    r.boundary_error = "eta is zero (required)";
+  if (r.boundary_error.empty() && r.action != RequestAction::Withdraw)
+    r.boundary_error = validateVehicleState(msg.state);
+  return r;
+}
+
+uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::Time& stamp,
+                                        const uam_msgs::VehicleState& state)
+{
+  uam_msgs::RtaAssignment m;
+  m.header.stamp = stamp;
+  m.header.frame_id = "vertiport";
+  m.aircraft_id = out.aircraft_id;
+  m.vehicle_type = out.vehicle_type;
+  m.status = static_cast<uint8_t>(out.status);
+  m.message = out.message;
+  m.advisory = static_cast<uint8_t>(out.advisory);
+  m.eta = safeRosTime(out.eta_s);
+  m.earliest = safeRosTime(out.earliest_s);
+  m.latest = safeRosTime(out.latest_s);
+  m.rta = safeRosTime(out.rta_s);
+  m.landing_time = safeRosTime(out.landing_time_s);
+  m.sequence_position = out.sequence_position;
+  m.pad = out.pad;
+  m.delay = out.delay_s;
+  m.lateness = out.lateness_s;
+  m.frozen = out.frozen;
+  m.revision = out.revision;
+  m.scheduler_epoch = out.scheduler_epoch;
+  m.request_stamp = safeRosTime(out.request_stamp_s);
+  m.requests_answered = out.requests_answered;
+  m.state = state;
+  return m;
+}
 
 SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
 {
-  SchedulerNodeParams p;
+  SchedulerNodeParams node;
+  ArrivalManagerParams& p = node.manager;
   try
   {
     p.rules.mode = parseOperationsMode(param<std::string>(nh, "operations", "emergent"));
@@ -46,12 +175,8 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   {
     throw std::runtime_error(std::string("parameter: ") + e.what());
   }
-  p.rules.num_pads = param(nh, "num_pads", 1);
-  if (p.rules.num_pads < 1 || p.rules.num_pads > 64)
-    throw std::runtime_error("parameter ~num_pads must be in 1..64");
-  p.solver.window_k = param(nh, "window_k", 3);
-  if (p.solver.window_k < 1 || p.solver.window_k > 10)
-    throw std::runtime_error("parameter ~window_k must be in 1..10");
+  p.rules.num_pads = intInRange(nh, "num_pads", 1, 1, 64);
+  p.solver.window_k = intInRange(nh, "window_k", 3, 1, 10);
   p.solver.exact_time_limit_s = positiveOrZero(nh, "exact_time_limit_s", 2.0);
   p.rules.descent_time_s[static_cast<int>(VehicleClass::Wingless)] = positiveOrZero(nh, "descent_time_wingless_s", 173.0);
   p.rules.descent_time_s[static_cast<int>(VehicleClass::Winged)] = positiveOrZero(nh, "descent_time_winged_s", 151.0);
@@ -103,275 +228,294 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
     throw std::runtime_error("parameter ~latest_margin_max_s must be >= ~latest_margin_min_s");
   p.windows.seed = static_cast<uint32_t>(param(nh, "seed", 1));
   p.freeze_horizon_s = positiveOrZero(nh, "freeze_horizon_s", 120.0);
-  p.timer_period_s = positiveOrZero(nh, "timer_period_s", 5.0);
   p.retire_after_s = positiveOrZero(nh, "retire_after_s", 60.0);
   p.rta_change_tolerance_s = positiveOrZero(nh, "rta_change_tolerance_s", 1e-3);
   p.hysteresis.threshold_s = positiveOrZero(nh, "rta_hysteresis_s", p.hysteresis.threshold_s);
   p.sequence_by_earliest_eta = param(nh, "sequence_by_earliest_eta", p.sequence_by_earliest_eta);
-  return p;
+  std::vector<std::string> types;
+  if (nh.getParam("known_vehicle_types", types))
+  {
+    p.known_vehicle_types.clear();
+    for (const std::string& t : types)
+    {
+      if (t.empty())
+        throw std::runtime_error("parameter ~known_vehicle_types must not contain an empty name");
+      p.known_vehicle_types.insert(t);
+    }
+    if (p.known_vehicle_types.empty())
+      throw std::runtime_error("parameter ~known_vehicle_types must name at least one vehicle type");
+  }
+  else if (nh.hasParam("known_vehicle_types"))
+    throw std::runtime_error("parameter ~known_vehicle_types must be a list of vehicle type names");
+  p.max_past_s = positiveOrZero(nh, "max_past_s", p.max_past_s);
+  p.max_future_s = positiveOrZero(nh, "max_future_s", p.max_future_s);
+  p.max_tracked_aircraft = static_cast<size_t>(intInRange(nh, "max_tracked_aircraft", 10000, 1, 1000000));
+  node.timer_period_s = positiveOrZero(nh, "timer_period_s", node.timer_period_s);
+  node.batch_period_s = positiveOrZero(nh, "batch_period_s", node.batch_period_s);
+  if (node.batch_period_s <= 0.0)
+    throw std::runtime_error("parameter ~batch_period_s must be > 0");
+  node.startup_collect_s = positiveOrZero(nh, "startup_collect_s", node.startup_collect_s);
+  node.request_queue_size = intInRange(nh, "request_queue_size", node.request_queue_size, 1, 10000000);
+  node.rta_queue_size = intInRange(nh, "rta_queue_size", node.rta_queue_size, 1, 10000000);
+  try
+  {
+    p.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(std::string("parameter ~") + e.what());
+  }
+  return node;
 }
 
-SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private) : nh_(nh), nh_private_(nh_private)
+SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
+  : nh_(nh), nh_private_(nh_private), updater_(nh, nh_private)
 {
   params_ = loadSchedulerNodeParams(nh_private_);
-  rta_pub_ = nh_.advertise<uam_msgs::RtaAssignment>("/uam/rta", 100);
+  epoch_ns_ = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  manager_ = std::make_unique<ArrivalManager>(params_.manager, epoch_ns_);
+  start_wall_ = ros::WallTime::now();
+
+  rta_pub_ = nh_.advertise<uam_msgs::RtaAssignment>("/uam/rta", params_.rta_queue_size);
   schedule_pub_ = nh_.advertise<uam_msgs::Schedule>("/uam/schedule", 1, true);
-  request_sub_ = nh_.subscribe("/uam/eta_requests", 100, &SchedulerNode::onRequest, this);
+  epoch_pub_ = nh_.advertise<uam_msgs::SchedulerEpoch>("/uam/scheduler_epoch", 1, true);
+  uam_msgs::SchedulerEpoch epoch;
+  epoch.header.stamp = ros::Time::now();
+  epoch.header.frame_id = "vertiport";
+  epoch.epoch = epoch_ns_;
+  epoch.node = ros::this_node::getName();
+  epoch_pub_.publish(epoch);
+
+  updater_.setHardwareID("uam_scheduler");
+  updater_.add("arrival manager", this, &SchedulerNode::diagnose);
+  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &SchedulerNode::onDiagnosticsTimer, this);
+
+  ros::SubscribeOptions ops;
+  ops.initByFullCallbackType<const ros::MessageEvent<uam_msgs::EtaRequest const>&>(
+      "/uam/eta_requests", static_cast<uint32_t>(params_.request_queue_size),
+      [this](const ros::MessageEvent<uam_msgs::EtaRequest const>& event) { onRequest(event); });
+  ops.callback_queue = &intake_queue_;
+  ops.transport_hints = ros::TransportHints().tcpNoDelay();
+  request_sub_ = nh_.subscribe(ops);
+  intake_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &intake_queue_);
+  intake_spinner_->start();
+
+  batch_timer_ = nh_.createWallTimer(ros::WallDuration(params_.batch_period_s), &SchedulerNode::onBatchTimer, this);
   if (params_.timer_period_s > 0.0)
     timer_ = nh_.createTimer(ros::Duration(params_.timer_period_s), &SchedulerNode::onTimer, this);
+  const ArrivalManagerParams& p = params_.manager;
   ROS_INFO_NAMED(kLogger,
-                 "uam_scheduler: %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s, RTA hysteresis %.0f s",
-                 toString(params_.rules.mode).c_str(), params_.rules.num_pads, toString(params_.solver.method).c_str(),
-                 params_.solver.window_k, toString(params_.solver.objective).c_str(), params_.freeze_horizon_s,
-                 params_.hysteresis.threshold_s);
+                 "uam_scheduler: epoch %llu, %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s, RTA "
+                 "hysteresis %.0f s, batch %.3f s, collecting re-announcements for %.1f s",
+                 static_cast<unsigned long long>(epoch_ns_), toString(p.rules.mode).c_str(), p.rules.num_pads,
+                 toString(p.solver.method).c_str(), p.solver.window_k, toString(p.solver.objective).c_str(),
+                 p.freeze_horizon_s, p.hysteresis.threshold_s, params_.batch_period_s, params_.startup_collect_s);
 }
 
-std::string SchedulerNode::validate(const uam_msgs::EtaRequest& msg) const
+SchedulerNode::~SchedulerNode()
 {
-  if (msg.aircraft_id.empty())
-    return "empty aircraft_id";
-  if (msg.action != uam_msgs::EtaRequest::ACTION_UPDATE && msg.action != uam_msgs::EtaRequest::ACTION_WITHDRAW)
-    return "unknown action " + std::to_string(msg.action);
-  if (msg.action == uam_msgs::EtaRequest::ACTION_WITHDRAW)
-    return tracked_.count(msg.aircraft_id) ? "" : "withdraw of unknown aircraft '" + msg.aircraft_id + "'";
-  if (msg.vehicle_class != uam_msgs::EtaRequest::CLASS_WINGLESS && msg.vehicle_class != uam_msgs::EtaRequest::CLASS_WINGED)
-    return "unknown vehicle_class " + std::to_string(msg.vehicle_class);
-  if (msg.eta.isZero())
-    return "eta is zero (required)";
-  if (!msg.earliest.isZero() && !msg.latest.isZero() && msg.earliest > msg.latest)
-    return "earliest > latest";
-  return "";
+  if (intake_spinner_)
+    intake_spinner_->stop();
+  request_sub_.shutdown();
 }
 
-void SchedulerNode::reject(const uam_msgs::EtaRequest& msg, const std::string& reason)
+void SchedulerNode::countCallbackError(const char* where, const std::string& what)
 {
-  ROS_WARN_THROTTLE_NAMED(1.0, kLogger, "rejected ETA request '%s': %s", msg.aircraft_id.c_str(), reason.c_str());
-  uam_msgs::RtaAssignment a;
-  a.header.stamp = ros::Time::now();
-  a.header.frame_id = "vertiport";
-  a.aircraft_id = msg.aircraft_id;
-  a.vehicle_type = msg.vehicle_type;
-  a.status = uam_msgs::RtaAssignment::STATUS_REJECTED;
-  a.message = reason;
-  a.eta = msg.eta;
-  a.earliest = msg.earliest;
-  a.latest = msg.latest;
-  a.state = msg.state;
-  rta_pub_.publish(a);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++callback_errors_;
+    last_callback_error_ = std::string(where) + ": " + what;
+  }
+  ROS_ERROR_THROTTLE_NAMED(kLogPeriod_s, kLogger, "%s failed: %s", where, what.c_str());
 }
 
-void SchedulerNode::onRequest(const uam_msgs::EtaRequest::ConstPtr& msg)
+void SchedulerNode::onRequest(const ros::MessageEvent<uam_msgs::EtaRequest const>& event)
 {
-  const std::string reason = validate(*msg);
-  if (!reason.empty())
+  try
   {
-    reject(*msg, reason);
-    return;
+    const uam_msgs::EtaRequest& msg = *event.getConstMessage();
+    const ArrivalRequest request = toArrivalRequest(msg);
+    std::optional<AssignmentOutput> rejected;
+    uint64_t gap = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++requests_received_;
+      const std::string& publisher = event.getPublisherName();
+      const auto seq = last_seq_.find(publisher);
+      if (seq != last_seq_.end() && msg.header.seq > seq->second + 1)
+        gap = msg.header.seq - seq->second - 1;
+      transport_gaps_ += gap;
+      last_seq_[publisher] = msg.header.seq;
+      rejected = manager_->submit(request, ros::Time::now().toSec());
+      if (!rejected)
+      {
+        states_[request.aircraft_id] = msg.state;
+        ros::Time& newest = queued_stamps_[request.aircraft_id];
+        newest = std::max(newest, msg.header.stamp);
+      }
+    }
+    if (gap > 0)
+      ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "%llu ETA request(s) lost in transport from %s (header.seq gap)",
+                              static_cast<unsigned long long>(gap), event.getPublisherName().c_str());
+    if (rejected)
+    {
+      ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "rejected ETA request '%s': %s", request.aircraft_id.c_str(),
+                              rejected->message.c_str());
+      rta_pub_.publish(toRtaAssignment(*rejected, ros::Time::now(), msg.state));
+    }
   }
-  if (msg->action == uam_msgs::EtaRequest::ACTION_WITHDRAW)
+  catch (const std::exception& e)
   {
-    Tracked t = tracked_[msg->aircraft_id];
-    tracked_.erase(msg->aircraft_id);
-    uam_msgs::RtaAssignment a = t.assignment;
-    a.header.stamp = ros::Time::now();
-    a.aircraft_id = msg->aircraft_id;
-    a.status = uam_msgs::RtaAssignment::STATUS_WITHDRAWN;
-    a.message = "withdrawn";
-    a.revision = t.assignment.revision + 1;
-    rta_pub_.publish(a);
-    reschedule("");
-    return;
+    countCallbackError("ETA request callback", e.what());
   }
-  const double now = ros::Time::now().toSec();
-  Arrival arr;
-  arr.id = msg->aircraft_id;
-  arr.vehicle_class = static_cast<VehicleClass>(msg->vehicle_class);
-  arr.eta_s = msg->eta.toSec();
-  arr.earliest_s = msg->earliest.isZero() ? std::numeric_limits<double>::quiet_NaN() : msg->earliest.toSec();
-  arr.latest_s = msg->latest.isZero() ? std::numeric_limits<double>::quiet_NaN() : msg->latest.toSec();
-  arr.priority = msg->priority;
-  TimeWindowSettings windows = params_.windows;
-  windows.scheduling_time_s = std::min(now, arr.eta_s);  // E = t0 + (V_cruise/VMO)(ETA - t0)
-  std::vector<Arrival> one{ arr };
-  computeMissingTimeWindows(one, windows);
-  arr = one.front();
-  if (arr.earliest_s > arr.latest_s)
+  catch (...)
   {
-    reject(*msg, "earliest (" + std::to_string(arr.earliest_s) + ") > latest (" + std::to_string(arr.latest_s) + ")");
-    return;
+    countCallbackError("ETA request callback", "unknown exception");
   }
-  const bool known = tracked_.count(msg->aircraft_id) > 0;
-  Tracked& t = tracked_[msg->aircraft_id];
-  const bool was_frozen = t.assigned && t.assignment.frozen;
-  if (known && params_.sequence_by_earliest_eta)
-    arr.eta_s = std::min(arr.eta_s, t.arrival.eta_s);  // FCFS key; the windows above use the requested ETA
-  t.request = *msg;
-  t.arrival = arr;
-  // A window pinned to one instant (earliest == latest) says the aircraft is committed to that slot
-  // (uam_sim: its descent has begun): fixed there, on the pad it was given with that slot.
-  const bool pinned = !msg->earliest.isZero() && !msg->latest.isZero() &&
-                      std::fabs((msg->latest - msg->earliest).toSec()) <= kSameTime_s;
-  int pinned_pad = -1;
-  if (pinned)
-    for (auto it = t.recent_slots.rbegin(); it != t.recent_slots.rend() && pinned_pad < 0; ++it)
-      if (std::fabs(it->first - arr.earliest_s) <= kSameTime_s)
-        pinned_pad = static_cast<int>(it->second);
-  if (pinned_pad >= 0)
+}
+
+void SchedulerNode::onBatchTimer(const ros::WallTimerEvent&)
+{
+  try
   {
-    t.arrival.fixed = true;
-    t.arrival.fixed_rta_s = arr.earliest_s;
-    t.arrival.fixed_pad = pinned_pad;
+    runStep(true);
   }
-  else if (was_frozen && t.assignment.rta.toSec() >= arr.earliest_s - kSameTime_s)
-  {  // inside the frozen horizon: RTA and pad stay (unless the aircraft can no longer make that RTA)
-    t.arrival.fixed = true;
-    t.arrival.fixed_rta_s = t.assignment.rta.toSec();
-    t.arrival.fixed_pad = static_cast<int>(t.assignment.pad);
+  catch (const std::exception& e)
+  {
+    countCallbackError("batch step", e.what());
   }
-  reschedule(msg->aircraft_id);
+  catch (...)
+  {
+    countCallbackError("batch step", "unknown exception");
+  }
 }
 
 void SchedulerNode::onTimer(const ros::TimerEvent&)
 {
-  const double now = ros::Time::now().toSec();
-  for (auto it = tracked_.begin(); it != tracked_.end();)
-  {
-    if (it->second.assigned && it->second.assignment.landing_time.toSec() + params_.retire_after_s < now)
-      it = tracked_.erase(it);
-    else
-      ++it;
-  }
-  reschedule("");
-}
-
-void SchedulerNode::reschedule(const std::string& answer_id)
-{
-  const ros::Time stamp = ros::Time::now();
-  const double now = stamp.toSec();
-  std::vector<std::string> ids;
-  std::vector<Arrival> arrivals;
-  std::vector<CurrentSlot> current;  // the slots of the last schedule, for the RTA hysteresis
-  double epoch = now;
-  for (auto& kv : tracked_)
-  {
-    Tracked& t = kv.second;
-    Arrival a = t.arrival;
-    const double current_rta = t.assignment.rta.toSec();
-    if (t.assigned && !a.fixed && current_rta - now < params_.freeze_horizon_s &&
-        current_rta >= a.earliest_s - kSameTime_s)
-    {
-      // Frozen horizon: RTA and pad no longer change.
-      a.fixed = true;
-      a.fixed_rta_s = current_rta;
-      a.fixed_pad = static_cast<int>(t.assignment.pad);
-      t.arrival = a;
-    }
-    if (!a.fixed && a.earliest_s < now)
-    {
-      // An earliest time reported a while ago may lie in the past: nobody reaches MF1 before now.
-      if (now <= a.latest_s)
-        a.earliest_s = now;
-      else if (t.assigned && current_rta >= now)
-      {  // LATE and its latest time has passed: it keeps the slot it holds
-        a.fixed = true;
-        a.fixed_rta_s = current_rta;
-        a.fixed_pad = static_cast<int>(t.assignment.pad);
-      }
-      else
-        a.earliest_s = a.latest_s = now;
-    }
-    epoch = std::min({ epoch, a.eta_s, a.earliest_s, a.fixed ? a.fixed_rta_s : epoch });
-    ids.push_back(kv.first);
-    arrivals.push_back(a);
-    CurrentSlot slot;
-    slot.assigned = t.assigned;
-    slot.rta_s = t.assignment.rta.toSec();
-    slot.pad = static_cast<int>(t.assignment.pad);
-    slot.status = t.assignment.status == uam_msgs::RtaAssignment::STATUS_SCHEDULED ? Status::Scheduled : Status::Late;
-    current.push_back(slot);
-  }
-  // Times relative to an epoch keep the solver's tolerances meaningful (seconds, not 1.7e9 s).
-  epoch = std::floor(epoch) - 1.0;
-  for (Arrival& a : arrivals)
-  {
-    a.eta_s -= epoch;
-    a.earliest_s -= epoch;
-    a.latest_s -= epoch;
-    a.fixed_rta_s -= epoch;
-  }
-  for (CurrentSlot& slot : current)
-    slot.rta_s -= epoch;
-  Schedule schedule;
-  Problem problem;
-  const auto t0 = ros::WallTime::now();
   try
   {
-    problem = buildProblem(arrivals, params_.rules);
-    RtaHysteresisReport kept;
-    schedule = solveWithRtaHysteresis(problem, params_.solver, current, params_.hysteresis, &kept);
-    ROS_DEBUG_NAMED(kLogger, "reschedule: %d of %zu slots kept by the hysteresis (%s), %d moved", kept.candidates_kept,
-                    arrivals.size(), kept.kept ? "used" : "not used", kept.moved);
+    runStep(false);
   }
   catch (const std::exception& e)
   {
-    ROS_ERROR_NAMED(kLogger, "scheduling failed: %s", e.what());
-    return;
+    countCallbackError("periodic step", e.what());
   }
-  uam_msgs::Schedule out;
-  out.header.stamp = stamp;
-  out.header.frame_id = "vertiport";
-  out.method = toString(params_.solver.method);
-  out.objective = toString(params_.solver.objective);
-  out.operations = toString(params_.rules.mode);
-  out.num_pads = static_cast<uint32_t>(params_.rules.num_pads);
-  out.cost = params_.solver.objective == Objective::Makespan ? schedule.makespan_s + epoch - now : schedule.cost;
-  out.solve_time = (ros::WallTime::now() - t0).toSec();
-  out.num_late = static_cast<uint32_t>(schedule.num_late);
-  out.makespan = ros::Time(std::max(0.0, schedule.makespan_s + epoch));
-  for (const Assignment& as : schedule.assignments)
+  catch (...)
   {
-    Tracked& t = tracked_[ids[as.arrival_index]];
-    const Arrival& a = problem.arrivals[as.arrival_index];
-    uam_msgs::RtaAssignment m;
-    m.header.stamp = stamp;
-    m.header.frame_id = "vertiport";
-    m.aircraft_id = a.id;
-    m.vehicle_type = t.request.vehicle_type;
-    m.status = as.status == Status::Late ? uam_msgs::RtaAssignment::STATUS_LATE : uam_msgs::RtaAssignment::STATUS_SCHEDULED;
-    m.message = as.status == Status::Late ? "latest time cannot be met by " + std::to_string(as.lateness_s) +
-                                                " s: hold or divert"
-                                          : "";
-    m.eta = t.request.eta;  // as requested (the FCFS key may be an earlier announced ETA)
-    m.earliest = ros::Time(a.earliest_s + epoch);
-    m.latest = ros::Time(a.latest_s + epoch);
-    m.rta = ros::Time(as.rta_s + epoch);
-    m.landing_time = ros::Time(as.landing_time_s + epoch);
-    m.sequence_position = static_cast<uint32_t>(as.position);
-    m.pad = static_cast<uint32_t>(as.pad);
-    m.delay = (m.rta - m.eta).toSec();
-    m.lateness = as.lateness_s;
-    m.frozen = a.fixed;
-    m.state = t.request.state;
-    const bool changed = !t.assigned || std::fabs((m.rta - t.assignment.rta).toSec()) > params_.rta_change_tolerance_s ||
-                         m.pad != t.assignment.pad || m.status != t.assignment.status ||
-                         m.frozen != t.assignment.frozen;
-    m.revision = t.assigned ? t.assignment.revision + (changed ? 1 : 0) : 1;
-    t.assignment = m;
-    t.assigned = true;
-    if (t.recent_slots.empty() || std::fabs(t.recent_slots.back().first - m.rta.toSec()) > kSameTime_s ||
-        t.recent_slots.back().second != m.pad)
-    {
-      t.recent_slots.emplace_back(m.rta.toSec(), m.pad);
-      if (t.recent_slots.size() > kRecentSlots)
-        t.recent_slots.pop_front();
-    }
-    if (changed || a.id == answer_id)
-      rta_pub_.publish(m);
-    out.assignments.push_back(m);
+    countCallbackError("periodic step", "unknown exception");
   }
-  schedule_pub_.publish(out);
-  if (schedule.num_late > 0)
-    ROS_WARN_THROTTLE_NAMED(10.0, kLogger, "%d of %zu aircraft LATE", schedule.num_late, schedule.assignments.size());
+}
+
+void SchedulerNode::onDiagnosticsTimer(const ros::WallTimerEvent&)
+{
+  try
+  {
+    updater_.update();
+  }
+  catch (const std::exception& e)
+  {
+    countCallbackError("diagnostics", e.what());
+  }
+}
+
+void SchedulerNode::runStep(bool only_if_queued)
+{
+  if ((ros::WallTime::now() - start_wall_).toSec() < params_.startup_collect_s)
+    return;  // collecting the re-announcement after a (re)start
+  const ros::Time stamp = ros::Time::now();
+  std::vector<uam_msgs::RtaAssignment> rtas;
+  uam_msgs::Schedule schedule;
+  bool publish_schedule = false;
+  size_t shed = 0, late = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (only_if_queued && manager_->queueLength() == 0)
+      return;
+    const uint64_t shed_before = manager_->counters().requests_shed;
+    const double t0 = wallNow_s();
+    const StepResult result = manager_->step(stamp.toSec());
+    const uam_msgs::VehicleState no_state;
+    const auto stateOf = [&](const std::string& id) -> const uam_msgs::VehicleState& {
+      const auto it = states_.find(id);
+      return it != states_.end() ? it->second : no_state;
+    };
+    rtas.reserve(result.outputs.size());
+    for (const AssignmentOutput& out : result.outputs)
+    {
+      rtas.push_back(toRtaAssignment(out, stamp, stateOf(out.aircraft_id)));
+      const auto queued = queued_stamps_.find(out.aircraft_id);
+      if (out.requests_answered > 0 && queued != queued_stamps_.end())
+        rtas.back().request_stamp = queued->second;  // exact, not through double seconds
+    }
+    queued_stamps_.clear();
+    if (result.changed)
+    {
+      publish_schedule = true;
+      schedule.header.stamp = stamp;
+      schedule.header.frame_id = "vertiport";
+      const ArrivalManagerParams& p = params_.manager;
+      schedule.method = toString(p.solver.method);
+      schedule.objective = toString(p.solver.objective);
+      schedule.operations = toString(p.rules.mode);
+      schedule.num_pads = static_cast<uint32_t>(p.rules.num_pads);
+      schedule.makespan = ros::Time(0);
+      toRosTime(result.makespan_s, &schedule.makespan);
+      schedule.cost = result.cost;
+      schedule.solve_time = wallNow_s() - t0;
+      schedule.num_late = static_cast<uint32_t>(result.num_late);
+      schedule.scheduler_epoch = epoch_ns_;
+      schedule.sequence = ++schedule_sequence_;
+      schedule.assignments.reserve(result.schedule.size());
+      for (const AssignmentOutput& a : result.schedule)
+        schedule.assignments.push_back(toRtaAssignment(a, stamp, stateOf(a.aircraft_id)));
+    }
+    for (auto it = states_.begin(); it != states_.end();)
+      it = manager_->knows(it->first) ? std::next(it) : states_.erase(it);
+    shed = manager_->counters().requests_shed - shed_before;
+    late = static_cast<size_t>(result.num_late);
+  }
+  for (const uam_msgs::RtaAssignment& m : rtas)
+    rta_pub_.publish(m);
+  if (publish_schedule)
+    schedule_pub_.publish(schedule);
+  if (shed > 0)
+    ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "%zu request(s) shed: more than %zu aircraft tracked", shed,
+                            params_.manager.max_tracked_aircraft);
+  if (late > 0)
+    ROS_WARN_THROTTLE_NAMED(kLogPeriod_s * 2, kLogger, "%zu aircraft LATE", late);
+}
+
+void SchedulerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ArrivalManagerCounters& c = manager_->counters();
+  status.add("scheduler epoch", epoch_ns_);
+  status.add("queue length", manager_->queueLength());
+  status.add("tracked aircraft", manager_->trackedCount());
+  status.add("requests received", requests_received_);
+  status.add("requests answered", c.requests_answered);
+  status.add("requests rejected", c.requests_rejected);
+  status.add("requests shed", c.requests_shed);
+  status.add("transport gaps", transport_gaps_);
+  status.add("LATE aircraft", manager_->lateCount());
+  status.add("displaced by commits", c.displaced);
+  status.add("commits refused", c.commits_refused);
+  status.add("steps", c.steps);
+  status.addf("last step [s]", "%.4f", c.last_step_s);
+  status.addf("largest step [s]", "%.4f", c.largest_step_s);
+  status.add("scheduling failures", c.scheduling_failures);
+  status.add("callback errors", callback_errors_);
+  const std::string last_error = !last_callback_error_.empty() ? last_callback_error_ : c.last_error;
+  status.add("last error", last_error.empty() ? "none" : last_error);
+  if (c.scheduling_failures > 0 || callback_errors_ > 0)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "errors: " + last_error);
+  else if (c.requests_shed > 0 || transport_gaps_ > 0)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "requests shed or lost in transport");
+  else if (manager_->lateCount() > 0)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, std::to_string(manager_->lateCount()) + " aircraft LATE");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
 }
 
 }  // namespace uam_scheduler
