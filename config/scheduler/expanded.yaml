@@ -1,4 +1,4 @@
-# uam_scheduler node parameters: early expanded operations (dissertation 5.2.2, SPEC 4): metering gates, N pads.
+# uam_scheduler node parameters: early expanded operations (dissertation 5.2.2): metering gates, N pads.
 # Loaded into the node's private namespace (rosparam load ... /uam_scheduler); keys = parameter names.
 operations: expanded        # emergent | expanded | matrix
 num_pads: 4                 # landing pads (parallel resources)
@@ -33,7 +33,7 @@ descent_vehicle_winged: vahana
 min_separation_s: 45.0      # expanded ops only: MF1 separation max(min_separation_s, t_v / N) [s]
 pad_clear_time_s: 0.0       # pad busy this long after landing [s]
 # separation_matrix_s: [173, 173, 151, 151]  # operations: matrix; leader x trailer [wingless>wingless, wingless>winged, winged>wingless, winged>winged] [s]
-# Time windows when a request leaves earliest / latest at zero (SPEC 4):
+# Time windows when a request leaves earliest / latest at zero (problem.h computeMissingTimeWindows):
 cruise_to_vmo_ratio_wingless: 0.8333333  # E = t0 + (V_cruise / VMO)(ETA - t0)
 cruise_to_vmo_ratio_winged: 0.625
 latest_margin_min_s: 900.0  # L = ETA + U, U uniform in [min, max] (deterministic per id and seed)

@@ -36,9 +36,11 @@ target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
 
 # ROS node (thin layer over the core).
-add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp src/nodes/scheduler_node.cpp)
-add_dependencies(uam_scheduler_node ${catkin_EXPORTED_TARGETS})
-target_link_libraries(uam_scheduler_node uam_scheduler_core ${catkin_LIBRARIES})
+add_library(uam_scheduler_ros src/nodes/scheduler_node.cpp)
+add_dependencies(uam_scheduler_ros ${catkin_EXPORTED_TARGETS})
+target_link_libraries(uam_scheduler_ros uam_scheduler_core ${catkin_LIBRARIES})
+add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp)
+target_link_libraries(uam_scheduler_node uam_scheduler_ros)
 
 # Command-line tool (SPEC 7): rosrun uam_scheduler uam_schedule INPUT.csv ...
 add_executable(uam_schedule src/tools/uam_schedule.cpp)
@@ -47,6 +49,8 @@ target_link_libraries(uam_schedule uam_scheduler_core)
 # Benchmarks (run by hand, not part of the tests).
 add_executable(scheduler_bench src/tools/scheduler_bench.cpp)
 target_link_libraries(scheduler_bench uam_scheduler_core)
+add_executable(arrival_manager_bench src/tools/arrival_manager_bench.cpp)
+target_link_libraries(arrival_manager_bench uam_scheduler_core)
 add_executable(orlib_bench src/tools/orlib_bench.cpp)
 target_link_libraries(orlib_bench uam_scheduler_core)
 
@@ -63,6 +67,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp)
+  target_link_libraries(test_scheduler_node_conversions uam_scheduler_ros)
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
   add_rostest(test/scheduler_load.test DEPENDENCIES uam_scheduler_node)

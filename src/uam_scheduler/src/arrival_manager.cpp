@@ -84,12 +84,7 @@ ArrivalManager::ArrivalManager(const ArrivalManagerParams& params, uint64_t sche
 
 bool ArrivalManager::knows(const std::string& aircraft_id) const
 {
-  if (tracks_.count(aircraft_id))
-    return true;
-  for (const auto& q : queue_)
-    if (q.first == aircraft_id)
-      return true;
-  return false;
+  return tracks_.count(aircraft_id) > 0 || queued_ids_.count(aircraft_id) > 0;
 }
 
 bool ArrivalManager::requestWindow(const ArrivalRequest& r, double now_s, double* eta_s, double* earliest_s,
@@ -219,6 +214,7 @@ std::optional<AssignmentOutput> ArrivalManager::submit(const ArrivalRequest& req
     return rejection(request, reason);
   }
   queue_.emplace_back(request.aircraft_id, request);
+  queued_ids_.insert(request.aircraft_id);
   return std::nullopt;
 }
 
@@ -655,6 +651,7 @@ StepResult ArrivalManager::step(double now_s)
       ++submission_counter_;
     }
     queue_.clear();
+    queued_ids_.clear();
     // Commits first, then withdrawals, then updates.
     for (auto& kv : batch)
       if (kv.second.commit && kv.second.last.action != RequestAction::Withdraw)

@@ -29,6 +29,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "uam_scheduler/algorithms.h"
@@ -244,6 +245,7 @@ private:
   ArrivalManagerParams params_;
   uint64_t epoch_;
   std::vector<std::pair<std::string, ArrivalRequest>> queue_;  ///< (id, request) in submission order
+  std::unordered_set<std::string> queued_ids_;                  ///< aircraft with a queued request
   std::map<std::string, Track> tracks_;
   ArrivalManagerCounters counters_;
   uint64_t next_commit_order_ = 1;
