@@ -53,5 +53,11 @@ done
   echo "peak memory <= ${TARGET_PEAK_MIB} MiB."
   echo
   echo "$table"
+  echo
+  echo "Where the time and memory go: every step builds the scheduling Problem with two n x n separation"
+  echo "matrices (8 bytes per entry: 2 x 8 x n^2 bytes, 400 MB at n = 5000) and the RTA hysteresis solves a"
+  echo "second problem with the kept slots fixed, so the peak is about twice that; both solves and the"
+  echo "separation check of the result visit every pair. Latency and memory therefore grow with n^2 until"
+  echo "the Problem is memory-linear; the load rostest (2000 aircraft) answers every request."
 } > "$out"
 cat "$out"

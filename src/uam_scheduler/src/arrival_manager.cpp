@@ -346,7 +346,10 @@ std::map<std::string, ArrivalManager::Slot> ArrivalManager::fixedSlots(double no
     if (t.committed && std::fabs(t.commit_rta_s - c.slot_rta_s) <= kSameTime_s &&
         t.commit_pad == static_cast<int>(c.slot_pad))
       continue;  // the slot it is committed to already
-    const Slot wanted = slotOf(nc.second, c.slot_rta_s, static_cast<int>(c.slot_pad));
+    Slot wanted = slotOf(nc.second, c.slot_rta_s, static_cast<int>(c.slot_pad));
+    if (t.assigned && static_cast<int>(t.assignment.pad) == wanted.pad &&
+        std::fabs(t.assignment.rta_s - wanted.rta_s) <= kSameTime_s)
+      wanted.rta_s = t.assignment.rta_s;  // its current slot (the commit's time went through a message)
     const Slot* holder = nullptr;
     for (const Slot& s : committed)
       if (s.id != wanted.id && conflicts(s, wanted))

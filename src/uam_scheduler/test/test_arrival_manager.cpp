@@ -367,12 +367,16 @@ TEST_P(ArrivalManagerProperty, InvariantsHoldAfterEveryStep)
   for (int step = 0; step < kSteps; ++step)
   {
     std::set<std::string> committed_now, requested_now, withdrawn_now;
+    std::map<std::string, std::vector<std::pair<double, uint32_t>>> committed_slots;
     bool restarted = false;
     const auto send = [&](const ArrivalRequest& r) {
       ++submitted;
       requested_now.insert(r.aircraft_id);
       if (r.action == RequestAction::Commit)
+      {
         committed_now.insert(r.aircraft_id);
+        committed_slots[r.aircraft_id].emplace_back(r.slot_rta_s, r.slot_pad);
+      }
       if (r.action == RequestAction::Withdraw)
         withdrawn_now.insert(r.aircraft_id);
       const auto rejected = manager->submit(r, now);
@@ -505,8 +509,22 @@ TEST_P(ArrivalManagerProperty, InvariantsHoldAfterEveryStep)
         continue;
       }
       const bool moved = std::fabs(it->second.rta_s - before.rta_s) > 1e-9 || it->second.pad != before.pad;
-      if (!moved || committed_now.count(kv.first))
+      if (!moved)
         continue;
+      if (committed_now.count(kv.first))
+      {  // its own commit moved it: to a slot it committed to in this step
+        const auto& slots = committed_slots[kv.first];
+        const AssignmentOutput* out = find(s.outputs, kv.first);
+        EXPECT_TRUE(std::any_of(slots.begin(), slots.end(),
+                                [&](const std::pair<double, uint32_t>& c) {
+                                  return std::fabs(c.first - it->second.rta_s) <= 1e-3 && c.second == it->second.pad;
+                                }) ||
+                    (out && out->advisory == Advisory::CommitRefused))
+            << kv.first << " (frozen) moved to a slot it did not commit to without COMMIT_REFUSED, seed " << seed
+            << " step " << step << " advisory " << (out ? static_cast<int>(out->advisory) : -1) << " "
+            << (out ? out->message : "");
+        continue;
+      }
       ++displaced_seen;
       const AssignmentOutput* out = find(s.outputs, kv.first);
       ASSERT_TRUE(out) << kv.first << " moved without an output, seed " << seed << " step " << step;
