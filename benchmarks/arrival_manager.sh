@@ -58,6 +58,7 @@ done
   echo "matrices (8 bytes per entry: 2 x 8 x n^2 bytes, 400 MB at n = 5000) and the RTA hysteresis solves a"
   echo "second problem with the kept slots fixed, so the peak is about twice that; both solves and the"
   echo "separation check of the result visit every pair. Latency and memory therefore grow with n^2 until"
-  echo "the Problem is memory-linear; the load rostest (2000 aircraft) answers every request."
+  echo "the Problem is memory-linear; the load rostest (2000 aircraft) answers every request. The machine is"
+  echo "shared with other jobs: wall times vary by up to a factor 2 between runs."
 } > "$out"
 cat "$out"

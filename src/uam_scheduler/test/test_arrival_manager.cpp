@@ -511,6 +511,7 @@ TEST_P(ArrivalManagerProperty, InvariantsHoldAfterEveryStep)
       const bool moved = std::fabs(it->second.rta_s - before.rta_s) > 1e-9 || it->second.pad != before.pad;
       if (!moved)
         continue;
+      EXPECT_FALSE(restarted) << kv.first << " (frozen) moved by a restart, seed " << seed << " step " << step;
       if (committed_now.count(kv.first))
       {  // its own commit moved it: to a slot it committed to in this step
         const auto& slots = committed_slots[kv.first];
