@@ -47,10 +47,6 @@ ros::Time safeRosTime(double t_s)
   return toRosTime(t_s, &t) ? t : ros::Time(0);
 }
 
-double wallNow_s()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 }  // namespace
 
 bool toRosTime(double t_s, ros::Time* out)
@@ -433,7 +429,6 @@ void SchedulerNode::runStep(bool only_if_queued)
     if (only_if_queued && manager_->queueLength() == 0)
       return;
     const uint64_t shed_before = manager_->counters().requests_shed;
-    const double t0 = wallNow_s();
     const StepResult result = manager_->step(stamp.toSec());
     const uam_msgs::VehicleState no_state;
     const auto stateOf = [&](const std::string& id) -> const uam_msgs::VehicleState& {
@@ -462,7 +457,7 @@ void SchedulerNode::runStep(bool only_if_queued)
       schedule.makespan = ros::Time(0);
       toRosTime(result.makespan_s, &schedule.makespan);
       schedule.cost = result.cost;
-      schedule.solve_time = wallNow_s() - t0;
+      schedule.solve_time = result.solve_time_s;
       schedule.num_late = static_cast<uint32_t>(result.num_late);
       schedule.scheduler_epoch = epoch_ns_;
       schedule.sequence = ++schedule_sequence_;
