@@ -6,7 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models)
+find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models diagnostic_updater)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED cbc)
 find_package(yaml-cpp REQUIRED)
@@ -14,7 +14,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_scheduler_core
-  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models
+  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models diagnostic_updater
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${CBC_INCLUDE_DIRS})
@@ -30,14 +30,17 @@ add_library(uam_scheduler_core
   src/io.cpp
   src/traffic.cpp
   src/rta_stability.cpp
+  src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
 
 # ROS node (thin layer over the core).
-add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp src/nodes/scheduler_node.cpp)
-add_dependencies(uam_scheduler_node ${catkin_EXPORTED_TARGETS})
-target_link_libraries(uam_scheduler_node uam_scheduler_core ${catkin_LIBRARIES})
+add_library(uam_scheduler_ros src/nodes/scheduler_node.cpp)
+add_dependencies(uam_scheduler_ros ${catkin_EXPORTED_TARGETS})
+target_link_libraries(uam_scheduler_ros uam_scheduler_core ${catkin_LIBRARIES})
+add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp)
+target_link_libraries(uam_scheduler_node uam_scheduler_ros)
 
 # Command-line tool (SPEC 7): rosrun uam_scheduler uam_schedule INPUT.csv ...
 add_executable(uam_schedule src/tools/uam_schedule.cpp)
@@ -46,6 +49,8 @@ target_link_libraries(uam_schedule uam_scheduler_core)
 # Benchmarks (run by hand, not part of the tests).
 add_executable(scheduler_bench src/tools/scheduler_bench.cpp)
 target_link_libraries(scheduler_bench uam_scheduler_core)
+add_executable(arrival_manager_bench src/tools/arrival_manager_bench.cpp)
+target_link_libraries(arrival_manager_bench uam_scheduler_core)
 add_executable(orlib_bench src/tools/orlib_bench.cpp)
 target_link_libraries(orlib_bench uam_scheduler_core)
 
@@ -57,10 +62,14 @@ if(CATKIN_ENABLE_TESTING)
     test/test_io.cpp
     test/test_rta_stability.cpp
     test/test_traffic.cpp
+    test/test_arrival_manager.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp)
+  target_link_libraries(test_scheduler_node_conversions uam_scheduler_ros)
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
+  add_rostest(test/scheduler_load.test DEPENDENCIES uam_scheduler_node)
 endif()
