@@ -32,7 +32,7 @@ add_library(uam_scheduler_core
   src/rta_stability.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
-target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
+target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models)
 
 # ROS node (thin layer over the core).
 add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp src/nodes/scheduler_node.cpp)

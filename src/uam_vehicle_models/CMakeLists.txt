@@ -24,9 +24,11 @@ add_library(uam_vehicle_models
   src/tiltwing.cpp
   src/vehicle.cpp
   src/battery.cpp
+  src/text_input.cpp
+  src/yaml_util.cpp
 )
 target_include_directories(uam_vehicle_models PUBLIC include ${EIGEN3_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
-target_link_libraries(uam_vehicle_models PRIVATE ${NLOPT_LIBRARIES} yaml-cpp)
+target_link_libraries(uam_vehicle_models PUBLIC yaml-cpp PRIVATE ${NLOPT_LIBRARIES})
 target_compile_definitions(uam_vehicle_models PRIVATE
   UAM_CONFIG_DIR_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
 target_compile_options(uam_vehicle_models PRIVATE -Wall -Wextra)

@@ -8,33 +8,15 @@
 #include <istream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
+
+#include <uam_vehicle_models/text_input.h>
 
 namespace uam_scheduler
 {
 namespace
 {
-std::string trim(const std::string& s)
-{
-  const size_t a = s.find_first_not_of(" \t\r\n");
-  if (a == std::string::npos)
-    return "";
-  const size_t b = s.find_last_not_of(" \t\r\n");
-  return s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> splitCsv(const std::string& line)
-{
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ','))
-    cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',')
-    cells.push_back("");
-  return cells;
-}
-
 std::string jsonEscape(const std::string& s)
 {
   std::string o;
@@ -66,89 +48,58 @@ std::string toString(Status status)
 
 std::vector<Arrival> readArrivalsCsv(std::istream& in, const std::string& source)
 {
-  std::string line;
-  int line_no = 0;
-  std::vector<std::string> header;
-  while (std::getline(in, line))
+  try
   {
-    ++line_no;
-    if (!trim(line).empty() && trim(line)[0] != '#')
+    uam_vehicle_models::CsvOptions csv_options;
+    csv_options.lower_case_header = true;
+    const auto csv = std::make_unique<uam_vehicle_models::CsvReader>(in, source, csv_options);
+    csv->requireColumns({ "id", "type", "eta" });
+    std::vector<Arrival> arrivals;
+    while (csv->next())
     {
-      header = splitCsv(line);
-      break;
-    }
-  }
-  if (header.empty())
-    throw InputError(source + ": empty file (expected a header id,type,eta[,earliest,latest])");
-  std::map<std::string, int> col;
-  for (size_t c = 0; c < header.size(); ++c)
-  {
-    std::string h = header[c];
-    std::transform(h.begin(), h.end(), h.begin(), ::tolower);
-    col[h] = static_cast<int>(c);
-  }
-  for (const char* required : { "id", "type", "eta" })
-    if (!col.count(required))
-      throw InputError(source + ": header lacks the column '" + required + "'");
-  std::vector<Arrival> arrivals;
-  while (std::getline(in, line))
-  {
-    ++line_no;
-    if (trim(line).empty() || trim(line)[0] == '#')
-      continue;
-    const std::vector<std::string> cells = splitCsv(line);
-    const std::string where = source + " line " + std::to_string(line_no);
-    auto cell = [&](const char* name) -> std::string {
-      auto it = col.find(name);
-      if (it == col.end() || it->second >= static_cast<int>(cells.size()))
-        return "";
-      return cells[it->second];
-    };
-    auto number = [&](const char* name, bool required) -> double {
-      const std::string s = cell(name);
-      if (s.empty())
+      if (arrivals.size() >= static_cast<size_t>(kMaxArrivals))
+        throw InputError(csv->where() + ": more than " + std::to_string(kMaxArrivals) +
+                         " arrivals (the limit of one problem)");
+      Arrival a;
+      a.id = csv->cell("id");
+      if (a.id.empty())
+        throw InputError(csv->where() + ": empty id");
+      try
       {
-        if (required)
-          throw InputError(where + ": column '" + name + "' is empty");
-        return std::numeric_limits<double>::quiet_NaN();
+        a.vehicle_class = parseVehicleClass(csv->cell("type"));
       }
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0')
-        throw InputError(where + ": column '" + name + "' is not a number ('" + s + "')");
-      if (!std::isfinite(v))
-        throw InputError(where + ": column '" + name + "' is not a finite number ('" + s + "')");
-      return v;
-    };
-    Arrival a;
-    a.id = cell("id");
-    if (a.id.empty())
-      throw InputError(where + ": empty id");
-    try
-    {
-      a.vehicle_class = parseVehicleClass(cell("type"));
+      catch (const std::invalid_argument& e)
+      {
+        throw InputError(csv->where() + " (id '" + a.id + "'): " + e.what());
+      }
+      a.eta_s = csv->number("eta", true);
+      a.earliest_s = csv->number("earliest", false);
+      a.latest_s = csv->number("latest", false);
+      const double target = csv->number("target", false);
+      if (std::isfinite(target))
+        a.target_s = target;
+      const double pe = csv->number("penalty_early", false), pl = csv->number("penalty_late", false);
+      if (std::isfinite(pe))
+        a.penalty_early_per_s = pe;
+      if (std::isfinite(pl))
+        a.penalty_late_per_s = pl;
+      const long long priority = csv->integer("priority", 0);
+      if (priority < 0 || priority > 1000000)
+        throw InputError(csv->where() + ": column 'priority' must be in 0..1000000 (got " +
+                         std::to_string(priority) + ")");
+      a.priority = static_cast<int>(priority);
+      arrivals.push_back(std::move(a));
     }
-    catch (const std::invalid_argument& e)
-    {
-      throw InputError(where + " (id '" + a.id + "'): " + e.what());
-    }
-    a.eta_s = number("eta", true);
-    a.earliest_s = number("earliest", false);
-    a.latest_s = number("latest", false);
-    const double target = number("target", false);
-    if (std::isfinite(target))
-      a.target_s = target;
-    const double pe = number("penalty_early", false), pl = number("penalty_late", false);
-    if (std::isfinite(pe))
-      a.penalty_early_per_s = pe;
-    if (std::isfinite(pl))
-      a.penalty_late_per_s = pl;
-    const double prio = number("priority", false);
-    if (std::isfinite(prio))
-      a.priority = static_cast<int>(prio);
-    arrivals.push_back(a);
+    return arrivals;
   }
-  return arrivals;
+  catch (const uam_vehicle_models::TextInputError& e)
+  {
+    throw InputError(e.what());
+  }
+  catch (const std::bad_alloc&)
+  {
+    throw InputError(source + ": out of memory while reading the arrivals");
+  }
 }
 
 std::vector<Arrival> readArrivalsCsvFile(const std::string& path)
@@ -165,10 +116,11 @@ Problem readOrlib(std::istream& in, int num_pads, const std::string& source)
   std::string token;
   while (in >> token)
   {
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0')
-      throw InputError(source + ": number " + std::to_string(v.size() + 1) + " is not a number ('" + token + "')");
+    if (v.empty())
+      uam_vehicle_models::stripUtf8Bom(token);
+    double x = 0.0;
+    if (!uam_vehicle_models::parseFiniteNumber(token, x))
+      throw InputError(source + ": number " + std::to_string(v.size() + 1) + " is not a finite number ('" + token + "')");
     v.push_back(x);
   }
   if (v.size() < 2)
@@ -180,11 +132,13 @@ Problem readOrlib(std::istream& in, int num_pads, const std::string& source)
   if (v.size() < expected)
     throw InputError(source + ": file ended after " + std::to_string(v.size()) + " numbers, expected " +
                      std::to_string(expected) + " for " + std::to_string(n) + " planes");
+  if (n > kMaxPairwiseArrivals)
+    throw InputError(source + ": " + std::to_string(n) + " planes, more than the " +
+                     std::to_string(kMaxPairwiseArrivals) + " a pairwise separation matrix allows");
   Problem p;
   p.num_pads = num_pads;
   p.arrivals.resize(n);
-  p.sep_any_s.assign(static_cast<size_t>(n) * n, 0.0);
-  p.sep_same_pad_s.assign(static_cast<size_t>(n) * n, 0.0);
+  p.setPairwiseSeparations();
   p.descent_time_s.assign(n, 0.0);
   size_t k = 2;
   for (int i = 0; i < n; ++i)
@@ -200,11 +154,11 @@ Problem readOrlib(std::istream& in, int num_pads, const std::string& source)
     a.penalty_late_per_s = v[k++];
     for (int j = 0; j < n; ++j, ++k)
       if (j != i)
-        p.sep_same_pad_s[static_cast<size_t>(i) * n + j] = v[k];
+        p.setPairwise(i, j, 0.0, v[k]);
   }
   // Different runways need no separation (as in the published multi-runway optima); on one
   // runway every pair is on the same pad.
-  p.max_separation_s = *std::max_element(p.sep_same_pad_s.begin(), p.sep_same_pad_s.end());
+  p.max_separation_s = *std::max_element(p.group_sep_same_pad_s.begin(), p.group_sep_same_pad_s.end());
   validateProblem(p);
   computeSeparationClasses(p);
   return p;

@@ -134,34 +134,100 @@ void validateArrivals(const std::vector<Arrival>& arrivals)
   }
 }
 
+void Problem::setPairwiseSeparations()
+{
+  const size_t n = arrivals.size();
+  if (n > static_cast<size_t>(kMaxPairwiseArrivals))
+    throw InputError("pairwise separations are limited to " + std::to_string(kMaxPairwiseArrivals) +
+                     " arrivals (got " + std::to_string(n) + ")");
+  num_groups = static_cast<int>(n);
+  separation_group.resize(n);
+  std::iota(separation_group.begin(), separation_group.end(), 0);
+  group_sep_any_s.assign(n * n, 0.0);
+  group_sep_same_pad_s.assign(n * n, 0.0);
+}
+
+void Problem::setPairwise(int leader, int trailer, double sep_any, double sep_same_pad)
+{
+  const size_t k = groupIndex(leader, trailer);
+  group_sep_any_s[k] = sep_any;
+  group_sep_same_pad_s[k] = sep_same_pad;
+}
+
+namespace
+{
+/// Arrivals per separation group.
+std::vector<int> groupCounts(const Problem& p)
+{
+  std::vector<int> count(p.num_groups, 0);
+  for (int g : p.separation_group)
+    ++count[g];
+  return count;
+}
+
+/// True if some pair of distinct arrivals has groups (leader, trailer).
+bool pairExists(const std::vector<int>& count, int leader, int trailer)
+{
+  return leader == trailer ? count[leader] >= 2 : count[leader] >= 1 && count[trailer] >= 1;
+}
+
+/// Largest separation between two distinct arrivals [s].
+double largestSeparation(const Problem& p)
+{
+  const std::vector<int> count = groupCounts(p);
+  double largest = 0.0;
+  for (int g = 0; g < p.num_groups; ++g)
+    for (int h = 0; h < p.num_groups; ++h)
+      if (pairExists(count, g, h))
+      {
+        const size_t k = static_cast<size_t>(g) * p.num_groups + h;
+        largest = std::max({ largest, p.group_sep_any_s[k], p.group_sep_same_pad_s[k] });
+      }
+  return largest;
+}
+}  // namespace
+
 void validateProblem(const Problem& problem)
 {
   validateArrivals(problem.arrivals);
   const size_t n = problem.arrivals.size();
+  if (n > static_cast<size_t>(kMaxArrivals))
+    throw InputError("at most " + std::to_string(kMaxArrivals) + " arrivals (got " + std::to_string(n) + ")");
   if (problem.num_pads < 1 || problem.num_pads > 64)
     throw InputError("number of pads must be in 1..64 (got " + std::to_string(problem.num_pads) + ")");
-  if (problem.sep_any_s.size() != n * n || problem.sep_same_pad_s.size() != n * n ||
-      problem.descent_time_s.size() != n)
-    throw InputError("separation matrices do not match the number of arrivals");
+  const size_t groups = problem.num_groups < 0 ? 0 : static_cast<size_t>(problem.num_groups);
+  if (problem.separation_group.size() != n || problem.group_sep_any_s.size() != groups * groups ||
+      problem.group_sep_same_pad_s.size() != groups * groups || problem.descent_time_s.size() != n)
+    throw InputError("separation tables do not match the number of arrivals");
   for (size_t i = 0; i < n; ++i)
   {
+    if (problem.separation_group[i] < 0 || static_cast<size_t>(problem.separation_group[i]) >= groups)
+      throw InputError(rowName(problem.arrivals, i) + ": separation group out of range");
     if (problem.arrivals[i].fixed && problem.arrivals[i].fixed_pad >= problem.num_pads)
       throw InputError(rowName(problem.arrivals, i) + ": fixed pad " +
                        std::to_string(problem.arrivals[i].fixed_pad) + " >= number of pads");
-    for (size_t j = 0; j < n; ++j)
-    {
-      if (i == j)
-        continue;
-      const double a = problem.sep_any_s[i * n + j], s = problem.sep_same_pad_s[i * n + j];
-      if (!std::isfinite(a) || !std::isfinite(s) || a < 0 || s < 0)
-        throw InputError(rowName(problem.arrivals, i) + ": separation to row " + std::to_string(j + 1) +
-                         " must be finite and non-negative");
-    }
   }
+  const std::vector<int> count = groupCounts(problem);
+  std::vector<int> first_row(groups, -1);
+  for (size_t i = n; i-- > 0;)
+    first_row[problem.separation_group[i]] = static_cast<int>(i);
+  for (size_t g = 0; g < groups; ++g)
+    for (size_t h = 0; h < groups; ++h)
+    {
+      if (!pairExists(count, static_cast<int>(g), static_cast<int>(h)))
+        continue;
+      const double a = problem.group_sep_any_s[g * groups + h], s = problem.group_sep_same_pad_s[g * groups + h];
+      if (!std::isfinite(a) || !std::isfinite(s) || a < 0 || s < 0)
+        throw InputError(rowName(problem.arrivals, first_row[g]) + ": separation to row " +
+                         std::to_string(first_row[h] + 1) + " must be finite and non-negative");
+    }
 }
 
 Problem buildProblem(const std::vector<Arrival>& arrivals, const SeparationRules& rules)
 {
+  if (arrivals.size() > static_cast<size_t>(kMaxArrivals))
+    throw InputError("at most " + std::to_string(kMaxArrivals) + " arrivals (got " +
+                     std::to_string(arrivals.size()) + ")");
   validateArrivals(arrivals);
   if (rules.num_pads < 1 || rules.num_pads > 64)
     throw InputError("number of pads must be in 1..64 (got " + std::to_string(rules.num_pads) + ")");
@@ -178,42 +244,43 @@ Problem buildProblem(const std::vector<Arrival>& arrivals, const SeparationRules
   p.arrivals = arrivals;
   p.num_pads = rules.num_pads;
   const size_t n = arrivals.size();
-  p.sep_any_s.assign(n * n, 0.0);
-  p.sep_same_pad_s.assign(n * n, 0.0);
+  p.num_groups = kNumVehicleClasses;
+  p.separation_group.resize(n);
   p.descent_time_s.resize(n);
-  const double pads = rules.num_pads;
   for (size_t i = 0; i < n; ++i)
   {
     const int ci = static_cast<int>(arrivals[i].vehicle_class);
+    p.separation_group[i] = ci;
+    p.descent_time_s[i] = rules.descent_time_s[ci];
+  }
+  p.group_sep_any_s.assign(kNumVehicleClasses * kNumVehicleClasses, 0.0);
+  p.group_sep_same_pad_s.assign(kNumVehicleClasses * kNumVehicleClasses, 0.0);
+  const double pads = rules.num_pads;
+  for (int ci = 0; ci < kNumVehicleClasses; ++ci)
+  {
     const double tv = rules.descent_time_s[ci];
-    p.descent_time_s[i] = tv;
     // A pad is busy from the leader's MF1 time until it has landed and cleared.
     const double pad_busy = tv + rules.pad_clear_time_s;
-    for (size_t j = 0; j < n; ++j)
+    for (int cj = 0; cj < kNumVehicleClasses; ++cj)
     {
-      if (i == j)
-        continue;
-      const int cj = static_cast<int>(arrivals[j].vehicle_class);
       double any = 0.0;
       switch (rules.mode)
       {
-        case OperationsMode::Emergent:  // SPEC 4: sep(i,j) = t_v(i)
+        case OperationsMode::Emergent:  // sep(i,j) = t_v(i)
           any = rules.num_pads == 1 ? pad_busy : 0.0;
           break;
-        case OperationsMode::EarlyExpanded:  // SPEC 4: sep(i,j) = max(min_sep, t_v(i)/N)
+        case OperationsMode::EarlyExpanded:  // sep(i,j) = max(min_sep, t_v(i)/N)
           any = std::max(rules.min_separation_s, tv / pads);
           break;
         case OperationsMode::Matrix:
           any = rules.matrix_s[ci][cj];
           break;
       }
-      p.sep_any_s[i * n + j] = any;
-      p.sep_same_pad_s[i * n + j] = std::max(any, pad_busy);
+      p.group_sep_any_s[ci * kNumVehicleClasses + cj] = any;
+      p.group_sep_same_pad_s[ci * kNumVehicleClasses + cj] = std::max(any, pad_busy);
     }
   }
-  p.max_separation_s = 0.0;
-  for (size_t k = 0; k < n * n; ++k)
-    p.max_separation_s = std::max({ p.max_separation_s, p.sep_any_s[k], p.sep_same_pad_s[k] });
+  p.max_separation_s = largestSeparation(p);
   validateProblem(p);
   computeSeparationClasses(p);
   return p;
@@ -222,24 +289,32 @@ Problem buildProblem(const std::vector<Arrival>& arrivals, const SeparationRules
 void computeSeparationClasses(Problem& p)
 {
   const int n = p.size();
+  const int groups = p.num_groups;
+  const std::vector<int> count = groupCounts(p);
   p.separation_class.assign(n, -1);
   std::vector<int> representative;
+  const auto any = [&](int g, int h) { return p.group_sep_any_s[static_cast<size_t>(g) * groups + h]; };
+  const auto pad = [&](int g, int h) { return p.group_sep_same_pad_s[static_cast<size_t>(g) * groups + h]; };
+  // Arrivals i and r are interchangeable if their separations to and from every other arrival j
+  // agree; j ranges over the groups that still have a member once i and r are set aside.
   const auto same = [&](int i, int r) {
-    if (p.sepAny(i, r) != p.sepAny(r, i) || p.sepSamePad(i, r) != p.sepSamePad(r, i))
+    const int g = p.separation_group[i], h = p.separation_group[r];
+    if (g == h)
+      return true;
+    if (any(g, h) != any(h, g) || pad(g, h) != pad(h, g))
       return false;
-    for (int j = 0; j < n; ++j)
+    for (int e = 0; e < groups; ++e)
     {
-      if (j == i || j == r)
+      if (count[e] - (e == g) - (e == h) <= 0)
         continue;
-      if (p.sepAny(i, j) != p.sepAny(r, j) || p.sepAny(j, i) != p.sepAny(j, r) ||
-          p.sepSamePad(i, j) != p.sepSamePad(r, j) || p.sepSamePad(j, i) != p.sepSamePad(j, r))
+      if (any(g, e) != any(h, e) || any(e, g) != any(e, h) || pad(g, e) != pad(h, e) || pad(e, g) != pad(e, h))
         return false;
     }
     return true;
   };
   for (int i = 0; i < n; ++i)
   {
-    if (representative.size() <= 64)  // beyond that, classes are not worth the O(n^2) checks
+    if (representative.size() <= 64)  // beyond that, classes are not worth the checks
       for (size_t c = 0; c < representative.size() && p.separation_class[i] < 0; ++c)
         if (same(i, representative[c]))
           p.separation_class[i] = static_cast<int>(c);
@@ -306,15 +381,21 @@ double maxViolation(const Problem& problem, const Schedule& schedule)
     x[as.arrival_index] = as.rta_s;
     pad[as.arrival_index] = as.pad;
   }
+  // Leader before trailer: smaller RTA, ties by index. A pair further apart than the largest
+  // separation cannot violate it, so each leader only looks at the trailers within that window.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  const double window = largestSeparation(problem);
   double worst = 0.0;
-  for (int i = 0; i < n; ++i)
+  for (int k = 0; k < n; ++k)
   {
+    const int i = order[k];
     if (!problem.arrivals[i].fixed)  // fixed (frozen) arrivals keep their RTA whatever their window says
       worst = std::max(worst, problem.arrivals[i].earliest_s - x[i]);
-    for (int j = 0; j < n; ++j)
+    for (int m = k + 1; m < n && x[order[m]] - x[i] < window; ++m)
     {
-      if (i == j || x[i] > x[j] || (x[i] == x[j] && i > j))
-        continue;  // i is the leader
+      const int j = order[m];
       if (problem.arrivals[i].fixed && problem.arrivals[j].fixed)
         continue;  // given together
       double need = problem.sepAny(i, j);

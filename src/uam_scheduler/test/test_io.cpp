@@ -75,3 +75,47 @@ TEST(Io, OutputsCarryTheContractFields)
                            "\"cost\":156", "\"late_ids\":[\"b\"]" })
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 }
+
+TEST(Io, CsvAcceptsByteOrderMarkAndCrlf)
+{
+  // A spreadsheet export: UTF-8 byte order mark before "id", CRLF line ends.
+  std::istringstream in("\xEF\xBB\xBFid,type,eta,earliest,latest\r\na,winged,10,5,100\r\nb,wingless,20.5,6,110\r\n");
+  const std::vector<Arrival> a = readArrivalsCsv(in, "bom.csv");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].id, "a");
+  EXPECT_EQ(a[1].id, "b");
+  EXPECT_DOUBLE_EQ(a[1].eta_s, 20.5);
+  EXPECT_DOUBLE_EQ(a[1].latest_s, 110.0);
+}
+
+TEST(Io, CsvNumbersAreParsedInFullAndErrorsNameTheColumn)
+{
+  const std::string header = "id,type,eta,earliest,latest,priority\n";
+  EXPECT_NE(errorOf(header + "a,winged,10,5,100,2.7\n").find("t.csv line 2: column 'priority' is not an integer ('2.7', column 6)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(header + "a,winged,0x10,5,100,0\n").find("t.csv line 2: column 'eta' is not a number ('0x10', column 3)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(header + "a,winged,10,5,1e999,0\n").find("t.csv line 2: column 'latest' is not a finite number ('1e999', column 5)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(header + "a,winged,10 s,5,100,0\n").find("column 'eta' is not a number ('10 s', column 3)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(header + "a,winged,10,5,100,-1\n").find("t.csv line 2: column 'priority' must be in 0..1000000"),
+            std::string::npos);
+  EXPECT_NE(errorOf("id,type,eta,eta\n").find("column 'eta' appears twice in the header"), std::string::npos);
+  EXPECT_EQ(errorOf(header + "a,winged,+10,5e0,1.0E2,3\n"), "");
+}
+
+TEST(Io, OrlibReaderRejectsNonFiniteNumbers)
+{
+  std::istringstream bad("2 10\n 0 5 10 50 1 2 99999 nan\n 0 6 12 60 3 4 8 99999\n");
+  try
+  {
+    readOrlib(bad, 1, "airland.txt");
+    FAIL() << "expected InputError";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("airland.txt: number 10 is not a finite number ('nan')"), std::string::npos)
+        << e.what();
+  }
+}

@@ -80,3 +80,60 @@ TEST(Problem, MissingTimeWindowsFollowSpec)
   computeMissingTimeWindows(b, tw);
   EXPECT_DOUBLE_EQ(b[0].latest_s, a[0].latest_s);  // deterministic per (seed, id)
 }
+
+TEST(Problem, ClassRuleStorageIsLinearInArrivals)
+{
+  // 10,000 arrivals alternating class: a dense pair matrix would hold 2e8 values (1.6 GB).
+  std::vector<Arrival> arrivals;
+  const int n = 10000;
+  for (int i = 0; i < n; ++i)
+    arrivals.push_back(arrival("a" + std::to_string(i), i % 2 ? VehicleClass::Winged : VehicleClass::Wingless,
+                               90.0 * i, 80.0 * i, 90.0 * i + 3600.0));
+  SeparationRules rules;
+  rules.mode = OperationsMode::EarlyExpanded;
+  rules.num_pads = 2;
+  const Problem p = buildProblem(arrivals, rules);
+  // Per arrival: its group and descent time; per class pair: two separations.
+  EXPECT_LE(p.separationStorageSize(), static_cast<size_t>(2 * n + 2 * kNumVehicleClasses * kNumVehicleClasses));
+  EXPECT_EQ(p.num_groups, kNumVehicleClasses);
+  // The accessors still answer for every pair: leader wingless 173 s / 2 pads, winged 151 s / 2.
+  EXPECT_DOUBLE_EQ(p.sepAny(0, n - 1), 86.5);
+  EXPECT_DOUBLE_EQ(p.sepAny(n - 1, 0), 75.5);
+  EXPECT_DOUBLE_EQ(p.sepSamePad(2, 4), 173.0);
+  EXPECT_DOUBLE_EQ(p.sepSamePad(4, 4), 0.0);  // no separation from itself
+  EXPECT_DOUBLE_EQ(p.max_separation_s, 173.0);
+  // Two classes: every arrival of a class is interchangeable with the others of that class.
+  EXPECT_EQ(p.separation_class[0], p.separation_class[n - 2]);
+  EXPECT_EQ(p.separation_class[1], p.separation_class[n - 1]);
+  EXPECT_NE(p.separation_class[0], p.separation_class[1]);
+}
+
+TEST(Problem, SingleArrivalOfAClassHasNoSelfSeparation)
+{
+  // Matrix rules with a large winged-after-winged entry: with one winged arrival that entry
+  // binds no pair, so it is not the largest separation.
+  SeparationRules rules;
+  rules.mode = OperationsMode::Matrix;
+  rules.matrix_s[1][1] = 500.0;
+  const Problem p = buildProblem({ arrival("w", VehicleClass::Winged, 0, 0, 1000),
+                                   arrival("m", VehicleClass::Wingless, 10, 5, 1000) },
+                                 rules);
+  EXPECT_DOUBLE_EQ(p.max_separation_s, 173.0);
+}
+
+TEST(Problem, PairwiseSeparationsHaveADocumentedLimit)
+{
+  Problem p;
+  p.arrivals.resize(kMaxPairwiseArrivals + 1);
+  try
+  {
+    p.setPairwiseSeparations();
+    FAIL() << "expected InputError";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("limited to " + std::to_string(kMaxPairwiseArrivals)), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(p.group_sep_any_s.empty());
+}

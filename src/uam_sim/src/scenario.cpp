@@ -1,6 +1,7 @@
 #include "uam_sim/scenario.h"
 
 #include <yaml-cpp/yaml.h>
+#include <uam_vehicle_models/yaml_util.h>
 
 #include <algorithm>
 #include <cctype>
@@ -41,9 +42,11 @@ void check(bool ok, const std::string& where, const std::string& what) {
 
 YAML::Node loadYaml(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    return uam_vehicle_models::loadYamlFileStrict(path);
   } catch (const YAML::BadFile&) {
     throw ScenarioError("cannot open '" + path + "'");
+  } catch (const uam_vehicle_models::YamlDuplicateKeyError& e) {
+    throw ScenarioError(e.what());
   } catch (const YAML::Exception& e) {
     throw ScenarioError(path + ": YAML syntax error: " + e.what());
   }

@@ -9,6 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <uam_vehicle_models/yaml_util.h>
+
 #ifndef UAM_CONFIG_DIR_DEFAULT
 #error "UAM_CONFIG_DIR_DEFAULT must be defined by the build"
 #endif
@@ -275,9 +277,11 @@ VehicleConfig vehicleConfigFromYaml(const YAML::Node& node, const std::string& s
 VehicleConfig loadVehicleConfigFile(const std::string& yaml_path) {
   YAML::Node node;
   try {
-    node = YAML::LoadFile(yaml_path);
+    node = loadYamlFileStrict(yaml_path);
   } catch (const YAML::BadFile&) {
     fail(yaml_path, "cannot open vehicle file");
+  } catch (const YamlDuplicateKeyError& e) {
+    throw VehicleConfigError(e.what());
   } catch (const YAML::Exception& e) {
     fail(yaml_path, std::string("YAML syntax error: ") + e.what());
   }

@@ -15,16 +15,20 @@ namespace uam_scheduler
 {
 /**
  * Read arrivals from CSV with a header row. Required columns: id, type (winged|wingless), eta.
- * Optional: earliest, latest (empty or absent = NaN, to be computed), priority, target,
- * penalty_early, penalty_late. Throws InputError naming the line and column.
+ * Optional: earliest, latest (empty or absent = NaN, to be computed), priority (integer >= 0),
+ * target, penalty_early, penalty_late. Times are seconds. A UTF-8 byte order mark and CRLF line
+ * ends are accepted; lines starting with '#' are comments; numbers must be finite and fill their
+ * cell. At most kMaxArrivals rows. Throws InputError naming the file, line and column.
  */
 std::vector<Arrival> readArrivalsCsv(std::istream& in, const std::string& source_name = "input");
 std::vector<Arrival> readArrivalsCsvFile(const std::string& path);
 
 /**
- * Read an OR-Library airland file (Beasley et al. 2000; format in shared/examples/orlib_airland/README.md):
+ * Read an OR-Library airland file (Beasley et al. 2000, "Scheduling aircraft landings -
+ * the static case", Transportation Science 34(2); format as published with the OR-Library):
  * same-pad separations S_ij from the file, zero separation between different pads (runways).
- * Arrivals get id "p<k>" (1-based), ETA = target, class wingless (unused).
+ * Arrivals get id "p<k>" (1-based), ETA = target, class wingless (unused). At most
+ * kMaxPairwiseArrivals planes.
  */
 Problem readOrlib(std::istream& in, int num_pads, const std::string& source_name = "orlib");
 Problem readOrlibFile(const std::string& path, int num_pads);

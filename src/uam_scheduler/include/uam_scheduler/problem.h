@@ -1,6 +1,7 @@
 /**
  * @file problem.h
- * @brief Arrival scheduling problem: arrivals, separation rules, objectives, results (SPEC 4).
+ * @brief Arrival scheduling problem: arrivals, separation rules, objectives, results (docs/ and the
+ *        dissertation's chapter 5).
  *
  * ROS-free. All times are seconds on one common clock (e.g. seconds after the scheduling
  * instant, or ROS time in seconds); separations are seconds.
@@ -95,13 +96,21 @@ struct SeparationRules
  * A scheduling instance with pairwise separations between every pair (not only neighbours):
  * for every ordered pair (i before j): x_j >= x_i + sep_any(i,j), and if i and j use the same
  * pad also x_j >= x_i + sep_same_pad(i,j).
+ *
+ * Separations are stored per separation group: every arrival belongs to one group
+ * (separation_group), and two groups' separations are one entry of a num_groups x num_groups
+ * table. buildProblem() makes one group per vehicle class, so its storage is linear in the
+ * number of arrivals; pairwise data (OR-Library files) use one group per arrival
+ * (setPairwiseSeparations()), limited to kMaxPairwiseArrivals.
  */
 struct Problem
 {
   std::vector<Arrival> arrivals;
   int num_pads = 1;
-  std::vector<double> sep_any_s;       ///< n x n row-major, leader row, MF1 separation [s]
-  std::vector<double> sep_same_pad_s;  ///< n x n row-major, same-pad separation (>= sep_any) [s]
+  std::vector<int> separation_group;    ///< per arrival: row / column of the group tables
+  int num_groups = 0;                   ///< number of separation groups
+  std::vector<double> group_sep_any_s;  ///< num_groups x num_groups row-major, leader row, MF1 separation [s]
+  std::vector<double> group_sep_same_pad_s;  ///< same layout, same-pad separation (>= sep_any) [s]
   std::vector<double> descent_time_s;  ///< per arrival MF1 -> landed time [s] (landing_time = rta + this)
   double max_separation_s = 0.0;       ///< largest off-diagonal separation [s]
   /// Arrivals with equal class impose and receive identical separations (computeSeparationClasses());
@@ -109,23 +118,51 @@ struct Problem
   std::vector<int> separation_class;
 
   int size() const { return static_cast<int>(arrivals.size()); }
-  double sepAny(int leader, int trailer) const { return sep_any_s[leader * arrivals.size() + trailer]; }
+  /// MF1 separation leader -> trailer [s]; 0 for leader == trailer.
+  double sepAny(int leader, int trailer) const
+  {
+    return leader == trailer ? 0.0 : group_sep_any_s[groupIndex(leader, trailer)];
+  }
+  /// Same-pad separation leader -> trailer [s]; 0 for leader == trailer.
   double sepSamePad(int leader, int trailer) const
   {
-    return sep_same_pad_s[leader * arrivals.size() + trailer];
+    return leader == trailer ? 0.0 : group_sep_same_pad_s[groupIndex(leader, trailer)];
+  }
+  /// One group per arrival with zero separations (to be filled with setPairwise()).
+  /// Throws InputError if the number of arrivals exceeds kMaxPairwiseArrivals.
+  void setPairwiseSeparations();
+  /// Pairwise data: set the separations of arrival leader before arrival trailer [s].
+  void setPairwise(int leader, int trailer, double sep_any_s, double sep_same_pad_s);
+  /// Number of stored separation and per-arrival values (memory is about 8 bytes each plus arrivals).
+  size_t separationStorageSize() const
+  {
+    return group_sep_any_s.size() + group_sep_same_pad_s.size() + separation_group.size() + descent_time_s.size();
+  }
+
+private:
+  size_t groupIndex(int leader, int trailer) const
+  {
+    return static_cast<size_t>(separation_group[leader]) * static_cast<size_t>(num_groups) +
+           static_cast<size_t>(separation_group[trailer]);
   }
 };
+
+/// Largest problem with pairwise (per arrival pair) separations: the tables take 16 n^2 bytes.
+constexpr int kMaxPairwiseArrivals = 2000;
+/// Largest number of arrivals buildProblem() and the readers accept (a documented input limit).
+constexpr int kMaxArrivals = 2000000;
 
 /// Check every arrival (finite, non-negative times, E <= L, unique ids); throws InputError naming the row.
 void validateArrivals(const std::vector<Arrival>& arrivals);
 
-/// Build the pairwise separation matrices from class-based rules (validates the arrivals first).
+/// Build the per-class separation tables from class-based rules (validates the arrivals first).
+/// Storage is linear in the number of arrivals; throws InputError beyond kMaxArrivals.
 Problem buildProblem(const std::vector<Arrival>& arrivals, const SeparationRules& rules);
 
 /// Group arrivals that are interchangeable for every separation (same rows and columns).
 void computeSeparationClasses(Problem& problem);
 
-/// Check a problem built elsewhere (e.g. OR-Library): matrix sizes, finite non-negative separations.
+/// Check a problem built elsewhere (e.g. OR-Library): table sizes, group indices, finite non-negative separations.
 void validateProblem(const Problem& problem);
 
 /// Settings for computing missing earliest / latest times (SPEC 4).
