@@ -32,8 +32,8 @@ bool parseWhole(const std::string& text, T& value) {
   const std::string t = trim(text);
   const char* first = t.data();
   const char* last = t.data() + t.size();
-  if (first != last && *first == '+') ++first;
-  if (first == last || *first == '+') return false;
+  if (first != last && *first == '+' && ++first != last && (*first == '+' || *first == '-')) return false;
+  if (first == last) return false;
   T parsed{};
   const auto result = std::from_chars(first, last, parsed);
   if (result.ec != std::errc() || result.ptr != last) return false;
@@ -56,8 +56,8 @@ NumberParse parseNumber(const std::string& text, double& value) {
   if (t.empty()) return NumberParse::Empty;
   const char* first = t.data();
   const char* last = t.data() + t.size();
-  if (*first == '+') ++first;
-  if (first == last || *first == '+') return NumberParse::NotANumber;
+  if (*first == '+' && ++first != last && (*first == '+' || *first == '-')) return NumberParse::NotANumber;
+  if (first == last) return NumberParse::NotANumber;
   double parsed = 0.0;
   const auto result = std::from_chars(first, last, parsed);
   if (result.ptr != last) return NumberParse::NotANumber;

@@ -1,6 +1,7 @@
 // Vehicle YAML loading, validation messages, type-independent helpers and the uam_vehicle_info CLI.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -276,5 +277,51 @@ TEST(VehicleInfoCli, BadInputGivesOneLineErrorAndExitCode2) {
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
+  }
+}
+
+TEST(VehicleInfoCli, OutOfRangeNumbersAreRejectedWithTheLimit) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--vehicle ehang184 --altitude -1e6", "--altitude: '-1e6' is outside [0, 20000] m"},
+      {"--vehicle ehang184 --altitude 25000", "--altitude: '25000' is outside [0, 20000] m"},
+      {"--vehicle ehang184 --altitude nan", "--altitude: 'nan' is not a finite number"},
+      {"--vehicle ehang184 --speed inf", "--speed: 'inf' is not a finite number"},
+      {"--vehicle ehang184 --speed 500", "--speed: '500' is outside [0, 200] m/s"}};
+  for (const auto& c : cases) {
+    const RunResult r = runCli(c.first + " --config-dir " + uvm_test::configDir());
+    EXPECT_EQ(r.exit_code, 2) << c.first;
+    EXPECT_EQ(r.err, "uam_vehicle_info: error: " + c.second + "\n") << c.first;
+    EXPECT_TRUE(r.out.empty()) << c.first << ": " << r.out;
+  }
+  const RunResult top = runCli("--vehicle ehang184 --altitude 20000 --config-dir " + uvm_test::configDir());
+  EXPECT_EQ(top.exit_code, 0) << top.err;
+  EXPECT_NEAR(jsonNumber(lastLine(top.out), "altitude_m"), 20000.0, 1e-9);
+}
+
+TEST(VehicleInfoCli, HelpListsUnitsAndLimits) {
+  const RunResult r = runCli("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* needle : {"--vehicle", "--speed", "[0, 200] m/s", "--altitude", "[0, 20000] m", "--config-dir"})
+    EXPECT_NE(r.out.find(needle), std::string::npos) << needle << " in " << r.out;
+}
+
+TEST(VehicleConfig, DuplicateKeyInAFileIsAnErrorNamingKeyAndLine) {
+  // A copy of ehang184.yaml with mass_kg given a second time at the end.
+  std::ifstream original(uvm_test::configDir() + "/vehicles/ehang184.yaml");
+  std::stringstream text;
+  text << original.rdbuf();
+  const std::string body = text.str();
+  const int lines = static_cast<int>(std::count(body.begin(), body.end(), '\n'));
+  const std::string path = ::testing::TempDir() + "/uvm_duplicate_mass.yaml";
+  std::ofstream(path) << body << (body.back() == '\n' ? "" : "\n") << "mass_kg: 9999\n";
+  try {
+    uvm::loadVehicleConfigFile(path);
+    ADD_FAILURE() << "a duplicate key was accepted";
+  } catch (const uvm::VehicleConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("duplicate key 'mass_kg'"), std::string::npos) << message;
+    EXPECT_NE(message.find("line " + std::to_string(lines + (body.back() == '\n' ? 1 : 2))), std::string::npos)
+        << message;
   }
 }

@@ -1,6 +1,7 @@
 // uam_vehicle_info: steady-state numbers of one vehicle config.
 //   rosrun uam_vehicle_models uam_vehicle_info --vehicle NAME [--speed V_mps] [--altitude H_m] [--config-dir DIR]
 // Human-readable lines, then (last stdout line) one JSON object. Bad input: one line on stderr, exit 2.
+// Limits: speed in [0, 200] m/s, altitude in [0, 20000] m.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/vehicle.h>
 
 namespace uvm = uam_vehicle_models;
@@ -17,12 +19,9 @@ namespace uvm = uam_vehicle_models;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr const char* kUsage =
-    "usage: uam_vehicle_info --vehicle NAME [--speed V_mps] [--altitude H_m] [--config-dir DIR]";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Documented limits of the command line (README "Command-line tools").
+constexpr double kMaxAltitude_m = 20000.0;
+constexpr double kMaxSpeed_mps = 200.0;
 
 struct Options {
   std::string vehicle;
@@ -30,39 +29,6 @@ struct Options {
   std::optional<double> altitude_m;
   std::string config_dir = uvm::defaultConfigDir();
 };
-
-double parseNumber(const std::string& flag, const std::string& text) {
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
-  throw UsageError(flag + " expects a number (got '" + text + "')");
-}
-
-Options parseArgs(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage << "\n";
-      std::exit(0);
-    }
-    if (arg != "--vehicle" && arg != "--speed" && arg != "--altitude" && arg != "--config-dir") {
-      throw UsageError("unknown argument '" + arg + "'; " + kUsage);
-    }
-    if (i + 1 >= argc) throw UsageError(arg + " needs a value; " + kUsage);
-    const std::string value = argv[++i];
-    if (arg == "--vehicle") options.vehicle = value;
-    else if (arg == "--speed") options.speed_mps = parseNumber(arg, value);
-    else if (arg == "--altitude") options.altitude_m = parseNumber(arg, value);
-    else options.config_dir = value;
-  }
-  if (options.vehicle.empty()) throw UsageError(std::string("--vehicle is required; ") + kUsage);
-  if (options.speed_mps && *options.speed_mps < 0.0) throw UsageError("--speed must be >= 0");
-  return options;
-}
 
 /// Ordered JSON object with numbers, strings and nulls.
 class JsonObject {
@@ -213,8 +179,19 @@ void reportTiltWing(const uvm::TiltWingParams& params, const Options& options, J
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options options;
+  CLI::App app("Steady-state numbers of one vehicle configuration; the last stdout line is one JSON object.",
+               "uam_vehicle_info");
+  app.add_option("--vehicle", options.vehicle, "vehicle name: config/vehicles/NAME.yaml")->required();
+  app.add_option("--speed", options.speed_mps, "airspeed [m/s] (default: the vehicle's cruise speed)")
+      ->check(uvm::cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
+  app.add_option("--altitude", options.altitude_m, "altitude [m] (ISA; default: the vehicle's cruise altitude)")
+      ->check(uvm::cli::finiteRange(0.0, kMaxAltitude_m, "m"));
+  app.add_option("--config-dir", options.config_dir, "configuration directory (holds vehicles/)")
+      ->capture_default_str();
+  const int parsed = uvm::cli::parse(app, argc, argv);
+  if (parsed >= 0) return parsed;
   try {
-    const Options options = parseArgs(argc, argv);
     const uvm::VehicleConfig config = uvm::loadVehicleConfig(options.vehicle, options.config_dir);
     std::cout << "vehicle " << config.name << " (" << config.type << ", " << uvm::vehicleClassName(config.vehicle_class)
               << ") from " << config.source << "\n";
@@ -236,7 +213,6 @@ int main(int argc, char** argv) {
     std::cout << json.str() << std::endl;
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "uam_vehicle_info: error: " << e.what() << std::endl;
-    return 2;
+    return uvm::cli::reportError("uam_vehicle_info", e.what());
   }
 }

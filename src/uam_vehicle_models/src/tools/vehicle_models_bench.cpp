@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/vehicle.h>
 
 namespace uvm = uam_vehicle_models;
@@ -26,11 +27,12 @@ void row(const std::string& name, int calls, const std::function<double(int)>& b
 
 int main(int argc, char** argv) {
   int repeat = 1;
-  if (argc == 3 && std::string(argv[1]) == "--repeat") repeat = std::max(1, std::atoi(argv[2]));
-  else if (argc != 1) {
-    std::fprintf(stderr, "usage: uam_vehicle_models_bench [--repeat N]\n");
-    return 2;
-  }
+  CLI::App app("Timing table of the vehicle model calls (microseconds per call).", "uam_vehicle_models_bench");
+  app.add_option("--repeat", repeat, "repetitions of every timed loop [count]")
+      ->check(uvm::cli::integerRange(1, 1000))
+      ->capture_default_str();
+  const int parsed = uvm::cli::parse(app, argc, argv);
+  if (parsed >= 0) return parsed;
   try {
     const uvm::VehicleConfig ehang_config = uvm::loadVehicleConfig("ehang184");
     uvm::MultirotorParams isa = ehang_config.multirotor();
@@ -86,8 +88,7 @@ int main(int argc, char** argv) {
     row("battery maxAdditionalHover_s, 1000 samples", repeat,
         [&](int) { return battery.maxAdditionalHover_s(mission, 36.4e3); });
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uam_vehicle_models_bench: error: %s\n", e.what());
-    return 2;
+    return uvm::cli::reportError("uam_vehicle_models_bench", e.what());
   }
   return 0;
 }
