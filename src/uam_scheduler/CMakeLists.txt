@@ -57,10 +57,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_io.cpp
     test/test_rta_stability.cpp
     test/test_traffic.cpp
+    test/test_cli.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
-    UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+    UAM_SCHEDULE_EXE="$<TARGET_FILE:uam_schedule>")
+  add_dependencies(test_uam_scheduler_core uam_schedule)
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
 endif()

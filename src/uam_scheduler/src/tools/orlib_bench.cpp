@@ -15,20 +15,13 @@
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/io.h"
 
+#include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/text_input.h>
+
 using namespace uam_scheduler;
 
 namespace
 {
-std::vector<int> parseList(const std::string& s)
-{
-  std::vector<int> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    v.push_back(std::stoi(item));
-  return v;
-}
-
 std::string fmt(double v, int precision = 2)
 {
   if (std::isnan(v))
@@ -37,52 +30,60 @@ std::string fmt(double v, int precision = 2)
   std::snprintf(b, sizeof b, "%.*f", precision, v);
   return b;
 }
+
+/// Published costs by "airlandN/R" from a CSV with columns instance,runways,published_cost,kind.
+std::map<std::string, std::pair<double, std::string>> readPublished(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw InputError("cannot open '" + path + "'");
+  uam_vehicle_models::CsvReader csv(in, path);
+  csv.requireColumns({ "instance", "runways", "published_cost", "kind" });
+  std::map<std::string, std::pair<double, std::string>> published;
+  while (csv.next())
+    published[csv.cell("instance") + "/" + std::to_string(csv.integer("runways", 0))] = {
+      csv.number("published_cost", true), csv.cell("kind")
+    };
+  return published;
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  if (argc < 2)
-  {
-    std::cerr << "usage: orlib_bench DIR [--published FILE] [--out FILE.md] [--time-limit-small S] "
-                 "[--time-limit-large S] [--instances 1,2,..] [--pads 1,2,3]\n";
-    return 2;
-  }
-  std::string dir = argv[1], published_file, out_file;
+  namespace cli = uam_vehicle_models::cli;
+  std::string dir, published_file, out_file;
   double limit_small = 60.0, limit_large = 10.0;
   std::vector<int> instances{ 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13 }, pads{ 1, 2, 3 };
-  for (int a = 2; a + 1 < argc; a += 2)
-  {
-    const std::string opt = argv[a], val = argv[a + 1];
-    if (opt == "--published")
-      published_file = val;
-    else if (opt == "--out")
-      out_file = val;
-    else if (opt == "--time-limit-small")
-      limit_small = std::stod(val);
-    else if (opt == "--time-limit-large")
-      limit_large = std::stod(val);
-    else if (opt == "--instances")
-      instances = parseList(val);
-    else if (opt == "--pads")
-      pads = parseList(val);
-  }
+  CLI::App app("OR-Library aircraft-landing instances (airland1..13), weighted deviation, exact solver; "
+               "prints a Markdown table.",
+               "orlib_bench");
+  app.add_option("dir", dir, "directory with airland1.txt .. airland13.txt")->required();
+  app.add_option("--published", published_file, "CSV instance,runways,published_cost,kind");
+  app.add_option("--out", out_file, "also write the table to this Markdown file");
+  app.add_option("--time-limit-small", limit_small, "time limit per run for n <= 50 [s]")
+      ->check(cli::finiteRange(0.0, 86400.0, "s"))
+      ->capture_default_str();
+  app.add_option("--time-limit-large", limit_large, "time limit per run for n > 50 [s]")
+      ->check(cli::finiteRange(0.0, 86400.0, "s"))
+      ->capture_default_str();
+  app.add_option("--instances", instances, "comma-separated instance numbers in 1..13")
+      ->delimiter(',')
+      ->check(cli::integerRange(1, 13));
+  app.add_option("--pads", pads, "comma-separated pad (runway) counts in 1..64")
+      ->delimiter(',')
+      ->check(cli::integerRange(1, 64));
+  const int parsed = cli::parse(app, argc, argv);
+  if (parsed >= 0)
+    return parsed;
   std::map<std::string, std::pair<double, std::string>> published;
-  if (!published_file.empty())
+  try
   {
-    std::ifstream in(published_file);
-    std::string line;
-    while (std::getline(in, line))
-    {
-      if (line.empty() || line[0] == '#' || line.rfind("instance", 0) == 0)
-        continue;
-      std::stringstream ss(line);
-      std::string inst, runways, cost, kind;
-      std::getline(ss, inst, ',');
-      std::getline(ss, runways, ',');
-      std::getline(ss, cost, ',');
-      std::getline(ss, kind, ',');
-      published[inst + "/" + runways] = { std::stod(cost), kind };
-    }
+    if (!published_file.empty())
+      published = readPublished(published_file);
+  }
+  catch (const std::exception& e)
+  {
+    return cli::reportError("orlib_bench", e.what());
   }
   std::ostringstream md;
   md << "## OR-Library aircraft landing (weighted deviation), exact solver (CBC MILP warm-started from ILS-TA)\n\n"

@@ -1,6 +1,6 @@
 // scheduler_bench: makespan and solve time of every method on seeded Poisson traffic, and the
-// landing-pad study (issue 4 item 4). Prints markdown tables and writes them to OUT_DIR.
-//   scheduler_bench [OUT_DIR] [--quick]
+// landing-pad study. Prints markdown tables and writes them to OUT_DIR.
+//   scheduler_bench [OUT_DIR] [--quick] [--pads-only]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +14,8 @@
 
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/traffic.h"
+
+#include <uam_vehicle_models/cli_util.h>
 
 using namespace uam_scheduler;
 
@@ -98,18 +100,18 @@ std::string table(const Scenario& sc, const std::vector<Row>& rows)
 
 int main(int argc, char** argv)
 {
+  namespace cli = uam_vehicle_models::cli;
   std::string out_dir = ".";
   bool quick = false, pads_only = false;
-  for (int a = 1; a < argc; ++a)
-  {
-    const std::string arg = argv[a];
-    if (arg == "--quick")
-      quick = true;
-    else if (arg == "--pads-only")
-      pads_only = true;
-    else
-      out_dir = arg;
-  }
+  CLI::App app("Makespan and solve time of every method on seeded Poisson traffic, and the landing-pad study; "
+               "prints Markdown tables and writes them to OUT_DIR.",
+               "scheduler_bench");
+  app.add_option("out_dir", out_dir, "output directory")->capture_default_str();
+  app.add_flag("--quick", quick, "5 seeds instead of 20, fewer cases");
+  app.add_flag("--pads-only", pads_only, "only the landing-pad study");
+  const int parsed = cli::parse(app, argc, argv);
+  if (parsed >= 0)
+    return parsed;
   std::vector<Scenario> scenarios;
   {
     Scenario s;  // emergent: 10 arrivals in 30 min, one pad, t_v 173 / 151 s

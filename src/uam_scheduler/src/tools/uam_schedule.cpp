@@ -1,9 +1,10 @@
-// uam_schedule: schedule arrivals from a CSV or an OR-Library airland file (SPEC 7).
+// uam_schedule: schedule arrivals from a CSV or an OR-Library airland file.
 //   rosrun uam_scheduler uam_schedule INPUT.csv [--method fcfs|ils-ta|ils-milp|exact] [--k K]
 //     [--ops emergent|expanded|matrix] [--pads N] [--separation CLASS=SECONDS,...] [--output OUT.csv]
 //     [--orlib FILE] [--objective makespan|total-delay|weighted-deviation] [--time-limit S]
 //     [--min-separation S] [--pad-clear S]
-// The last line on stdout is one JSON object (or {"error": ...} with exit code 2).
+// The last line on stdout is one JSON object (or {"error": ...} with exit code 2 and one line on stderr).
+// Limits: --pads 1..64, --k 1..10, separations and times in [0, 3600] s, --time-limit in [0, 86400] s.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,25 +17,59 @@
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/io.h"
 
+#include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/text_input.h>
+
 using namespace uam_scheduler;
 
 namespace
 {
-const char* kUsage =
-    "usage: uam_schedule INPUT.csv [--method fcfs|ils-ta|ils-milp|exact] [--k K]\n"
-    "         [--ops emergent|expanded|matrix] [--pads N] [--separation CLASS=SECONDS,...]\n"
-    "         [--output OUT.csv] [--orlib FILE] [--objective makespan|total-delay|weighted-deviation]\n"
-    "         [--time-limit S] [--min-separation S] [--pad-clear S]\n"
-    "  --separation winged=151,wingless=173    leader descent time / emergent separation per class\n"
-    "  --separation winged>wingless=120,...    leader>trailer MF1 matrix entry (implies --ops matrix)\n";
+namespace cli = uam_vehicle_models::cli;
 
-double parseNumber(const std::string& option, const std::string& text)
+/// Documented limits of the command line (README "uam_schedule").
+constexpr double kMaxSeparation_s = 3600.0;
+constexpr double kMaxTimeLimit_s = 86400.0;
+
+double parseSeconds(const std::string& option, const std::string& text)
 {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v))
-    throw InputError(option + ": '" + text + "' is not a number");
+  double v = 0.0;
+  if (!uam_vehicle_models::parseFiniteNumber(text, v))
+    throw InputError(option + ": '" + text + "' is not a finite number");
+  if (v < 0.0 || v > kMaxSeparation_s)
+    throw InputError(option + ": " + text + " s is outside [0, " + std::to_string(static_cast<int>(kMaxSeparation_s)) +
+                     "] s");
   return v;
+}
+
+/// Validator that accepts what @p parse accepts (the parse functions' messages on failure).
+template <class Parse>
+CLI::Validator parsedBy(Parse parse, const std::string& name)
+{
+  return CLI::Validator(
+      [parse](std::string& text) -> std::string {
+        try
+        {
+          parse(text);
+          return "";
+        }
+        catch (const std::exception& e)
+        {
+          return e.what();
+        }
+      },
+      name);
+}
+
+void printJsonError(const std::string& message)
+{
+  std::string escaped;
+  for (char c : cli::oneLine(message))
+  {
+    if (c == '"' || c == '\\')
+      escaped += '\\';
+    escaped += c;
+  }
+  std::cout << "{\"error\":\"" << escaped << "\"}" << std::endl;
 }
 
 void applySeparation(const std::string& spec, SeparationRules& rules, bool& matrix_given)
@@ -47,9 +82,7 @@ void applySeparation(const std::string& spec, SeparationRules& rules, bool& matr
     if (eq == std::string::npos)
       throw InputError("--separation: '" + item + "' is not CLASS=SECONDS");
     const std::string lhs = item.substr(0, eq);
-    const double seconds = parseNumber("--separation " + lhs, item.substr(eq + 1));
-    if (seconds < 0)
-      throw InputError("--separation " + lhs + ": must be >= 0");
+    const double seconds = parseSeconds("--separation " + lhs, item.substr(eq + 1));
     try
     {
       const size_t gt = lhs.find('>');
@@ -79,61 +112,74 @@ void applySeparation(const std::string& spec, SeparationRules& rules, bool& matr
 
 int main(int argc, char** argv)
 {
-  std::string input, output, orlib, ops = "emergent";
   SolverOptions options;
+  std::string input, output, orlib, ops = "emergent", method = toString(options.method),
+                                    objective = toString(options.objective);
+  std::vector<std::string> separations;
   SeparationRules rules;
-  bool matrix_given = false, ops_given = false;
+  CLI::App app("Schedule arrivals at MF1 from a CSV (id,type,eta[,earliest,latest,...]; times in s) or an\n"
+               "OR-Library airland file. The last stdout line is one JSON object ({\"error\": ...} with exit 2).",
+               "uam_schedule");
+  app.add_option("input", input, "arrivals CSV");
+  app.add_option("--method", method, "fcfs | ils-ta | ils-milp | exact")
+      ->check(parsedBy(parseMethod, "METHOD"))
+      ->capture_default_str();
+  app.add_option("--k", options.window_k, "ILS window size [arrivals]")
+      ->check(cli::integerRange(1, 10))
+      ->capture_default_str();
+  const CLI::Option* ops_option = app.add_option("--ops", ops, "operations concept: emergent | expanded | matrix")
+                                      ->check(parsedBy(parseOperationsMode, "OPS"))
+                                      ->capture_default_str();
+  app.add_option("--pads", rules.num_pads, "landing pads [count]")
+      ->check(cli::integerRange(1, 64))
+      ->capture_default_str();
+  app.add_option("--separation", separations,
+                 "CLASS=SECONDS,...: leader descent time / emergent separation per class [s], e.g. "
+                 "winged=151,wingless=173; LEADER>TRAILER=SECONDS sets a matrix entry (implies --ops matrix); "
+                 "each in [0, 3600] s")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--output", output, "write id,position,rta,pad,status CSV here");
+  app.add_option("--orlib", orlib, "OR-Library airland file instead of INPUT");
+  app.add_option("--objective", objective, "makespan | total-delay | weighted-deviation")
+      ->check(parsedBy(parseObjective, "OBJECTIVE"))
+      ->capture_default_str();
+  app.add_option("--time-limit", options.exact_time_limit_s, "exact method's time limit [s]")
+      ->check(cli::finiteRange(0.0, kMaxTimeLimit_s, "s"))
+      ->capture_default_str();
+  app.add_option("--min-separation", rules.min_separation_s, "expanded ops: minimum MF1 separation [s]")
+      ->check(cli::finiteRange(0.0, kMaxSeparation_s, "s"))
+      ->capture_default_str();
+  app.add_option("--pad-clear", rules.pad_clear_time_s, "pad stays busy this long after landing [s]")
+      ->check(cli::finiteRange(0.0, kMaxSeparation_s, "s"))
+      ->capture_default_str();
   try
   {
-    for (int a = 1; a < argc; ++a)
-    {
-      const std::string arg = argv[a];
-      auto value = [&]() -> std::string {
-        if (a + 1 >= argc)
-          throw InputError(arg + " needs a value");
-        return argv[++a];
-      };
-      if (arg == "-h" || arg == "--help")
-      {
-        std::cout << kUsage;
-        return 0;
-      }
-      else if (arg == "--method")
-        options.method = parseMethod(value());
-      else if (arg == "--k")
-        options.window_k = static_cast<int>(parseNumber(arg, value()));
-      else if (arg == "--ops")
-      {
-        ops = value();
-        ops_given = true;
-      }
-      else if (arg == "--pads")
-        rules.num_pads = static_cast<int>(parseNumber(arg, value()));
-      else if (arg == "--separation")
-        applySeparation(value(), rules, matrix_given);
-      else if (arg == "--output")
-        output = value();
-      else if (arg == "--orlib")
-        orlib = value();
-      else if (arg == "--objective")
-        options.objective = parseObjective(value());
-      else if (arg == "--time-limit")
-        options.exact_time_limit_s = parseNumber(arg, value());
-      else if (arg == "--min-separation")
-        rules.min_separation_s = parseNumber(arg, value());
-      else if (arg == "--pad-clear")
-        rules.pad_clear_time_s = parseNumber(arg, value());
-      else if (!arg.empty() && arg[0] == '-')
-        throw InputError("unknown option '" + arg + "'\n" + kUsage);
-      else if (input.empty())
-        input = arg;
-      else
-        throw InputError("more than one input file ('" + input + "', '" + arg + "')");
-    }
+    app.parse(argc, argv);
+  }
+  catch (const CLI::CallForHelp&)
+  {
+    std::cout << app.help();
+    return 0;
+  }
+  catch (const CLI::ParseError& e)
+  {
+    printJsonError(e.what());
+    return cli::reportError("uam_schedule", e.what());
+  }
+  try
+  {
+    options.method = parseMethod(method);
+    options.objective = parseObjective(objective);
+    bool matrix_given = false;
+    for (const std::string& spec : separations)
+      applySeparation(spec, rules, matrix_given);
     if (input.empty() && orlib.empty())
-      throw InputError(std::string("no input file\n") + kUsage);
+      throw InputError("no input file (give INPUT.csv or --orlib FILE; --help lists the options)");
+    if (!input.empty() && !orlib.empty())
+      throw InputError("give either INPUT.csv or --orlib FILE, not both");
     rules.mode = parseOperationsMode(ops);
-    if (matrix_given && !ops_given)
+    if (matrix_given && ops_option->count() == 0)
       rules.mode = OperationsMode::Matrix;
 
     Problem problem;
@@ -168,18 +214,15 @@ int main(int argc, char** argv)
     std::cout << scheduleSummaryJson(problem, s) << std::endl;
     return 0;
   }
+  catch (const std::bad_alloc&)
+  {
+    const std::string message = "out of memory (the input is too large for this machine)";
+    printJsonError(message);
+    return cli::reportError("uam_schedule", message);
+  }
   catch (const std::exception& e)
   {
-    std::string msg = e.what();
-    std::cerr << "uam_schedule: error: " << msg << std::endl;
-    std::string escaped;
-    for (char c : msg)
-    {
-      if (c == '"' || c == '\\')
-        escaped += '\\';
-      escaped += (c == '\n') ? ' ' : c;
-    }
-    std::cout << "{\"error\":\"" << escaped << "\"}" << std::endl;
-    return 2;
+    printJsonError(e.what());
+    return cli::reportError("uam_schedule", e.what());
   }
 }

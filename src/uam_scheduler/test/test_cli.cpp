@@ -1,0 +1,98 @@
+// uam_schedule command line: typed options, ranges, one-line errors with exit code 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+
+namespace
+{
+struct RunResult
+{
+  int exit_code;
+  std::string out, err;
+};
+
+RunResult runSchedule(const std::string& args)
+{
+  const std::string err_file = ::testing::TempDir() + "/uam_schedule_err.txt";
+  const std::string command = std::string(UAM_SCHEDULE_EXE) + " " + args + " 2>" + err_file;
+  RunResult result{ -1, "", "" };
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe)
+    return result;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe))
+    result.out += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_file);
+  std::stringstream ss;
+  ss << err.rdbuf();
+  result.err = ss.str();
+  return result;
+}
+
+std::string lastLine(std::string text)
+{
+  while (!text.empty() && text.back() == '\n')
+    text.pop_back();
+  const size_t pos = text.rfind('\n');
+  return pos == std::string::npos ? text : text.substr(pos + 1);
+}
+
+const std::string kEmergent = std::string(UAM_TEST_DATA_DIR) + "/emergent_12.csv";
+}  // namespace
+
+TEST(ScheduleCli, BadOptionsGiveOneLineAndExitCode2)
+{
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    { kEmergent + " --pads 2.7", "--pads: '2.7' is not an integer" },
+    { kEmergent + " --pads 65", "--pads: '65' is outside [1, 64]" },
+    { kEmergent + " --k 0", "--k: '0' is outside [1, 10]" },
+    { kEmergent + " --min-separation nan", "--min-separation: 'nan' is not a finite number" },
+    { kEmergent + " --pad-clear -5", "--pad-clear: '-5' is outside [0, 3600] s" },
+    { kEmergent + " --time-limit 1e9", "--time-limit: '1e9' is outside [0, 86400] s" },
+    { kEmergent + " --separation winged=1e5", "--separation winged: 1e5 s is outside [0, 3600] s" },
+    { kEmergent + " --method fastest", "unknown method 'fastest'" },
+    { kEmergent + " --pads", "--pads" },
+    { "", "no input file" },
+    { "/nonexistent/arrivals.csv", "cannot open '/nonexistent/arrivals.csv'" },
+  };
+  for (const auto& c : cases)
+  {
+    const RunResult r = runSchedule(c.first);
+    EXPECT_EQ(r.exit_code, 2) << c.first;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.first << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("uam_schedule: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.second), std::string::npos) << c.first << ": " << r.err;
+    EXPECT_EQ(lastLine(r.out).rfind("{\"error\":\"", 0), 0u) << c.first << ": " << r.out;
+  }
+}
+
+TEST(ScheduleCli, TypedOptionsStillScheduleTheEmergentCase)
+{
+  // emergent_12.csv, one pad, FCFS with the default separations given explicitly: 1807.94 s, one late.
+  const RunResult r = runSchedule(kEmergent + " --method fcfs --pads 1 --k 3 --separation winged=151 "
+                                              "--separation wingless=173");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(lastLine(r.out).find("\"makespan\":1807.94"), std::string::npos) << lastLine(r.out);
+  EXPECT_NE(lastLine(r.out).find("\"late\":1,"), std::string::npos) << lastLine(r.out);
+  const RunResult help = runSchedule("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* needle : { "--pads INT:[1, 64]", "[0, 3600] s", "--time-limit", "[s]", "--orlib" })
+    EXPECT_NE(help.out.find(needle), std::string::npos) << needle;
+}
+
+TEST(ScheduleCli, CsvWithByteOrderMarkIsRead)
+{
+  const std::string path = ::testing::TempDir() + "/uam_schedule_bom.csv";
+  std::ofstream(path) << "\xEF\xBB\xBFid,type,eta\r\na,winged,100\r\nb,wingless,110\r\n";
+  const RunResult r = runSchedule(path + " --method fcfs");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(lastLine(r.out).find("\"n\":2"), std::string::npos) << r.out;
+}
