@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace uam_sim {
 namespace {
@@ -23,11 +24,19 @@ template <typename T>
 T get(const YAML::Node& node, const std::string& key, const T& fallback, const std::string& where) {
   const YAML::Node v = node[key];
   if (!v) return fallback;
+  T value;
   try {
-    return v.as<T>();
+    value = v.as<T>();
   } catch (const YAML::Exception&) {
-    throw ScenarioError(where + ": field '" + key + "' has a bad value");
+    throw ScenarioError(where + " line " + std::to_string(v.Mark().line + 1) + ": field '" + key +
+                        "' has a bad value");
   }
+  if constexpr (std::is_floating_point<T>::value) {
+    if (!std::isfinite(value))
+      throw ScenarioError(where + " line " + std::to_string(v.Mark().line + 1) + ": field '" + key +
+                          "' must be a finite number");
+  }
+  return value;
 }
 
 template <typename T>

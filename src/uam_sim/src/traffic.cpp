@@ -1,5 +1,7 @@
 #include "uam_sim/traffic.h"
 
+#include <uam_vehicle_models/text_input.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -15,21 +17,7 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
+constexpr double kDegToRad = M_PI / 180.0;
 
 }  // namespace
 
@@ -85,64 +73,50 @@ void writeTrafficCsv(const std::string& path, const std::vector<Arrival>& arriva
 std::vector<Arrival> readTrafficCsv(const std::string& path, const ScenarioConfig& scenario) {
   std::ifstream in(path);
   if (!in) throw ScenarioError("cannot open traffic file '" + path + "'");
-  std::string line;
-  if (!std::getline(in, line)) throw ScenarioError(path + ": empty file (expected a header line)");
-  const std::vector<std::string> header = splitCsv(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* need : {"id", "class", "entry_time_s", "distance_m", "bearing_deg", "altitude_m"})
-    if (!col.count(need)) throw ScenarioError(path + ": header lacks column '" + std::string(need) + "'");
-
+  uam_vehicle_models::CsvOptions options;
+  options.skip_comment_lines = false;
+  options.line_word = "row";
+  options.column_word = "field";
   std::vector<Arrival> out;
-  std::set<std::string> ids;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = splitCsv(line);
-    const std::string where = path + " row " + std::to_string(row);
-    auto cell = [&](const std::string& name) -> std::string {
-      const std::size_t i = col.at(name);
-      if (i >= cells.size()) throw ScenarioError(where + ": missing field '" + name + "'");
-      return cells[i];
-    };
-    auto number = [&](const std::string& name) {
-      const std::string text = cell(name);
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
-        return v;
-      } catch (const std::exception&) {
-        throw ScenarioError(where + ": field '" + name + "' is not a finite number ('" + text + "')");
+  try {
+    uam_vehicle_models::CsvReader csv(in, path, options);
+    csv.requireColumns({"id", "class", "entry_time_s", "distance_m", "bearing_deg", "altitude_m"});
+    std::set<std::string> ids;
+    while (csv.next()) {
+      const std::string where = csv.where();
+      Arrival a;
+      a.id = csv.cell("id");
+      if (a.id.empty()) throw ScenarioError(where + ": field 'id' is empty");
+      if (!ids.insert(a.id).second) throw ScenarioError(where + ": duplicate id '" + a.id + "'");
+      for (const char* name : {"class", "entry_time_s", "distance_m", "bearing_deg", "altitude_m"})
+        if (csv.cell(name).empty()) throw ScenarioError(where + ": missing field '" + std::string(name) + "'");
+      a.vehicle_class = parseAircraftClass(csv.cell("class"), where + " field 'class'");
+      a.entry_time_s = csv.number("entry_time_s", true);
+      a.distance_m = csv.number("distance_m", true);
+      a.bearing_rad = csv.number("bearing_deg", true) * kDegToRad;
+      a.altitude_m = csv.number("altitude_m", true);
+      if (a.entry_time_s < 0.0) throw ScenarioError(where + ": field 'entry_time_s' must be >= 0");
+      if (a.entry_time_s > kMaxEntryTime_s)
+        throw ScenarioError(where + ": field 'entry_time_s' must be <= " + std::to_string(kMaxEntryTime_s) + " s");
+      if (a.distance_m <= scenario.vertiport.pad_zone_radius_m)
+        throw ScenarioError(where + ": field 'distance_m' must exceed the pad zone radius");
+      if (a.altitude_m <= scenario.vertiport.meter_fix_altitude_m)
+        throw ScenarioError(where + ": field 'altitude_m' must exceed the meter fix altitude");
+      a.vehicle_type = csv.cell("vehicle_type");
+      if (a.vehicle_type.empty()) {
+        for (const AirwayConfig& w : scenario.airways)
+          if (w.vehicle_class == a.vehicle_class) { a.vehicle_type = w.vehicle_type; break; }
+        if (a.vehicle_type.empty())
+          throw ScenarioError(where + ": no vehicle_type column and no airway of class " +
+                              aircraftClassName(a.vehicle_class));
       }
-    };
-    Arrival a;
-    a.id = cell("id");
-    if (a.id.empty()) throw ScenarioError(where + ": field 'id' is empty");
-    if (!ids.insert(a.id).second) throw ScenarioError(where + ": duplicate id '" + a.id + "'");
-    a.vehicle_class = parseAircraftClass(cell("class"), where + " field 'class'");
-    a.entry_time_s = number("entry_time_s");
-    a.distance_m = number("distance_m");
-    a.bearing_rad = number("bearing_deg") * M_PI / 180.0;
-    a.altitude_m = number("altitude_m");
-    if (a.entry_time_s < 0.0) throw ScenarioError(where + ": field 'entry_time_s' must be >= 0");
-    if (a.distance_m <= scenario.vertiport.pad_zone_radius_m)
-      throw ScenarioError(where + ": field 'distance_m' must exceed the pad zone radius");
-    if (a.altitude_m <= scenario.vertiport.meter_fix_altitude_m)
-      throw ScenarioError(where + ": field 'altitude_m' must exceed the meter fix altitude");
-    a.vehicle_type = col.count("vehicle_type") && col.at("vehicle_type") < cells.size() ? cells[col.at("vehicle_type")] : "";
-    if (a.vehicle_type.empty()) {
-      for (const AirwayConfig& w : scenario.airways)
-        if (w.vehicle_class == a.vehicle_class) { a.vehicle_type = w.vehicle_type; break; }
-      if (a.vehicle_type.empty())
-        throw ScenarioError(where + ": no vehicle_type column and no airway of class " + aircraftClassName(a.vehicle_class));
+      a.initial_soc = std::numeric_limits<double>::quiet_NaN();
+      const std::string soc = csv.cell("initial_soc");
+      if (!soc.empty() && soc != "nan") a.initial_soc = csv.number("initial_soc", true);
+      out.push_back(a);
     }
-    a.initial_soc = std::numeric_limits<double>::quiet_NaN();
-    if (col.count("initial_soc") && col.at("initial_soc") < cells.size() && !cells[col.at("initial_soc")].empty() &&
-        cells[col.at("initial_soc")] != "nan")
-      a.initial_soc = number("initial_soc");
-    out.push_back(a);
+  } catch (const uam_vehicle_models::TextInputError& e) {
+    throw ScenarioError(e.what());
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const Arrival& a, const Arrival& b) { return a.entry_time_s < b.entry_time_s; });

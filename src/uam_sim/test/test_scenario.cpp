@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "uam_sim/scenario.h"
 
@@ -104,4 +105,41 @@ TEST(Vertiport, PolygonLayoutIsRegular) {
   bad.layout = "point";
   bad.num_pads = 2;
   EXPECT_THROW(layoutPads(&bad), ScenarioError);
+}
+
+TEST(Scenario, DuplicateKeysAndNonFiniteNumbersAreErrors) {
+  // An airway with its count given twice: yaml-cpp alone would keep one silently.
+  const std::string twice = std::string(kMinimalScenario) + "    count: 5\n";
+  const std::string path = writeTemp("dup.yaml", twice);
+  try {
+    loadScenarioFile(path, kConfig);
+    ADD_FAILURE() << "duplicate key accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), path + " line 9: duplicate key 'count' (first at line 7)");
+  }
+  std::string nan_bearing = kMinimalScenario;
+  nan_bearing.replace(nan_bearing.find("bearing_deg: 90"), 15, "bearing_deg: .nan");
+  try {
+    loadScenarioFile(writeTemp("nan.yaml", nan_bearing), kConfig);
+    ADD_FAILURE() << "NaN bearing accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 8: field 'bearing_deg' must be a finite number"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Vertiport, DuplicateKeyIsAnErrorNamingFileKeyAndLine) {
+  std::ifstream original(kConfig + "/vertiports/single_pad.yaml");
+  std::stringstream text;
+  text << original.rdbuf();
+  std::string body = text.str();
+  if (!body.empty() && body.back() != '\n') body += '\n';
+  const std::string path = writeTemp("dup_vertiport.yaml", body + "name: again\n");
+  try {
+    loadVertiportFile(path);
+    ADD_FAILURE() << "duplicate key accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + " line "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate key 'name'"), std::string::npos) << e.what();
+  }
 }

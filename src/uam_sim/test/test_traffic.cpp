@@ -138,3 +138,34 @@ TEST(Traffic, CsvMinimalColumnsAndErrors) {
   std::ofstream(path) << "id,class,entry_time_s\n";
   EXPECT_THROW(readTrafficCsv(path, s), ScenarioError);
 }
+
+TEST(Traffic, CsvWithByteOrderMarkAndCrlfIsRead) {
+  const ScenarioConfig s = twoAirways(1, true);
+  const std::string path = ::testing::TempDir() + "/bom.csv";
+  std::ofstream(path) << "\xEF\xBB\xBFid,class,entry_time_s,distance_m,bearing_deg,altitude_m\r\n"
+                      << "x1,wingless,10,15000,180,400\r\n";
+  const auto r = readTrafficCsv(path, s);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].id, "x1");
+  EXPECT_DOUBLE_EQ(r[0].altitude_m, 400.0);
+}
+
+TEST(Traffic, CsvNumbersAreStrictAndErrorsNameTheColumn) {
+  const ScenarioConfig s = twoAirways(1, true);
+  const std::string path = ::testing::TempDir() + "/strict.csv";
+  auto errorOf = [&](const std::string& row) -> std::string {
+    std::ofstream(path) << "id,class,entry_time_s,distance_m,bearing_deg,altitude_m\n" << row;
+    try {
+      readTrafficCsv(path, s);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(errorOf("a,winged,1,20000,0,500m\n"),
+            path + " row 2: field 'altitude_m' is not a number ('500m', field 6)");
+  EXPECT_EQ(errorOf("a,winged,inf,20000,0,500\n"),
+            path + " row 2: field 'entry_time_s' is not a finite number ('inf', field 3)");
+  EXPECT_EQ(errorOf("a,winged,1,20000,,500\n"), path + " row 2: missing field 'bearing_deg'");
+  EXPECT_NE(errorOf("a,winged,2e6,20000,0,500\n").find("row 2: field 'entry_time_s' must be <= "), std::string::npos);
+}

@@ -1,5 +1,5 @@
 /// @file traffic.h
-/// Arrival traffic (SPEC 5): seeded Poisson generation per airway and class, and the traffic
+/// Arrival traffic: seeded Poisson generation per airway and class, and the traffic
 /// CSV (id,class,entry_time_s,distance_m,bearing_deg,altitude_m[,vehicle_type,initial_soc]).
 /// ROS-free.
 #pragma once
@@ -40,9 +40,15 @@ std::vector<Arrival> generateTraffic(const ScenarioConfig& scenario);
 /// Writes the traffic CSV (header line, bearing in degrees, full precision).
 void writeTrafficCsv(const std::string& path, const std::vector<Arrival>& arrivals);
 
+/// Largest entry time a traffic CSV may give [s] (about 11.6 days after the scenario start).
+constexpr double kMaxEntryTime_s = 1.0e6;
+
 /// Reads a traffic CSV (columns located by header name; vehicle_type and initial_soc optional).
 /// A missing vehicle_type is taken from the first airway of the scenario with the same class.
-/// Throws ScenarioError naming the file, row and field of any bad value or duplicate id.
+/// A UTF-8 byte order mark and CRLF line ends are accepted; numbers must be finite and fill their
+/// field; entry_time_s in [0, kMaxEntryTime_s].
+/// Throws ScenarioError naming the file, row and field (with its column number) of any bad value
+/// or duplicate id.
 std::vector<Arrival> readTrafficCsv(const std::string& path, const ScenarioConfig& scenario);
 
 }  // namespace uam_sim
