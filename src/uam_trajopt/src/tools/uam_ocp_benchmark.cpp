@@ -4,87 +4,44 @@
 // {problem, nodes, hessian, objective, value_name, value, solve_time_s, iterations, status, ...}.
 #include <uam_trajopt/standard_problems.h>
 
-#include "command_line.h"
+#include <uam_vehicle_models/cli_util.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
-namespace
-{
-void usage()
-{
-  std::fprintf(stderr,
-               "usage: uam_ocp_benchmark --problem NAME [--nodes N] [--hessian exact|limited-memory] [--verbose]\n"
-               "         [--linear-solver multifrontal|mumps]\n"
-               "  NAME: double_integrator | bryson_denham | brachistochrone | goddard\n"
-               "  N: number of Hermite-Simpson mesh intervals (default 50)\n");
-}
-}  // namespace
-
 int main(int argc, char** argv)
 {
-  std::string name;
+  namespace cli = uam_vehicle_models::cli;
+  std::string name, hessian = "exact";
   int intervals = 50;
+  bool verbose = false;
   uam_trajopt::SolverOptions options;
-  options.hessian = uam_trajopt::HessianMode::Exact;
-  uam_trajopt_tools::CommandLine args(argc, argv, usage);
-  while (args.nextFlag())
-  {
-    const std::string& a = args.flag();
-    auto next = [&] { return args.next(); };
-    if (a == "--problem")
-      name = next();
-    else if (a == "--nodes")
-      intervals = args.integer();
-    else if (a == "--hessian")
-    {
-      const std::string h = next();
-      if (h == "exact")
-        options.hessian = uam_trajopt::HessianMode::Exact;
-      else if (h == "limited-memory" || h == "lbfgs")
-        options.hessian = uam_trajopt::HessianMode::LimitedMemory;
-      else
-      {
-        std::fprintf(stderr, "--hessian: expected exact or limited-memory, got %s\n", h.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--linear-solver")
-    {
-      options.linear_solver = next();
-      if (!uam_trajopt::knownLinearSolver(options.linear_solver))
-      {
-        std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.linear_solver.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--verbose")
-      options.print_level = 5;
-    else if (a == "-h" || a == "--help")
-    {
-      usage();
-      return 0;
-    }
-    else
-    {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
-      usage();
-      return 2;
-    }
-  }
-  if (name.empty())
-  {
-    usage();
-    return 2;
-  }
+  CLI::App app("Solves one standard optimal-control problem; the last stdout line is one JSON object.",
+               "uam_ocp_benchmark");
+  app.add_option("--problem", name, "double_integrator | bryson_denham | brachistochrone | goddard")->required();
+  app.add_option("--nodes", intervals, "Hermite-Simpson mesh intervals [count]")
+      ->check(cli::integerRange(1, 100000))
+      ->capture_default_str();
+  app.add_option("--hessian", hessian, "exact | limited-memory (or lbfgs)")
+      ->check(CLI::IsMember({ "exact", "limited-memory", "lbfgs" }))
+      ->capture_default_str();
+  app.add_option("--linear-solver", options.linear_solver, "multifrontal | mumps")
+      ->check(CLI::IsMember({ "multifrontal", "mumps" }))
+      ->capture_default_str();
+  app.add_flag("--verbose", verbose, "Ipopt print level 5");
+  const int parsed = cli::parse(app, argc, argv);
+  if (parsed >= 0)
+    return parsed;
+  options.hessian = hessian == "exact" ? uam_trajopt::HessianMode::Exact : uam_trajopt::HessianMode::LimitedMemory;
+  if (verbose)
+    options.print_level = 5;
   uam_trajopt::StandardProblem sp;
   std::string error;
   if (!uam_trajopt::makeStandardProblem(name, intervals, sp, error))
   {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
+    return cli::reportError("uam_ocp_benchmark", error);
   }
   const uam_trajopt::OcpSolution sol = uam_trajopt::solveOcp(sp.problem, options);
   const double value = sol.phases.empty() ? 0.0 : sp.value(sol);

@@ -3,10 +3,13 @@
 //   extensions: [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]
 //               [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]
 //               [--linear-solver multifrontal|mumps]
-// SPEC 7. OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object.
+//   [--mission] [--optimize-speed] [--max-refinements N] [--refine-split F]
+// OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object. Exit 0 optimal,
+// 1 not optimal, 2 bad input (one line on stderr). Limits: times in [0, 86400] s, distance in
+// [0, 500000] m, altitudes in [0, 20000] m, speeds in [0, 200] m/s, --conop 0..5.
 #include <uam_trajopt/trajectory_planner.h>
 
-#include "command_line.h"
+#include <uam_vehicle_models/cli_util.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,20 +18,15 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace
 {
-void usage()
-{
-  std::fprintf(stderr,
-               "usage: uam_trajopt_cli --vehicle NAME --conop C --time-to-arrival S [--distance M] [--altitude M]\n"
-               "         [--final-altitude M] [--fixed-pitch] [--output OUT.csv]\n"
-               "         [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]\n"
-               "         [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]\n"
-               "         [--linear-solver multifrontal|mumps]\n"
-               "         [--mission] [--optimize-speed]   (SPEC 2.3 fixed-duration mission, NLopt speed search)\n"
-               "         [--max-refinements N] [--refine-split F]   (mesh refinement while RK4 misses the fix)\n");
-}
+/// Documented limits of the command line (README "uam_trajopt_cli").
+constexpr double kMaxTime_s = 86400.0;
+constexpr double kMaxDistance_m = 500000.0;
+constexpr double kMaxAltitude_m = 20000.0;
+constexpr double kMaxSpeed_mps = 200.0;
 
 std::string jsonNumber(double v)
 {
@@ -56,147 +54,10 @@ std::string jsonEscape(const std::string& s)
   }
   return o;
 }
-}  // namespace
-
-int main(int argc, char** argv)
+/// Plans, prints the phases, writes OUT.csv and the JSON line; 0 if optimal, 1 if not, 2 if OUT.csv fails.
+int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& options, const std::string& output,
+        bool mesh_check, bool optimize_speed, double warm_resolve_dt)
 {
-  uam_trajopt::TrajectoryRequest req;
-  req.vehicle_type.clear();
-  uam_trajopt::PlannerOptions options;
-  std::string output;
-  bool have_conop = false, have_rta = false, mesh_check = false;
-  double warm_resolve_dt = 0.0;
-  bool optimize_speed = false;
-  uam_trajopt_tools::CommandLine args(argc, argv, usage);
-  while (args.nextFlag())
-  {
-    const std::string& a = args.flag();
-    auto next = [&] { return args.next(); };
-    if (a == "--vehicle")
-      req.vehicle_type = next();
-    else if (a == "--conop")
-    {
-      req.conop = static_cast<int>(args.number());
-      have_conop = true;
-    }
-    else if (a == "--time-to-arrival")
-    {
-      req.time_to_arrival_s = args.number();
-      have_rta = true;
-    }
-    else if (a == "--distance")
-      req.distance_m = args.number();
-    else if (a == "--altitude")
-      req.initial_altitude_m = args.number();
-    else if (a == "--final-altitude")
-      req.final_altitude_m = args.number();
-    else if (a == "--initial-speed")
-      req.initial_speed_mps = args.number();
-    else if (a == "--fixed-pitch")
-      req.fixed_pitch = true;
-    else if (a == "--cruise-mode")
-    {
-      const std::string m = next();
-      if (m == "constant")
-        req.cruise_mode = 0;
-      else if (m == "free")
-        req.cruise_mode = 1;
-      else
-      {
-        std::fprintf(stderr, "--cruise-mode: expected constant or free, got %s\n", m.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--cruise-speed")
-      req.cruise_speed_mps = args.number();
-    else if (a == "--mesh-factor")
-      options.mesh_factor = args.number();
-    else if (a == "--hessian")
-    {
-      const std::string h = next();
-      if (h == "exact")
-        options.solver.hessian = uam_trajopt::HessianMode::Exact;
-      else if (h == "limited-memory")
-        options.solver.hessian = uam_trajopt::HessianMode::LimitedMemory;
-      else
-      {
-        std::fprintf(stderr, "--hessian: expected exact or limited-memory, got %s\n", h.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--linear-solver")
-    {
-      options.solver.linear_solver = next();
-      if (!uam_trajopt::knownLinearSolver(options.solver.linear_solver))
-      {
-        std::fprintf(stderr, "--linear-solver: expected multifrontal or mumps, got %s\n", options.solver.linear_solver.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--derivative-test")
-    {
-      options.solver.derivative_test = next();
-      options.solver.print_level = 5;
-      options.solver.max_iterations = 0;
-    }
-    else if (a == "--mu-strategy")
-      options.solver.mu_strategy = next();
-    else if (a == "--tol")
-      options.solver.tolerance = args.number();
-    else if (a == "--target-interval")
-      options.target_interval_s = args.number();
-    else if (a == "--ipopt")
-    {
-      const std::string kv = next();
-      const size_t eq = kv.find('=');
-      if (eq == std::string::npos)
-      {
-        std::fprintf(stderr, "--ipopt expects name=value, got %s\n", kv.c_str());
-        return 2;
-      }
-      options.solver.ipopt_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
-    else if (a == "--max-refinements")
-      options.max_mesh_refinements = static_cast<int>(args.number());
-    else if (a == "--refine-split")
-      options.refine_split_fraction = args.number();
-    else if (a == "--coarse-factor")
-      options.coarse_mesh_factor = args.number();
-    else if (a == "--verbose")
-      options.solver.print_level = 5;
-    else if (a == "--mission")
-      req.fixed_duration_mission = true;
-    else if (a == "--optimize-speed")
-      optimize_speed = true;
-    else if (a == "--mesh-check")
-      mesh_check = true;
-    else if (a == "--warm-resolve")
-      warm_resolve_dt = args.number();
-    else if (a == "--output")
-      output = next();
-    else if (a == "-h" || a == "--help")
-    {
-      usage();
-      return 0;
-    }
-    else
-    {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
-      usage();
-      return 2;
-    }
-  }
-  if (req.vehicle_type.empty() || !have_conop || !have_rta)
-  {
-    std::fprintf(stderr, "--vehicle, --conop and --time-to-arrival are required\n");
-    usage();
-    return 2;
-  }
-  if (!(options.mesh_factor > 0.0))
-  {
-    std::fprintf(stderr, "--mesh-factor must be positive\n");
-    return 2;
-  }
   const uam_trajopt::TrajectoryPlanner planner(options);
   double optimal_speed = std::nan("");
   const uam_trajopt::TrajectoryResult res =
@@ -235,10 +96,7 @@ int main(int argc, char** argv)
   {
     std::ofstream csv(output);
     if (!csv)
-    {
-      std::fprintf(stderr, "cannot write %s\n", output.c_str());
-      return 2;
-    }
+      return uam_vehicle_models::cli::reportError("uam_trajopt_cli", "cannot write '" + output + "'");
     csv.precision(10);
     csv << "t,x,h,vx,vh,theta,thrust,power,phase\n";
     for (const auto& p : res.profile)
@@ -272,4 +130,108 @@ int main(int argc, char** argv)
   js << "]}";
   std::cout << js.str() << std::endl;
   return res.status == uam_trajopt::PlanStatus::Optimal ? 0 : 1;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  namespace cli = uam_vehicle_models::cli;
+  uam_trajopt::TrajectoryRequest req;
+  req.vehicle_type.clear();
+  uam_trajopt::PlannerOptions options;
+  std::string output, cruise_mode, hessian, derivative_test;
+  std::vector<std::string> ipopt_options;
+  bool mesh_check = false, optimize_speed = false, verbose = false;
+  double warm_resolve_dt = 0.0;
+
+  CLI::App app("Plans one arrival trajectory (Ipopt). OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. "
+               "The last stdout line is one JSON object; exit 0 if optimal, 1 if not, 2 on bad input.",
+               "uam_trajopt_cli");
+  app.add_option("--vehicle", req.vehicle_type, "vehicle name (config/vehicles/NAME.yaml)")->required();
+  app.add_option("--conop", req.conop, "concept of operations 1..5 (multirotor), 0 (vahana, phantom4)")
+      ->required()
+      ->check(cli::integerRange(0, 5));
+  app.add_option("--time-to-arrival", req.time_to_arrival_s, "RTA minus start time [s]; phantom4: mission duration")
+      ->required()
+      ->check(cli::finiteRange(0.0, kMaxTime_s, "s"));
+  app.add_option("--distance", req.distance_m, "along-track distance to the vertiport [m] (0: the vehicle's default)")
+      ->check(cli::finiteRange(0.0, kMaxDistance_m, "m"));
+  app.add_option("--altitude", req.initial_altitude_m, "initial (cruise) altitude [m] (0: default)")
+      ->check(cli::finiteRange(0.0, kMaxAltitude_m, "m"));
+  app.add_option("--final-altitude", req.final_altitude_m, "meter-fix altitude [m] (0: default)")
+      ->check(cli::finiteRange(0.0, kMaxAltitude_m, "m"));
+  app.add_option("--initial-speed", req.initial_speed_mps, "start ground speed [m/s] (0: nominal cruise speed)")
+      ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
+  app.add_flag("--fixed-pitch", req.fixed_pitch, "fixed-pitch multirotor (no collective)");
+  app.add_option("--cruise-mode", cruise_mode, "constant | free")->check(CLI::IsMember({ "constant", "free" }));
+  app.add_option("--cruise-speed", req.cruise_speed_mps, "constant cruise speed [m/s] (0: nominal)")
+      ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
+  app.add_option("--mesh-factor", options.mesh_factor, "mesh density multiplier [-]")
+      ->check(cli::finiteRange(0.01, 100.0))
+      ->capture_default_str();
+  app.add_option("--hessian", hessian, "exact | limited-memory")->check(CLI::IsMember({ "exact", "limited-memory" }));
+  app.add_option("--linear-solver", options.solver.linear_solver, "multifrontal | mumps")
+      ->check(CLI::IsMember({ "multifrontal", "mumps" }))
+      ->capture_default_str();
+  app.add_option("--derivative-test", derivative_test, "Ipopt derivative test (e.g. second-order); no iterations");
+  app.add_option("--mu-strategy", options.solver.mu_strategy, "Ipopt mu_strategy (monotone | adaptive)");
+  app.add_option("--tol", options.solver.tolerance, "Ipopt tolerance [-]")->check(cli::finiteRange(1e-14, 1.0));
+  app.add_option("--target-interval", options.target_interval_s, "mesh interval target [s]")
+      ->check(cli::finiteRange(0.01, 3600.0, "s"))
+      ->capture_default_str();
+  app.add_option("--ipopt", ipopt_options, "NAME=VALUE Ipopt option (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--max-refinements", options.max_mesh_refinements,
+                 "mesh refinements while RK4 misses the fix [count]")
+      ->check(cli::integerRange(0, 20))
+      ->capture_default_str();
+  app.add_option("--refine-split", options.refine_split_fraction, "refine intervals with at least this fraction "
+                                                                  "of the largest error [-]")
+      ->check(cli::finiteRange(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--coarse-factor", options.coarse_mesh_factor, "coarse first-solve mesh multiplier [-]")
+      ->check(cli::finiteRange(0.01, 100.0))
+      ->capture_default_str();
+  app.add_flag("--verbose", verbose, "Ipopt print level 5");
+  app.add_flag("--mission", req.fixed_duration_mission, "fixed-duration mission (phantom4)");
+  app.add_flag("--optimize-speed", optimize_speed, "NLopt search of the best cruise speed (with --mission)");
+  app.add_flag("--mesh-check", mesh_check, "re-solve on a twice finer mesh and report the energy change");
+  app.add_option("--warm-resolve", warm_resolve_dt, "warm re-solve with the RTA moved by this much [s]")
+      ->check(cli::finiteRange(-kMaxTime_s, kMaxTime_s, "s"));
+  app.add_option("--output", output, "write the trajectory CSV here");
+  const int parsed = cli::parse(app, argc, argv);
+  if (parsed >= 0)
+    return parsed;
+  if (cruise_mode == "constant")
+    req.cruise_mode = 0;
+  else if (cruise_mode == "free")
+    req.cruise_mode = 1;
+  if (hessian == "exact")
+    options.solver.hessian = uam_trajopt::HessianMode::Exact;
+  else if (hessian == "limited-memory")
+    options.solver.hessian = uam_trajopt::HessianMode::LimitedMemory;
+  if (!derivative_test.empty())
+  {
+    options.solver.derivative_test = derivative_test;
+    options.solver.print_level = 5;
+    options.solver.max_iterations = 0;
+  }
+  if (verbose)
+    options.solver.print_level = 5;
+  for (const std::string& kv : ipopt_options)
+  {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      return cli::reportError("uam_trajopt_cli", "--ipopt expects NAME=VALUE, got '" + kv + "'");
+    options.solver.ipopt_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  try
+  {
+    return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt);
+  }
+  catch (const std::exception& e)
+  {
+    return cli::reportError("uam_trajopt_cli", e.what());
+  }
 }
