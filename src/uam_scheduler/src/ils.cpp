@@ -86,7 +86,8 @@ public:
   {
     cur_ = base_;
     suffix_.resize(m_ + 1);
-    base_pos_.assign(ta.problem().size(), -1);
+    suffix_[m_] = Cost{};
+    updateSuffix(m_ - 1, 0);
     prefix_ = ta.fixedCost();
     memo_.reserve(4096);
     pads_symmetric_ = ta.fixedPlacements().empty();
@@ -100,14 +101,6 @@ public:
       ta_.accumulate(one, base_[i - 1]);
       prefix_ = combine(prefix_, one, ta_.objective());
     }
-    suffix_[m_] = Cost{};
-    for (int p = m_ - 1; p >= i; --p)
-    {
-      Cost one;
-      ta_.accumulate(one, base_[p]);
-      suffix_[p] = combine(one, suffix_[p + 1], ta_.objective());
-      base_pos_[base_[p].arrival] = p;
-    }
     start_ = i;
     window_.assign(seq_.begin() + i, seq_.begin() + i + k_);
     best_ = combine(prefix_, suffix_[i], ta_.objective());
@@ -116,8 +109,11 @@ public:
       best_perm_[w] = w;
     perm_.assign(k_, 0);
     memo_.clear();
-    // cur_[i-1] may still hold a permutation tried in the previous window.
-    std::copy(base_.begin() + std::max(i - 1, 0), base_.end(), cur_.begin() + std::max(i - 1, 0));
+    // cur_ equals base_ except where the previous window tried orders (from i-1 on, up to dirty_end_).
+    const int first = std::max(i - 1, 0);
+    if (dirty_end_ >= first)
+      std::copy(base_.begin() + first, base_.begin() + dirty_end_ + 1, cur_.begin() + first);
+    dirty_end_ = -1;
     dfs(0, 0u, Cost{});
 
     bool identity = true;
@@ -127,11 +123,53 @@ public:
       return;
     for (int w = 0; w < k_; ++w)
       seq_[i + w] = window_[best_perm_[w]];
+    // Re-time the rest; past the window (the sequence is unchanged there), once the placements that
+    // can still bind equal the previous ones, every later placement is unchanged too.
+    replaced_.clear();
+    int last_changed = m_ - 1;
     for (int p = i; p < m_; ++p)
+    {
+      replaced_.push_back(base_[p]);
       base_[p] = ta_.place(seq_[p], base_.data(), p);
+      if (p >= i + k_ - 1 && unchangedFrom(i, p))
+      {
+        last_changed = p;
+        break;
+      }
+    }
+    updateSuffix(last_changed, i);
+    dirty_end_ = std::max(dirty_end_, last_changed);
   }
 
 private:
+  /// suffix_[p] = cost of base_[p..m) for p = from down to to (suffix_[from + 1] is up to date).
+  void updateSuffix(int from, int to)
+  {
+    for (int p = from; p >= to; --p)
+    {
+      Cost one;
+      ta_.accumulate(one, base_[p]);
+      suffix_[p] = combine(one, suffix_[p + 1], ta_.objective());
+    }
+  }
+
+  /// True if every placement up to p that can still bind a later one (rta + smax > rta of p) is
+  /// the one it replaced (replaced_ holds the previous base_ from position i on).
+  bool unchangedFrom(int i, int p) const
+  {
+    const double smax = ta_.problem().max_separation_s, x = base_[p].rta_s;
+    for (int h = p; h >= i; --h)
+    {
+      const Placement& now = base_[h];
+      if (h < p && now.rta_s + smax <= x)
+        return true;
+      const Placement& before = replaced_[h - i];
+      if (now.arrival != before.arrival || now.rta_s != before.rta_s || now.pad != before.pad)
+        return false;
+    }
+    return true;
+  }
+
   void dfs(int d, uint32_t used, const Cost& partial)
   {
     const int pos = start_ + d;
@@ -156,6 +194,7 @@ private:
         continue;
       const Placement pl = ta_.place(window_[w], cur_.data(), pos);
       cur_[pos] = pl;
+      dirty_end_ = std::max(dirty_end_, pos);
       Cost next = partial;
       ta_.accumulate(next, pl);
       if (cannotImprove(combine(prefix_, next, ta_.objective()), best_))
@@ -209,6 +248,7 @@ private:
     {
       const Placement pl = ta_.place(seq_[p], cur_.data(), p);
       cur_[p] = pl;
+      dirty_end_ = std::max(dirty_end_, p);
       ta_.accumulate(total, pl);
       if (rejoined(p))
       {
@@ -233,7 +273,8 @@ private:
   const int m_;
   std::vector<Placement> cur_;
   std::vector<Cost> suffix_;
-  std::vector<int> base_pos_;
+  std::vector<Placement> replaced_;  ///< base_ from the window start on, before an improvement
+  int dirty_end_ = -1;               ///< last position where cur_ may differ from base_
   Cost prefix_;
   int start_ = 0;
   std::vector<int> window_;
