@@ -1,4 +1,4 @@
-// FCFS + time advance and ILS-TA (SPEC 4, Malik & Jung 2016 insertion and local search).
+// FCFS + time advance and ILS-TA (Malik & Jung 2016 insertion and local search).
 //
 // Speed: a window permutation only changes the window and the aircraft after it. The prefix
 // is kept, the permutations are enumerated depth-first so shared prefixes are timed once,

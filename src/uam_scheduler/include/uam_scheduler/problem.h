@@ -1,6 +1,6 @@
 /**
  * @file problem.h
- * @brief Arrival scheduling problem: arrivals, separation rules, objectives, results (docs/ and the
+ * @brief Arrival scheduling problem: arrivals, separation rules, objectives, results (the
  *        dissertation's chapter 5).
  *
  * ROS-free. All times are seconds on one common clock (e.g. seconds after the scheduling
@@ -41,7 +41,7 @@ enum class OperationsMode
 OperationsMode parseOperationsMode(const std::string& name);  ///< emergent|expanded|matrix
 std::string toString(OperationsMode mode);
 
-/// Objective (SPEC 4). Every objective is minimised after the total lateness past the latest times.
+/// Objective. Every objective is minimised after the total lateness past the latest times.
 enum class Objective
 {
   Makespan,           ///< RTA of the last arrival [s]
@@ -165,7 +165,7 @@ void computeSeparationClasses(Problem& problem);
 /// Check a problem built elsewhere (e.g. OR-Library): table sizes, group indices, finite non-negative separations.
 void validateProblem(const Problem& problem);
 
-/// Settings for computing missing earliest / latest times (SPEC 4).
+/// Settings for computing missing earliest / latest times.
 struct TimeWindowSettings
 {
   double scheduling_time_s = 0.0;  ///< instant the ETAs are measured from [s]
@@ -177,7 +177,7 @@ struct TimeWindowSettings
   double metering_gate_transition_s = 30.0;  ///< expanded ops: ETA(MF1) = ETA(MG) + this
 };
 
-/// Fill earliest_s / latest_s where they are NaN (not given) per SPEC 4.
+/// Fill earliest_s / latest_s where they are NaN (not given): E = t0 + ratio (ETA - t0), L = ETA + U.
 void computeMissingTimeWindows(std::vector<Arrival>& arrivals, const TimeWindowSettings& settings);
 
 /// Status of one scheduled aircraft.
