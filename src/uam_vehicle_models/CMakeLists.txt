@@ -59,6 +59,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_battery.cpp
     test/test_yaml_util.cpp
     test/test_text_input.cpp
+    test/test_cli_util.cpp
   )
   if(TARGET ${PROJECT_NAME}_test)
     target_link_libraries(${PROJECT_NAME}_test uam_vehicle_models uam_vehicle_models_ros yaml-cpp)
