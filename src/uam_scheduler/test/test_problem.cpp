@@ -137,3 +137,31 @@ TEST(Problem, PairwiseSeparationsHaveADocumentedLimit)
   }
   EXPECT_TRUE(p.group_sep_any_s.empty());
 }
+
+TEST(Problem, MaxViolationFindsNonAdjacentSamePadPairs)
+{
+  // Three pads, expanded ops: MF1 separation max(45, 173/3) = 57.67 s, same pad 173 s (wingless).
+  SeparationRules rules;
+  rules.mode = OperationsMode::EarlyExpanded;
+  rules.num_pads = 3;
+  const Problem p = buildProblem({ arrival("a", VehicleClass::Wingless, 0, 0, 5000),
+                                   arrival("b", VehicleClass::Wingless, 0, 0, 5000),
+                                   arrival("c", VehicleClass::Wingless, 0, 0, 5000) },
+                                 rules);
+  Schedule s;
+  const double rta[] = { 0.0, 60.0, 180.0 };
+  const int pad[] = { 0, 1, 0 };
+  for (int i = 0; i < 3; ++i)
+  {
+    Assignment as;
+    as.arrival_index = i;
+    as.rta_s = rta[i];
+    as.pad = pad[i];
+    s.assignments.push_back(as);
+  }
+  EXPECT_DOUBLE_EQ(maxViolation(p, s), 0.0);  // a -> c on pad 0: 180 s >= 173 s
+  s.assignments[2].rta_s = 120.0;  // neighbours 60 s apart (>= 57.67 s), a -> c 53 s short on pad 0
+  EXPECT_DOUBLE_EQ(maxViolation(p, s), 53.0);
+  s.assignments[2].rta_s = 110.0;  // b -> c 7.67 s short, a -> c 63 s short
+  EXPECT_DOUBLE_EQ(maxViolation(p, s), 63.0);
+}
