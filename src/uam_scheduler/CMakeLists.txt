@@ -33,7 +33,7 @@ add_library(uam_scheduler_core
   src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
-target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
+target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models)
 
 # ROS node (thin layer over the core).
 add_library(uam_scheduler_ros src/nodes/scheduler_node.cpp)
@@ -63,10 +63,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_rta_stability.cpp
     test/test_traffic.cpp
     test/test_arrival_manager.cpp
+    test/test_cli.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
-    UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+    UAM_SCHEDULE_EXE="$<TARGET_FILE:uam_schedule>")
+  add_dependencies(test_uam_scheduler_core uam_schedule)
   catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp)
   target_link_libraries(test_scheduler_node_conversions uam_scheduler_ros)
   find_package(rostest REQUIRED)

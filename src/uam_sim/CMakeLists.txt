@@ -22,7 +22,7 @@ add_library(uam_sim_core
   src/simulator.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include ${uam_scheduler_INCLUDE_DIRS})
-target_link_libraries(uam_sim_core PRIVATE yaml-cpp)
+target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models PRIVATE yaml-cpp)
 target_compile_options(uam_sim_core PRIVATE -Wall -Wextra)
 
 # ---- adapter from uam_vehicle_models to the simulator's VehiclePerformance (ROS-free) ----
@@ -65,4 +65,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pipeline_overload.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_short_fallback.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_short.test DEPENDENCIES uam_sim_node)
+  add_rostest(test/analyze_bag_errors.test)
 endif()

@@ -1,11 +1,13 @@
 #include "uam_sim/scenario.h"
 
 #include <yaml-cpp/yaml.h>
+#include <uam_vehicle_models/yaml_util.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace uam_sim {
 namespace {
@@ -22,11 +24,19 @@ template <typename T>
 T get(const YAML::Node& node, const std::string& key, const T& fallback, const std::string& where) {
   const YAML::Node v = node[key];
   if (!v) return fallback;
+  T value;
   try {
-    return v.as<T>();
+    value = v.as<T>();
   } catch (const YAML::Exception&) {
-    throw ScenarioError(where + ": field '" + key + "' has a bad value");
+    throw ScenarioError(where + " line " + std::to_string(v.Mark().line + 1) + ": field '" + key +
+                        "' has a bad value");
   }
+  if constexpr (std::is_floating_point<T>::value) {
+    if (!std::isfinite(value))
+      throw ScenarioError(where + " line " + std::to_string(v.Mark().line + 1) + ": field '" + key +
+                          "' must be a finite number");
+  }
+  return value;
 }
 
 template <typename T>
@@ -41,9 +51,11 @@ void check(bool ok, const std::string& where, const std::string& what) {
 
 YAML::Node loadYaml(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    return uam_vehicle_models::loadYamlFileStrict(path);
   } catch (const YAML::BadFile&) {
     throw ScenarioError("cannot open '" + path + "'");
+  } catch (const uam_vehicle_models::YamlDuplicateKeyError& e) {
+    throw ScenarioError(e.what());
   } catch (const YAML::Exception& e) {
     throw ScenarioError(path + ": YAML syntax error: " + e.what());
   }
