@@ -54,11 +54,10 @@ done
   echo
   echo "$table"
   echo
-  echo "Where the time and memory go: every step builds the scheduling Problem with two n x n separation"
-  echo "matrices (8 bytes per entry: 2 x 8 x n^2 bytes, 400 MB at n = 5000) and the RTA hysteresis solves a"
-  echo "second problem with the kept slots fixed, so the peak is about twice that; both solves and the"
-  echo "separation check of the result visit every pair. Latency and memory therefore grow with n^2 until"
-  echo "the Problem is memory-linear; the load rostest (2000 aircraft) answers every request. The machine is"
-  echo "shared with other jobs: wall times vary by up to a factor 2 between runs."
+  echo "Where the time goes: every step builds the scheduling Problem (separations per vehicle-class pair,"
+  echo "memory linear in n), solves it with ILS-TA, and the RTA hysteresis solves it a second time with the"
+  echo "kept slots fixed; both solves re-time the sequence in time linear in n per window. The load rostest"
+  echo "(2000 aircraft at full speed, then 500 updates at 10 Hz) answers every request. The machine is shared"
+  echo "with other jobs: wall times vary by up to a factor 2 between runs."
 } > "$out"
 cat "$out"
