@@ -5,13 +5,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # uam_scheduler: its traffic.h holds the one Poisson arrival process (header only, nothing linked).
 find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs
-  rosgraph_msgs visualization_msgs tf2 tf2_ros)
+  rosgraph_msgs visualization_msgs tf2 tf2_ros diagnostic_updater diagnostic_msgs)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_sim_core uam_sim_vehicles
   CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
+    diagnostic_updater diagnostic_msgs
 )
 
 # ---- ROS-free core: scenario/vertiport YAML, Poisson traffic, traffic CSV, profiles, simulator ----
@@ -34,7 +36,7 @@ target_compile_options(uam_sim_vehicles PRIVATE -Wall -Wextra)
 # ---- node ----
 add_executable(uam_sim_node src/nodes/uam_sim_node.cpp)
 target_include_directories(uam_sim_node PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(uam_sim_node uam_sim_vehicles ${catkin_LIBRARIES})
+target_link_libraries(uam_sim_node uam_sim_vehicles ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 add_dependencies(uam_sim_node ${catkin_EXPORTED_TARGETS})
 target_compile_options(uam_sim_node PRIVATE -Wall -Wextra)
 

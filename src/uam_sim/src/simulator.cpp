@@ -6,6 +6,11 @@
 
 namespace uam_sim {
 
+bool isNewerVersion(std::uint64_t epoch, std::uint32_t revision, std::uint64_t held_epoch,
+                    std::uint32_t held_revision) {
+  return epoch != held_epoch ? epoch > held_epoch : revision > held_revision;
+}
+
 TrafficSimulator::TrafficSimulator(const ScenarioConfig& scenario, std::vector<Arrival> arrivals,
                                    std::map<std::string, VehiclePerformance> vehicles, SimSettings settings)
     : scenario_(scenario), vehicles_(std::move(vehicles)), settings_(settings), now_s_(scenario.start_time_s) {
@@ -68,7 +73,9 @@ void TrafficSimulator::divert(AircraftRecord* rec, const std::string& reason, st
   rec->divert_time_s = now_s_;
   rec->divert_reason = reason;
   rec->last_sample.phase = Phase::Diverted;
-  events->push_back({SimEvent::Type::Withdraw, rec->arrival.id, now_s_, 0.0, reason});
+  SimEvent withdraw{SimEvent::Type::Withdraw, rec->arrival.id, now_s_, 0.0, reason};
+  withdraw.last_revision = rec->held_revision;
+  events->push_back(withdraw);
   events->push_back({SimEvent::Type::Diverted, rec->arrival.id, now_s_, 0.0, reason});
 }
 
@@ -88,7 +95,9 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       rec.last_time_s = entry;
       rec.first_eta_s = rec.last_eta_s = predictedEta(rec);
       rec.last_eta_time_s = entry;
-      events.push_back({SimEvent::Type::EtaRequest, rec.arrival.id, entry, rec.first_eta_s, "entered"});
+      SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, entry, rec.first_eta_s, "entered"};
+      e.last_revision = rec.held_revision;
+      events.push_back(e);
     }
     if (rec.status != AircraftStatus::Flying) continue;
 
@@ -114,16 +123,18 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       if (std::fabs(eta - rec.last_eta_s) > settings_.eta_update_threshold_s) {
         rec.last_eta_s = eta;
         rec.last_eta_time_s = t;
-        events.push_back({SimEvent::Type::EtaRequest, rec.arrival.id, t, eta, "updated"});
+        SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, t, eta, "updated"};
+        e.last_revision = rec.held_revision;
+        events.push_back(e);
       }
     } else if (rec.has_assignment && !rec.assignment.frozen && !rec.assignment.withdrawn &&
                rec.last_sample.phase == Phase::Descent &&
-               std::fabs(rec.pinned_rta_s - rec.assignment.rta_s) > settings_.rta_match_tolerance_s) {
+               std::fabs(rec.committed_rta_s - rec.assignment.rta_s) > settings_.rta_match_tolerance_s) {
       // The descent began before the scheduler froze the slot (an optimized trajectory may descend
-      // long before its RTA at MF1): from now on the aircraft cannot take another slot, so it says so
-      // once (its window pinned to its slot) before the scheduler can move it.
-      rec.pinned_rta_s = rec.assignment.rta_s;
-      events.push_back(pinnedSlotRequest(rec, t, "descending: committed to its slot"));
+      // long before its RTA at MF1): from now on the aircraft cannot take another slot, so it commits
+      // to it once before the scheduler can move it.
+      rec.committed_rta_s = rec.assignment.rta_s;
+      events.push_back(commitEvent(rec, t, "descending: committed to its slot"));
     } else if (settings_.eta_update_period_s > 0.0 && rec.has_assignment && !rec.assignment.frozen &&
                rec.last_sample.phase != Phase::Descent && t - rec.last_eta_time_s >= settings_.eta_update_period_s &&
                std::hypot(rec.last_sample.x_m, rec.last_sample.y_m) > scenario_.vertiport.pad_zone_radius_m) {
@@ -131,20 +142,20 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       // from the first assignment. An aircraft that can no longer make its latest time keeps its
       // (LATE) assignment instead: no update, so the window never turns inside out.
       rec.last_eta_time_s = t;
-      const double earliest = predictedEta(rec, true);
-      if (rec.latest_s <= 0.0 || earliest <= rec.latest_s) {
+      if (rec.latest_s <= 0.0 || predictedEta(rec, true) <= rec.latest_s) {
         rec.last_eta_s = predictedEta(rec);
-        SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, t, rec.last_eta_s, "updated"};
-        if (rec.latest_s > 0.0) {
-          e.earliest_s = earliest;
-          e.latest_s = rec.latest_s;
-        }
-        events.push_back(e);
+        events.push_back(etaUpdateEvent(rec, t, "updated"));
       }
     }
   }
   now_s_ = t;
   return events;
+}
+
+bool TrafficSimulator::isNewer(const std::string& id, const Assignment& a) const {
+  const AircraftRecord* rec = find(id);
+  return rec && rec->status == AircraftStatus::Flying &&
+         isNewerVersion(a.scheduler_epoch, a.revision, rec->held_epoch, rec->held_revision);
 }
 
 bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::vector<SimEvent>* events,
@@ -158,14 +169,25 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
     if (why) *why = rec->status == AircraftStatus::Pending ? "not yet entered" : "already landed or diverted";
     return false;
   }
+  if (!isNewerVersion(a.scheduler_epoch, a.revision, rec->held_epoch, rec->held_revision)) {
+    ++rec->stale_assignments;
+    if (why)
+      *why = "stale: epoch " + std::to_string(a.scheduler_epoch) + " revision " + std::to_string(a.revision) +
+             ", holds epoch " + std::to_string(rec->held_epoch) + " revision " + std::to_string(rec->held_revision);
+    return false;
+  }
   ++rec->assignments_received;
+  rec->held_epoch = a.scheduler_epoch;
+  rec->held_revision = a.revision;
   const bool descending = rec->has_assignment && rec->last_sample.phase == Phase::Descent;
-  if (descending && !a.withdrawn && std::fabs(a.rta_s - rec->assignment.rta_s) > settings_.rta_match_tolerance_s) {
-    // Committed to its descent: it cannot take the new slot. Keep the slot it flies and tell the
-    // scheduler (an ETA update whose window is that slot), once per refused RTA, so both agree again.
+  const bool moved = std::fabs(a.rta_s - rec->assignment.rta_s) > settings_.rta_match_tolerance_s;
+  const bool go_around = descending && !a.withdrawn && moved && a.advisory == Advisory::CommitRefused;
+  if (descending && !a.withdrawn && moved && !go_around) {
+    // Committed to its descent: it cannot take the new slot. Keep the slot it flies and commit to it
+    // again, once per refused RTA, so both agree again.
     if (std::fabs(rec->reasserted_against_rta_s - a.rta_s) > settings_.rta_match_tolerance_s) {
       rec->reasserted_against_rta_s = a.rta_s;
-      events->push_back(pinnedSlotRequest(*rec, now_s_, "descending: keeps its slot"));
+      events->push_back(commitEvent(*rec, now_s_, "descending: keeps its slot"));
     }
     return true;
   }
@@ -180,9 +202,21 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
     divert(rec, "LATE assignment (divert_late): " + a.message, events);
     return true;
   }
+  if (go_around) {
+    // Another aircraft committed to this slot first: leave the descent for the new slot.
+    ++rec->go_arounds;
+    rec->committed_rta_s = 0.0;
+    flyFallback(rec, a);
+    return true;
+  }
   // Keep an optimized trajectory that already meets this RTA; never re-plan once descending.
   if (rec->source == ProfileSource::Optimized && matchesAssignment(rec->trajectory_rta_s, a)) return true;
   if (rec->last_sample.phase == Phase::Descent) return true;
+  flyFallback(rec, a);
+  return true;
+}
+
+void TrafficSimulator::flyFallback(AircraftRecord* rec, const Assignment& a) {
   const VehiclePerformance& veh = vehicles_.at(rec->arrival.vehicle_type);
   double px, py;
   padPosition(a.pad, &px, &py);
@@ -194,13 +228,38 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
   rec->source = ProfileSource::Fallback;
   rec->flew_fallback = true;
   rec->last_sample = rec->profile.sample(now_s_);
-  return true;
 }
 
-SimEvent TrafficSimulator::pinnedSlotRequest(const AircraftRecord& rec, double time_s, const std::string& reason) const {
-  SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, time_s, rec.assignment.rta_s, reason};
-  e.earliest_s = e.latest_s = rec.assignment.rta_s;
+SimEvent TrafficSimulator::commitEvent(const AircraftRecord& rec, double time_s, const std::string& reason) const {
+  SimEvent e{SimEvent::Type::Commit, rec.arrival.id, time_s, rec.assignment.rta_s, reason};
+  e.slot_rta_s = rec.assignment.rta_s;
+  e.slot_pad = rec.assignment.pad;
+  e.last_revision = rec.held_revision;
   return e;
+}
+
+SimEvent TrafficSimulator::etaUpdateEvent(const AircraftRecord& rec, double time_s, const std::string& reason) const {
+  SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, time_s, predictedEta(rec), reason};
+  const double earliest = predictedEta(rec, true);
+  if (rec.latest_s > 0.0 && earliest <= rec.latest_s) {
+    e.earliest_s = earliest;
+    e.latest_s = rec.latest_s;
+  }
+  e.last_revision = rec.held_revision;
+  return e;
+}
+
+std::vector<SimEvent> TrafficSimulator::reannounce(double time_s) const {
+  std::vector<SimEvent> events;
+  for (const AircraftRecord& rec : records_) {
+    if (rec.status != AircraftStatus::Flying) continue;
+    const bool holds_slot = rec.has_assignment && !rec.assignment.withdrawn;
+    if (holds_slot && (rec.assignment.frozen || rec.last_sample.phase == Phase::Descent))
+      events.push_back(commitEvent(rec, time_s, "re-announced: keeps its slot"));
+    else
+      events.push_back(etaUpdateEvent(rec, time_s, "re-announced"));
+  }
+  return events;
 }
 
 bool TrafficSimulator::matchesAssignment(double rta, const Assignment& a) const {
@@ -283,6 +342,7 @@ SimSummary TrafficSimulator::summary() const {
     }
     if (r.status == AircraftStatus::Pending || r.status == AircraftStatus::Flying) ++s.pending;
     if (r.flew_fallback) ++s.flew_fallback;
+    s.go_arounds += r.go_arounds;
     if (r.has_assignment && !r.assignment.withdrawn) {
       const double delay = r.assignment.rta_s - r.first_eta_s;
       delay_sum += delay;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "uam_sim/simulator.h"
 
@@ -66,10 +67,24 @@ Assignment assignedAt1010(TrafficSimulator* sim) {
   Assignment as;
   as.rta_s = 1300.0;
   as.landing_time_s = 1460.0;
+  as.revision = 1;
   std::vector<SimEvent> ev;
   sim->assign("a", as, &ev, nullptr);
   sim->advance(1010.0);
   return as;
+}
+
+/// The same assignment as @p a with the next revision (the scheduler sends it again).
+Assignment nextRevision(Assignment a) {
+  ++a.revision;
+  return a;
+}
+
+std::vector<SimEvent> ofType(const std::vector<SimEvent>& ev, SimEvent::Type type) {
+  std::vector<SimEvent> out;
+  for (const SimEvent& e : ev)
+    if (e.type == type) out.push_back(e);
+  return out;
 }
 }  // namespace
 
@@ -88,6 +103,7 @@ TEST(Simulator, RequestsEtaOnEntryAndLandsOnTheRta) {
 
   Assignment as;
   as.rta_s = 1500.0;
+  as.revision = 1;
   std::vector<SimEvent> none;
   ASSERT_TRUE(sim.assign("a", as, &none, nullptr));
   EXPECT_TRUE(none.empty());
@@ -136,6 +152,7 @@ TEST(Simulator, ReannouncesEtaPeriodicallyUntilFrozen) {
   sim.advance(1000.0);
   Assignment as;
   as.rta_s = 1500.0;  // 10 km in 500 s: 20 m/s instead of the nominal 25 m/s
+  as.revision = 1;
   std::vector<SimEvent> ev;
   sim.assign("a", as, &ev, nullptr);
   std::vector<SimEvent> updates;
@@ -150,12 +167,15 @@ TEST(Simulator, ReannouncesEtaPeriodicallyUntilFrozen) {
   EXPECT_DOUBLE_EQ(sim.find("a")->latest_s, 0.0);
   as.frozen = true;
   as.latest_s = 2400.0;
+  as.revision = 2;
   sim.assign("a", as, &ev, nullptr);
   EXPECT_DOUBLE_EQ(sim.find("a")->latest_s, 2400.0);  // kept from the first assignment that gives one
   as.latest_s = 2600.0;
+  as.revision = 3;
   sim.assign("a", as, &ev, nullptr);
   EXPECT_DOUBLE_EQ(sim.find("a")->latest_s, 2400.0);
   as.frozen = false;  // unfrozen again: updates carry earliest (at VMO 33 m/s) and the kept latest
+  as.revision = 4;
   sim.assign("a", as, &ev, nullptr);
   std::vector<SimEvent> windowed;
   for (double t = 1401.0; t <= 1470.0; t += 1.0)
@@ -177,6 +197,7 @@ TEST(Simulator, LateAssignmentLandsLateOrDiverts) {
   Assignment late;
   late.rta_s = 1900.0;
   late.late = true;
+  late.revision = 1;
   {
     TrafficSimulator sim = make({arrival("a", 0.0, 5000.0)});
     sim.advance(1000.0);
@@ -213,7 +234,7 @@ TEST(Simulator, OptimizedTrajectoryReplacesFallbackAndIsKeptOnSameRta) {
   EXPECT_FALSE(sim.setTrajectory("a", FlightProfile(pts, "old"), 1250.0, &stale));  // planned for another RTA
   EXPECT_EQ(stale.rfind("stale", 0), 0u) << stale;
   ASSERT_TRUE(sim.setTrajectory("a", FlightProfile(pts, "opt"), 1460.0, nullptr));  // RTA read as the landing
-  ASSERT_TRUE(sim.assign("a", as, &ev, nullptr));  // same RTA again: keeps the optimized profile
+  ASSERT_TRUE(sim.assign("a", nextRevision(as), &ev, nullptr));  // same RTA again: keeps the optimized profile
   EXPECT_EQ(sim.find("a")->source, ProfileSource::Optimized);
   double landing = 0.0;
   for (double t = 1011.0; t <= 1600.0; t += 1.0)
@@ -237,32 +258,36 @@ TEST(Simulator, DescendingAircraftKeepsItsSlotAndReassertsItOnce) {
   const std::vector<ProfileSample> pts = {at(1010.0, 4750.0, 500.0), at(1020.0, 4650.0, 495.0, Phase::Descent),
                                          at(1460.0, 0.0, 5.0, Phase::Descent)};
   ASSERT_TRUE(sim.setTrajectory("a", FlightProfile(pts, "opt"), 1460.0, nullptr));
-  // The descent begins while the slot is not frozen: one ETA request pinned to the slot says so.
-  std::vector<SimEvent> pins;
+  // The descent begins while the slot is not frozen: one commit to the slot says so.
+  std::vector<SimEvent> requests;
   for (double t = 1011.0; t <= 1100.0; t += 1.0)
-    for (const SimEvent& e : sim.advance(t))
-      if (e.type == SimEvent::Type::EtaRequest) pins.push_back(e);
+    for (const SimEvent& e : sim.advance(t)) requests.push_back(e);
+  const std::vector<SimEvent> pins = ofType(requests, SimEvent::Type::Commit);
   ASSERT_EQ(pins.size(), 1u);
+  EXPECT_TRUE(ofType(requests, SimEvent::Type::EtaRequest).empty());
   EXPECT_DOUBLE_EQ(pins[0].time_s, 1020.0);
-  EXPECT_DOUBLE_EQ(pins[0].earliest_s, 1300.0);
-  EXPECT_DOUBLE_EQ(pins[0].latest_s, 1300.0);
+  EXPECT_DOUBLE_EQ(pins[0].slot_rta_s, 1300.0);
+  EXPECT_EQ(pins[0].slot_pad, 0);
+  EXPECT_EQ(pins[0].last_revision, 1u);
 
-  Assignment moved = as;  // the scheduler moves the aircraft 150 s later anyway
+  Assignment moved = nextRevision(as);  // the scheduler moves the aircraft 150 s later anyway
   moved.rta_s = 1450.0;
   moved.landing_time_s = 1610.0;
   ev.clear();
   ASSERT_TRUE(sim.assign("a", moved, &ev, nullptr));
-  ASSERT_EQ(ev.size(), 1u);  // it cannot take the new slot and says so: an ETA update pinned to its own
-  EXPECT_EQ(ev[0].type, SimEvent::Type::EtaRequest);
+  ASSERT_EQ(ev.size(), 1u);  // it cannot take the new slot and says so: a commit to its own
+  EXPECT_EQ(ev[0].type, SimEvent::Type::Commit);
   EXPECT_DOUBLE_EQ(ev[0].eta_s, 1300.0);
-  EXPECT_DOUBLE_EQ(ev[0].earliest_s, 1300.0);
-  EXPECT_DOUBLE_EQ(ev[0].latest_s, 1300.0);
+  EXPECT_DOUBLE_EQ(ev[0].slot_rta_s, 1300.0);
+  EXPECT_EQ(ev[0].last_revision, 2u);
   EXPECT_DOUBLE_EQ(sim.find("a")->assignment.rta_s, 1300.0);
   EXPECT_EQ(sim.find("a")->source, ProfileSource::Optimized);
   ev.clear();
-  ASSERT_TRUE(sim.assign("a", moved, &ev, nullptr));  // the same move again: no second request
+  ASSERT_TRUE(sim.assign("a", nextRevision(moved), &ev, nullptr));  // the same move again: no second request
   EXPECT_TRUE(ev.empty());
-  ASSERT_TRUE(sim.assign("a", as, &ev, nullptr));  // the scheduler agrees again
+  Assignment agreed = as;  // the scheduler agrees again
+  agreed.revision = 4;
+  ASSERT_TRUE(sim.assign("a", agreed, &ev, nullptr));
   EXPECT_TRUE(ev.empty());
 
   double landing = 0.0;
@@ -282,19 +307,22 @@ TEST(Simulator, DescentOfAnUnfrozenSlotIsAnnouncedOnceAFrozenOneIsNot) {
     as.rta_s = 1300.0;
     as.landing_time_s = 1460.0;
     as.frozen = frozen;
+    as.revision = 1;
     std::vector<SimEvent> ev;
     ASSERT_TRUE(sim.assign("a", as, &ev, nullptr));
     std::vector<SimEvent> requests;
     for (double t = 1001.0; t <= 1500.0; t += 1.0)
       for (const SimEvent& e : sim.advance(t))
-        if (e.type == SimEvent::Type::EtaRequest) requests.push_back(e);
+        if (e.type == SimEvent::Type::EtaRequest || e.type == SimEvent::Type::Commit) requests.push_back(e);
     if (frozen) {
       EXPECT_TRUE(requests.empty());
     } else {
       ASSERT_EQ(requests.size(), 1u);
+      EXPECT_EQ(requests[0].type, SimEvent::Type::Commit);
       EXPECT_NEAR(requests[0].time_s, 1300.0, 1.0 + 1e-9);  // the first tick in the descent (1 s ticks)
-      EXPECT_DOUBLE_EQ(requests[0].earliest_s, 1300.0);
-      EXPECT_DOUBLE_EQ(requests[0].latest_s, 1300.0);
+      EXPECT_DOUBLE_EQ(requests[0].slot_rta_s, 1300.0);
+      EXPECT_DOUBLE_EQ(requests[0].earliest_s, 0.0);  // no window: the commit carries the slot
+      EXPECT_DOUBLE_EQ(requests[0].latest_s, 0.0);
     }
   }
 }
@@ -303,4 +331,145 @@ TEST(Simulator, UnknownVehicleTypeIsAnError) {
   Arrival a = arrival("a", 0.0, 5000.0);
   a.vehicle_type = "zeppelin";
   EXPECT_THROW(make({a}), ScenarioError);
+}
+
+TEST(Simulator, StaleAssignmentIsIgnored) {
+  TrafficSimulator sim = make({arrival("a", 0.0, 5000.0)});
+  sim.advance(1000.0);
+  Assignment held;
+  held.rta_s = 1300.0;
+  held.scheduler_epoch = 7;
+  held.revision = 2;
+  std::vector<SimEvent> ev;
+  ASSERT_TRUE(sim.assign("a", held, &ev, nullptr));
+  Assignment older = held;  // an earlier revision delivered late
+  older.revision = 1;
+  older.rta_s = 1400.0;
+  std::string why;
+  EXPECT_FALSE(sim.isNewer("a", older));
+  EXPECT_FALSE(sim.assign("a", older, &ev, &why));
+  EXPECT_EQ(why.rfind("stale", 0), 0u) << why;
+  Assignment same = held;  // the same revision again (/uam/rta and /uam/schedule both carry it)
+  same.rta_s = 1400.0;
+  EXPECT_FALSE(sim.assign("a", same, &ev, &why));
+  Assignment old_epoch = held;  // a larger revision of an older scheduler instance
+  old_epoch.scheduler_epoch = 6;
+  old_epoch.revision = 9;
+  old_epoch.rta_s = 1400.0;
+  EXPECT_FALSE(sim.assign("a", old_epoch, &ev, &why));
+  EXPECT_TRUE(ev.empty());
+  EXPECT_DOUBLE_EQ(sim.find("a")->assignment.rta_s, 1300.0);
+  EXPECT_EQ(sim.find("a")->stale_assignments, 3);
+  EXPECT_EQ(sim.find("a")->assignments_received, 1);
+
+  Assignment restarted = held;  // a restarted scheduler: newer epoch, its revision counts on from ours
+  restarted.scheduler_epoch = 8;
+  restarted.revision = 1;
+  restarted.rta_s = 1350.0;
+  EXPECT_TRUE(sim.isNewer("a", restarted));
+  ASSERT_TRUE(sim.assign("a", restarted, &ev, nullptr));
+  EXPECT_DOUBLE_EQ(sim.find("a")->assignment.rta_s, 1350.0);
+  EXPECT_EQ(sim.find("a")->held_epoch, 8u);
+  EXPECT_EQ(sim.find("a")->held_revision, 1u);
+  const std::vector<SimEvent> re = sim.reannounce(1000.0);
+  ASSERT_EQ(re.size(), 1u);
+  EXPECT_EQ(re[0].last_revision, 1u);  // requests carry the revision the aircraft holds
+}
+
+TEST(Simulator, ReannouncementCommitsFrozenAndDescendingSlotsAndUpdatesTheOthers) {
+  SimSettings no_updates;
+  no_updates.eta_update_period_s = 0.0;
+  TrafficSimulator sim = make({arrival("frozen", 0.0, 5000.0), arrival("windowed", 0.0, 10000.0),
+                               arrival("unassigned", 0.0, 10000.0), arrival("descending", 0.0, 5000.0),
+                               arrival("pending", 500.0, 5000.0), arrival("diverted", 0.0, 5000.0)},
+                              no_updates);
+  sim.advance(1000.0);
+  std::vector<SimEvent> ev;
+  Assignment frozen;
+  frozen.rta_s = 1300.0;
+  frozen.landing_time_s = 1460.0;
+  frozen.frozen = true;
+  frozen.revision = 3;
+  ASSERT_TRUE(sim.assign("frozen", frozen, &ev, nullptr));
+  Assignment windowed;
+  windowed.rta_s = 1500.0;  // 10 km in 500 s: 20 m/s
+  windowed.latest_s = 2400.0;
+  windowed.revision = 1;
+  ASSERT_TRUE(sim.assign("windowed", windowed, &ev, nullptr));
+  Assignment descending = frozen;
+  descending.frozen = false;
+  descending.revision = 2;
+  ASSERT_TRUE(sim.assign("descending", descending, &ev, nullptr));
+  const std::vector<ProfileSample> pts = {at(1000.0, 5000.0, 500.0), at(1020.0, 4900.0, 495.0, Phase::Descent),
+                                         at(1460.0, 0.0, 5.0, Phase::Descent)};
+  ASSERT_TRUE(sim.setTrajectory("descending", FlightProfile(pts, "opt"), 1460.0, nullptr));
+  Assignment withdrawn;
+  withdrawn.withdrawn = true;
+  withdrawn.revision = 1;
+  ASSERT_TRUE(sim.assign("diverted", withdrawn, &ev, nullptr));
+  for (double t = 1001.0; t <= 1030.0; t += 1.0) sim.advance(t);
+
+  const std::vector<SimEvent> re = sim.reannounce(1030.0);
+  std::map<std::string, SimEvent> by_id;
+  for (const SimEvent& e : re) by_id.emplace(e.aircraft_id, e);
+  ASSERT_EQ(re.size(), 4u);  // every flying aircraft once; the pending and the diverted one say nothing
+  ASSERT_EQ(by_id.size(), 4u);
+  const SimEvent& f = by_id.at("frozen");
+  EXPECT_EQ(f.type, SimEvent::Type::Commit);
+  EXPECT_DOUBLE_EQ(f.slot_rta_s, 1300.0);
+  EXPECT_EQ(f.slot_pad, 0);
+  EXPECT_EQ(f.last_revision, 3u);
+  EXPECT_DOUBLE_EQ(f.time_s, 1030.0);
+  const SimEvent& d = by_id.at("descending");
+  EXPECT_EQ(d.type, SimEvent::Type::Commit);
+  EXPECT_DOUBLE_EQ(d.slot_rta_s, 1300.0);
+  EXPECT_EQ(d.last_revision, 2u);
+  const SimEvent& w = by_id.at("windowed");  // current ETA (nominal 25 m/s) and its window (VMO 33 m/s, latest)
+  EXPECT_EQ(w.type, SimEvent::Type::EtaRequest);
+  const double w_to_go = 10000.0 - 20.0 * 30.0;
+  EXPECT_NEAR(w.eta_s, 1030.0 + w_to_go / 25.0, 1e-6);
+  EXPECT_NEAR(w.earliest_s, 1030.0 + w_to_go / 33.0, 1e-6);
+  EXPECT_DOUBLE_EQ(w.latest_s, 2400.0);
+  EXPECT_EQ(w.last_revision, 1u);
+  const SimEvent& u = by_id.at("unassigned");  // nominal cruise: ETA only, the scheduler computes the window
+  EXPECT_EQ(u.type, SimEvent::Type::EtaRequest);
+  EXPECT_NEAR(u.eta_s, 1030.0 + (10000.0 - 25.0 * 30.0) / 25.0, 1e-6);
+  EXPECT_DOUBLE_EQ(u.latest_s, 0.0);
+  EXPECT_EQ(u.last_revision, 0u);
+}
+
+TEST(Simulator, RefusedCommitLeavesTheDescentForTheNewSlot) {
+  TrafficSimulator sim = make({arrival("a", 0.0, 5000.0)});
+  const Assignment as = assignedAt1010(&sim);
+  const std::vector<ProfileSample> pts = {at(1010.0, 4750.0, 500.0), at(1020.0, 4650.0, 495.0, Phase::Descent),
+                                         at(1460.0, 0.0, 5.0, Phase::Descent)};
+  ASSERT_TRUE(sim.setTrajectory("a", FlightProfile(pts, "opt"), 1460.0, nullptr));
+  for (double t = 1011.0; t <= 1030.0; t += 1.0) sim.advance(t);
+  ASSERT_EQ(sim.find("a")->last_sample.phase, Phase::Descent);
+
+  Assignment refused = nextRevision(as);  // another aircraft committed to 1300 s first
+  refused.rta_s = 1450.0;
+  refused.landing_time_s = 1610.0;
+  refused.advisory = Advisory::CommitRefused;
+  std::vector<SimEvent> ev;
+  ASSERT_TRUE(sim.assign("a", refused, &ev, nullptr));
+  EXPECT_TRUE(ev.empty());  // no re-asserted commit
+  const AircraftRecord* a = sim.find("a");
+  EXPECT_DOUBLE_EQ(a->assignment.rta_s, 1450.0);
+  EXPECT_EQ(a->source, ProfileSource::Fallback);
+  EXPECT_NE(a->last_sample.phase, Phase::Descent);
+  EXPECT_EQ(a->go_arounds, 1);
+  EXPECT_NEAR(a->last_sample.x_m, 4650.0 - 4650.0 * 10.0 / 440.0, 1e-6);  // from its current state
+
+  std::vector<SimEvent> commits;
+  double landing = 0.0;
+  for (double t = 1031.0; t <= 1700.0 && landing == 0.0; t += 1.0)
+    for (const SimEvent& e : sim.advance(t)) {
+      if (e.type == SimEvent::Type::Commit) commits.push_back(e);
+      if (e.type == SimEvent::Type::Landed) landing = e.time_s;
+    }
+  EXPECT_NEAR(landing, 1610.0, 1e-6);  // the new slot's landing
+  ASSERT_EQ(commits.size(), 1u);       // its new descent (unfrozen slot) commits to the new slot
+  EXPECT_DOUBLE_EQ(commits[0].slot_rta_s, 1450.0);
+  EXPECT_EQ(sim.summary().go_arounds, 1);
 }

@@ -1,9 +1,12 @@
 /// @file simulator.h
-/// ROS-free arrival simulator (SPEC 5): aircraft enter the planning horizon from the traffic
-/// list, fly nominal cruise until an RTA arrives, then the kinematic fallback to that RTA until an
-/// optimized trajectory replaces it, land or divert. The node only converts messages and time.
+/// ROS-free arrival simulator: aircraft enter the planning horizon from the traffic list, fly
+/// nominal cruise until an RTA arrives, then the kinematic fallback to that RTA until an optimized
+/// trajectory replaces it, land or divert. Committed slots, assignment versions and the
+/// re-announcement to a restarted scheduler follow docs/reliability.md. The node only converts
+/// messages and time.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,6 +32,9 @@ enum class ProfileSource { Nominal, Fallback, Optimized };
 /// Lifecycle of one aircraft.
 enum class AircraftStatus { Pending, Flying, Landed, Diverted };
 
+/// Advisory attached to an assignment (values match uam_msgs/RtaAssignment ADVISORY_*).
+enum class Advisory : std::uint8_t { None = 0, HoldOrDivert = 1, Displaced = 2, CommitRefused = 3 };
+
 /// Scheduler assignment as the simulator needs it.
 struct Assignment {
   double rta_s = 0.0;           ///< required time at MF1 [s]
@@ -39,7 +45,15 @@ struct Assignment {
   bool frozen = false;          ///< inside the scheduler's frozen horizon (no more ETA updates)
   double latest_s = 0.0;        ///< latest time the scheduler used [s] (0 = not given)
   std::string message;
+  std::uint64_t scheduler_epoch = 0;  ///< scheduler instance that issued it (newer instance: larger)
+  std::uint32_t revision = 0;         ///< per-aircraft revision within that instance
+  Advisory advisory = Advisory::None;
 };
+
+/// True if assignment version (@p epoch, @p revision) is newer than (@p held_epoch, @p held_revision)
+/// (lexicographic order).
+bool isNewerVersion(std::uint64_t epoch, std::uint32_t revision, std::uint64_t held_epoch,
+                    std::uint32_t held_revision);
 
 /// Per-aircraft record (kept for the whole run; the summary is built from it).
 struct AircraftRecord {
@@ -60,9 +74,14 @@ struct AircraftRecord {
   bool flew_fallback = false;                  ///< flew the kinematic fallback after an RTA at some point
   int trajectories_received = 0;
   double trajectory_rta_s = 0.0;               ///< RTA of the optimized trajectory being flown [s]
-  double pinned_rta_s = 0.0;                   ///< slot (MF1 RTA) announced as committed when the descent began [s]
+  double committed_rta_s = 0.0;                ///< slot (MF1 RTA) announced as committed when the descent began [s]
   double reasserted_against_rta_s = 0.0;       ///< last RTA refused while descending (answered once) [s]
-  int assignments_received = 0;
+  int assignments_received = 0;                ///< assignments accepted as newer than the one held
+  int stale_assignments = 0;                   ///< assignments ignored as not newer than the one held
+  int go_arounds = 0;                          ///< descents left because the commit was refused
+  /// Version of the newest assignment received (applied, or refused while descending); 0/0 = none.
+  std::uint64_t held_epoch = 0;
+  std::uint32_t held_revision = 0;
   // current flight
   FlightProfile profile;
   ProfileSample last_sample;
@@ -71,14 +90,19 @@ struct AircraftRecord {
 
 /// Event produced while advancing time (the node turns them into messages).
 struct SimEvent {
-  enum class Type { EtaRequest, Withdraw, Landed, Diverted };
+  /// EtaRequest: new or updated ETA. Commit: the aircraft keeps its slot (slot_rta_s, slot_pad).
+  /// Withdraw: it leaves the schedule. Landed / Diverted: it is done.
+  enum class Type { EtaRequest, Withdraw, Landed, Diverted, Commit };
   Type type;
   std::string aircraft_id;
   double time_s = 0.0;
-  double eta_s = 0.0;  ///< EtaRequest: ETA at MF1 [s]
+  double eta_s = 0.0;  ///< EtaRequest / Commit: ETA at MF1 [s] (Commit: the slot's RTA)
   std::string reason;
   double earliest_s = 0.0;  ///< EtaRequest update with a window: earliest MF1 time (flying at VMO) [s]; 0 = unset
   double latest_s = 0.0;    ///< EtaRequest update with a window: the aircraft's latest time [s]; 0 = unset
+  double slot_rta_s = 0.0;  ///< Commit: the slot's RTA at MF1 [s]
+  int slot_pad = 0;         ///< Commit: the slot's 0-based pad
+  std::uint32_t last_revision = 0;  ///< requests: revision of the last assignment the aircraft holds (0 = none)
 };
 
 /// Kinematic and energy state of one flying aircraft at the current time.
@@ -99,6 +123,7 @@ struct SimSummary {
   double makespan_s = 0.0;               ///< last landing after the scenario start [s]
   double total_energy_J = 0.0;
   double mean_delay_s = 0.0, max_delay_s = 0.0;  ///< RTA - first ETA over assigned aircraft [s]
+  int go_arounds = 0;                    ///< descents left because the scheduler refused the commit
   std::vector<std::string> late_ids, diverted_ids;
   std::vector<std::string> optimized_ids;  ///< landed on an optimized trajectory
 };
@@ -112,9 +137,21 @@ class TrafficSimulator {
   /// Advances to absolute time @p time_s (>= the previous one), returning the events in order.
   std::vector<SimEvent> advance(double time_s);
   /// Applies a scheduler assignment at the current time; false (and @p why) if the aircraft is
-  /// unknown or already landed / diverted. Events (a divert) are appended to @p events.
+  /// unknown, not flying, or the assignment is not newer (epoch, revision) than the one it holds
+  /// (@p why then begins with "stale"). Events (a divert, a re-asserted commit) are appended to
+  /// @p events. A descending aircraft keeps its slot against a moved RTA and re-asserts its commit
+  /// once per moved RTA, except with Advisory::CommitRefused: then it leaves the descent (a
+  /// go-around) and flies the kinematic fallback from its current state to the new slot.
   bool assign(const std::string& id, const Assignment& assignment, std::vector<SimEvent>* events,
               std::string* why);
+  /// True if @p assignment is newer than the one aircraft @p id holds (false for an unknown aircraft
+  /// or one that is not flying).
+  bool isNewer(const std::string& id, const Assignment& assignment) const;
+  /// Re-announcement to a (re)started scheduler at time @p time_s (the current time): for every
+  /// flying aircraft a Commit with its slot if its assignment is frozen or it is descending
+  /// (committed), else an EtaRequest with its current ETA and its window (earliest at VMO and the
+  /// latest time it holds, when it holds one and can still make it).
+  std::vector<SimEvent> reannounce(double time_s) const;
   /// Replaces the aircraft's profile by an optimized trajectory from the current time on;
   /// false if unknown, finished, the trajectory ends before now, or it was planned for another
   /// RTA than the current assignment (@p trajectory_rta_s must be within rta_match_tolerance_s of the
@@ -140,8 +177,13 @@ class TrafficSimulator {
   void integrateTo(AircraftRecord* rec, double time_s);
   double predictedEta(const AircraftRecord& rec, bool at_vmo = false) const;
   bool matchesAssignment(double trajectory_rta_s, const Assignment& a) const;
-  /// ETA request whose window is the aircraft's current slot (E = L = its RTA at MF1): it is committed.
-  SimEvent pinnedSlotRequest(const AircraftRecord& rec, double time_s, const std::string& reason) const;
+  /// The aircraft keeps its current slot (RTA at MF1 and pad).
+  SimEvent commitEvent(const AircraftRecord& rec, double time_s, const std::string& reason) const;
+  /// ETA update at @p time_s with the aircraft's window (earliest at VMO, the latest it holds) when it
+  /// holds a latest time it can still make; no window otherwise.
+  SimEvent etaUpdateEvent(const AircraftRecord& rec, double time_s, const std::string& reason) const;
+  /// Replaces the profile by the kinematic fallback from the current state to assignment @p a.
+  void flyFallback(AircraftRecord* rec, const Assignment& a);
 
   ScenarioConfig scenario_;
   std::vector<AircraftRecord> records_;

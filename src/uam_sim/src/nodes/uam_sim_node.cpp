@@ -1,13 +1,9 @@
-// uam_sim node (SPEC 5, issue 5): publishes /clock faster than real time, EtaRequests as aircraft
-// enter the planning horizon, per-aircraft state, tf and markers; flies the latest Trajectory4D of
-// each aircraft (kinematic fallback until one arrives); announces landings; ends when every
-// aircraft has landed or diverted and prints a summary (also latched on /uam/sim_summary as JSON).
-//
-// Topics: pub /clock, /uam/eta_requests (EtaRequest), /uam/vehicle_states (VehicleState, every
-// state_period_s per flying aircraft), /uam/landings (VehicleState with PHASE_LANDED or
-// PHASE_DIVERTED, once per aircraft), /uam/markers (MarkerArray), /uam/sim_summary (String JSON,
-// latched), /tf (vertiport -> <aircraft id>), /tf_static (map -> vertiport);
-// sub /uam/rta (RtaAssignment), /uam/trajectories (Trajectory4D).
+// uam_sim node: publishes /clock faster than real time, EtaRequests as aircraft enter the planning
+// horizon, per-aircraft state, tf and markers; flies the latest Trajectory4D of each aircraft
+// (kinematic fallback until one arrives); announces landings; re-announces every flying aircraft to a
+// restarted scheduler; ends when every aircraft has landed or diverted and prints a summary (also
+// latched on /uam/sim_summary as JSON). Topics and parameters: the package README.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/master.h>
 #include <ros/network.h>
@@ -19,11 +15,16 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <uam_msgs/EtaRequest.h>
 #include <uam_msgs/RtaAssignment.h>
+#include <uam_msgs/Schedule.h>
+#include <uam_msgs/SchedulerEpoch.h>
 #include <uam_msgs/Trajectory4D.h>
 #include <uam_msgs/VehicleState.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -32,6 +33,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "uam_sim/simulator.h"
 #include "uam_sim/vehicle_performance.h"
@@ -41,41 +43,84 @@ namespace uam_sim {
 namespace {
 const char* kLog = "uam_sim";
 
-std::string jsonEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-std::string jsonList(const std::vector<std::string>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ",\"" : "\"") + jsonEscape(v[i]) + "\"";
-  return out + "]";
-}
-
-/// Node names in a list separated by spaces or commas, resolved ("uam_trajopt" -> "/uam_trajopt").
+/// Node names in a list separated by spaces or commas, resolved ("uam_trajopt" -> "/uam_trajopt");
+/// an entry ending in '*' stands for every registered node whose name begins with it
+/// ("uam_trajopt*" -> /uam_trajopt, /uam_trajopt_1, ...).
 std::vector<std::string> nodeNames(const std::string& list) {
-  std::vector<std::string> out;
+  std::vector<std::string> out, registered;
+  bool listed = false;
   std::string name;
   std::istringstream in(list);
   while (in >> name) {
     std::stringstream parts(name);
     std::string part;
-    while (std::getline(parts, part, ','))
-      if (!part.empty()) out.push_back(ros::names::resolve(part));
+    while (std::getline(parts, part, ',')) {
+      if (part.empty()) continue;
+      if (part.back() != '*') {
+        out.push_back(ros::names::resolve(part));
+        continue;
+      }
+      if (!listed) listed = ros::master::getNodes(registered);
+      const std::string prefix = ros::names::resolve(part.substr(0, part.size() - 1));
+      for (const std::string& node : registered)
+        if (node.compare(0, prefix.size(), prefix) == 0 &&
+            std::find(out.begin(), out.end(), node) == out.end())
+          out.push_back(node);
+    }
   }
   return out;
 }
 
-/// Messages from one publisher on one topic: how many arrived here, and how many that node published
-/// (its own sequence counter: roscpp writes header.seq = 0, 1, 2, ... per publication).
+/// Messages from one publisher instance on one topic: how many arrived here, and how many that
+/// instance published (its own sequence counter: roscpp writes header.seq = 0, 1, 2, ... per publication).
 struct PublisherCount {
   long received = 0;
   long published = 0;  ///< header.seq of the last message + 1
+  uint32_t last_seq = 0;
 };
+
+/// Publisher instances of one node name on one topic, in order of appearance: a restarted node
+/// publishes under the same name with header.seq starting at 0 again, which starts a new instance.
+struct PublisherInstances {
+  std::vector<PublisherCount> instances;
+  void count(uint32_t seq) {
+    if (instances.empty() || seq <= instances.back().last_seq) instances.emplace_back();
+    PublisherCount& c = instances.back();
+    ++c.received;
+    c.published = std::max(c.published, static_cast<long>(seq) + 1);
+    c.last_seq = seq;
+  }
+  long received() const {
+    long n = 0;
+    for (const PublisherCount& c : instances) n += c.received;
+    return n;
+  }
+  long published() const {
+    long n = 0;
+    for (const PublisherCount& c : instances) n += c.published;
+    return n;
+  }
+};
+
+constexpr double kMaxRosTime_s = 4294967295.0;
+
+/// ROS time of @p t_s clamped to ROS time's range (ros::Time(double) throws outside it); NaN -> 0.
+ros::Time safeRosTime(double t_s) {
+  if (!(t_s > 0.0)) return ros::Time(0, 0);
+  if (t_s >= kMaxRosTime_s) return ros::Time(static_cast<uint32_t>(kMaxRosTime_s), 0);
+  return ros::Time(t_s);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+/// Why an incoming time is unusable ("" if fine): zero, or more than @p window_s away from @p now_s.
+std::string badTime(const char* field, double t_s, double now_s, double window_s) {
+  if (t_s <= 0.0) return std::string(field) + " is zero";
+  if (std::fabs(t_s - now_s) > window_s)
+    return std::string(field) + " " + std::to_string(t_s) + " s is more than " + std::to_string(window_s) +
+           " s from the current time " + std::to_string(now_s) + " s";
+  return "";
+}
 }  // namespace
 
 /// Node parameters (private namespace); see launch/ and the package README for documentation.
@@ -101,21 +146,35 @@ struct SimNodeParams {
   /// summary counts are taken, so that nothing reaches /uam after them (space/comma separated).
   std::string stop_nodes_at_end;
   double stop_timeout_s = 10.0;    ///< wall time to wait for them to leave the ROS graph [s]
+  int rta_queue_size = 10000;         ///< /uam/rta subscriber queue [messages]
+  int trajectory_queue_size = 10000;  ///< /uam/trajectories subscriber queue [messages]
+  int schedule_queue_size = 10000;    ///< /uam/schedule subscriber queue [messages]
+  int eta_queue_size = 10000;         ///< /uam/eta_requests publisher queue [messages]
+  /// A new scheduler epoch: wait up to this long for the new scheduler to subscribe to
+  /// /uam/eta_requests (min_eta_subscribers) before re-announcing [s, wall].
+  double reannounce_wait_s = 3.0;
+  /// Incoming times (RTA, landing, trajectory stamps) further than this from the current time are
+  /// rejected as out of range [s].
+  double max_time_offset_s = 86400.0;
   SimSettings sim;
 };
 
 class UamSimNode {
  public:
-  UamSimNode(ros::NodeHandle nh, ros::NodeHandle nh_private) : nh_(nh), pnh_(nh_private) {
+  UamSimNode(ros::NodeHandle nh, ros::NodeHandle nh_private) : nh_(nh), pnh_(nh_private), diag_(nh, nh_private) {
     loadParams();
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    eta_pub_ = nh_.advertise<uam_msgs::EtaRequest>("/uam/eta_requests", 100);
+    eta_pub_ = nh_.advertise<uam_msgs::EtaRequest>("/uam/eta_requests", params_.eta_queue_size);
     state_pub_ = nh_.advertise<uam_msgs::VehicleState>("/uam/vehicle_states", 1000);
     landing_pub_ = nh_.advertise<uam_msgs::VehicleState>("/uam/landings", 100, true);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/uam/markers", 10);
     summary_pub_ = nh_.advertise<std_msgs::String>("/uam/sim_summary", 1, true);
-    rta_sub_ = nh_.subscribe("/uam/rta", 1000, &UamSimNode::onRta, this);
-    traj_sub_ = nh_.subscribe("/uam/trajectories", 1000, &UamSimNode::onTrajectory, this);
+    rta_sub_ = nh_.subscribe("/uam/rta", params_.rta_queue_size, &UamSimNode::onRta, this);
+    traj_sub_ = nh_.subscribe("/uam/trajectories", params_.trajectory_queue_size, &UamSimNode::onTrajectory, this);
+    schedule_sub_ = nh_.subscribe("/uam/schedule", params_.schedule_queue_size, &UamSimNode::onSchedule, this);
+    epoch_sub_ = nh_.subscribe("/uam/scheduler_epoch", 10, &UamSimNode::onEpoch, this);
+    diag_.setHardwareID("uam_sim");
+    diag_.add("simulation", this, &UamSimNode::diagnose);
   }
 
   bool ok() const { return ok_; }
@@ -145,6 +204,11 @@ class UamSimNode {
       publishClock(t);
       handle(sim_->advance(t));
       ros::spinOnce();  // RTAs and trajectories, applied at the current simulated time
+      reannounceIfDue();
+      if (ros::WallTime::now() >= next_diagnostics_) {
+        diag_.force_update();
+        next_diagnostics_ = ros::WallTime::now() + ros::WallDuration(1.0);
+      }
       if (t >= next_state) {
         publishStates(t);
         next_state += params_.state_period_s;
@@ -206,6 +270,24 @@ class UamSimNode {
     param("eta_update_threshold_s", &p.sim.eta_update_threshold_s);
     param("eta_update_period_s", &p.sim.eta_update_period_s);
     param("rta_match_tolerance_s", &p.sim.rta_match_tolerance_s);
+    param("rta_queue_size", &p.rta_queue_size);
+    param("trajectory_queue_size", &p.trajectory_queue_size);
+    param("schedule_queue_size", &p.schedule_queue_size);
+    param("eta_queue_size", &p.eta_queue_size);
+    param("reannounce_wait_s", &p.reannounce_wait_s);
+    param("max_time_offset_s", &p.max_time_offset_s);
+    for (const auto& [name, value] : {std::pair<const char*, int>{"rta_queue_size", p.rta_queue_size},
+                                      {"trajectory_queue_size", p.trajectory_queue_size},
+                                      {"schedule_queue_size", p.schedule_queue_size},
+                                      {"eta_queue_size", p.eta_queue_size}})
+      if (value < 1) {
+        ROS_ERROR_NAMED(kLog, "~%s must be >= 1 (got %d)", name, value);
+        return;
+      }
+    if (!(p.reannounce_wait_s >= 0.0) || !(p.max_time_offset_s > 0.0)) {
+      ROS_ERROR_NAMED(kLog, "~reannounce_wait_s must be >= 0 and ~max_time_offset_s > 0");
+      return;
+    }
     if (p.scenario_file.empty() && p.scenario.empty()) {
       ROS_ERROR_NAMED(kLog, "set ~scenario (name under config/scenarios/) or ~scenario_file");
       return;
@@ -278,13 +360,13 @@ class UamSimNode {
 
   void publishClock(double t) {
     rosgraph_msgs::Clock c;
-    c.clock = ros::Time(t);
+    c.clock = safeRosTime(t);
     clock_pub_.publish(c);
   }
 
   void publishStaticTf() {
     geometry_msgs::TransformStamped tf;
-    tf.header.stamp = ros::Time(sim_->now());
+    tf.header.stamp = safeRosTime(sim_->now());
     tf.header.frame_id = "map";
     tf.child_frame_id = "vertiport";
     tf.transform.translation.x = scenario_.vertiport.map_x_m;
@@ -367,15 +449,15 @@ class UamSimNode {
     ros::spinOnce();  // callbacks queued while the last links closed
     stop_wait_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (upstream_stopped_)
-      ROS_INFO_NAMED(kLog, "end of run: stopped %s in %.2f s wall", jsonList(stopped_nodes_).c_str(), stop_wait_s_);
+      ROS_INFO_NAMED(kLog, "end of run: stopped %s in %.2f s wall", nlohmann::json(stopped_nodes_).dump().c_str(), stop_wait_s_);
     else
       ROS_ERROR_NAMED(kLog, "end of run: %s still in the ROS graph after %.1f s wall: message counts may be incomplete",
-                      jsonList(stopped_nodes_).c_str(), params_.stop_timeout_s);
+                      nlohmann::json(stopped_nodes_).dump().c_str(), params_.stop_timeout_s);
   }
 
   uam_msgs::VehicleState toState(const AircraftSnapshot& s) const {
     uam_msgs::VehicleState m;
-    m.header.stamp = ros::Time(s.sample.time_s);
+    m.header.stamp = safeRosTime(s.sample.time_s);
     m.header.frame_id = "vertiport";
     m.aircraft_id = s.record->arrival.id;
     m.vehicle_type = s.record->arrival.vehicle_type;
@@ -401,23 +483,33 @@ class UamSimNode {
   void handle(const std::vector<SimEvent>& events) {
     for (const SimEvent& e : events) {
       const AircraftRecord* rec = sim_->find(e.aircraft_id);
+      if (!rec) continue;
       switch (e.type) {
         case SimEvent::Type::EtaRequest:
-        case SimEvent::Type::Withdraw: {
+        case SimEvent::Type::Withdraw:
+        case SimEvent::Type::Commit: {
           uam_msgs::EtaRequest r;
-          r.header.stamp = ros::Time(e.time_s);
+          r.header.stamp = safeRosTime(e.time_s);
           r.header.frame_id = "vertiport";
           r.aircraft_id = rec->arrival.id;
           r.vehicle_type = rec->arrival.vehicle_type;
           r.vehicle_class = rec->arrival.vehicle_class == AircraftClass::Winged ? uam_msgs::EtaRequest::CLASS_WINGED
                                                                                 : uam_msgs::EtaRequest::CLASS_WINGLESS;
           const bool withdraw = e.type == SimEvent::Type::Withdraw;
-          r.action = withdraw ? uam_msgs::EtaRequest::ACTION_WITHDRAW : uam_msgs::EtaRequest::ACTION_UPDATE;
-          r.eta = ros::Time(withdraw ? rec->last_eta_s : e.eta_s);
+          const bool commit = e.type == SimEvent::Type::Commit;
+          r.action = withdraw ? uam_msgs::EtaRequest::ACTION_WITHDRAW
+                              : commit ? uam_msgs::EtaRequest::ACTION_COMMIT : uam_msgs::EtaRequest::ACTION_UPDATE;
+          r.eta = safeRosTime(withdraw ? rec->last_eta_s : e.eta_s);
           if (e.latest_s > 0.0) {  // the aircraft's own window (updates); zero = the scheduler computes it
-            r.earliest = ros::Time(e.earliest_s);
-            r.latest = ros::Time(e.latest_s);
+            r.earliest = safeRosTime(e.earliest_s);
+            r.latest = safeRosTime(e.latest_s);
           }
+          if (commit) {
+            r.slot_rta = safeRosTime(e.slot_rta_s);
+            r.slot_pad = static_cast<uint32_t>(std::max(0, e.slot_pad));
+            ++count_commits_;
+          }
+          r.last_revision = e.last_revision;
           r.state = toState(sim_->snapshotAt(*rec, e.time_s));
           if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
             r.state.energy_used = 0.0;
@@ -449,69 +541,244 @@ class UamSimNode {
     }
   }
 
-  /// Counts one message of `topic` from the event's publisher (SPEC 7 messages carry a Header).
-  void countFrom(const std::string& topic, const std::string& publisher, uint32_t seq) {
-    PublisherCount& c = upstream_[topic][publisher];
-    ++c.received;
-    c.published = std::max(c.published, static_cast<long>(seq) + 1);
+  /// Runs one callback body: an exception is caught, counted and logged (throttled, named).
+  template <typename F>
+  void guarded(const char* callback, F&& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ++callback_errors_;
+      last_error_ = std::string(callback) + ": " + e.what();
+      ROS_ERROR_THROTTLE_NAMED(10.0, kLog, "%s callback failed: %s (%ld callback errors so far)", callback, e.what(),
+                               callback_errors_);
+    } catch (...) {
+      ++callback_errors_;
+      last_error_ = std::string(callback) + ": unknown exception";
+      ROS_ERROR_THROTTLE_NAMED(10.0, kLog, "%s callback failed with an unknown exception", callback);
+    }
   }
 
-  void onRta(const ros::MessageEvent<uam_msgs::RtaAssignment const>& event) {
-    const uam_msgs::RtaAssignment& m = *event.getConstMessage();
-    ++count_rta_;
-    countFrom("/uam/rta", event.getPublisherName(), m.header.seq);
+  /// Counts one message of `topic` from the event's publisher instance (the messages carry a Header).
+  void countFrom(const std::string& topic, const std::string& publisher, uint32_t seq) {
+    upstream_[topic][publisher].count(seq);
+  }
+
+  void rejectInput(const char* what, const std::string& id, const std::string& why) {
+    ++count_invalid_;
+    ROS_WARN_THROTTLE_NAMED(10.0, kLog, "%s for '%s' ignored: %s (%ld invalid messages so far)", what, id.c_str(),
+                            why.c_str(), count_invalid_);
+  }
+
+  /// Converts an assignment; "" when usable, else why not.
+  std::string toAssignment(const uam_msgs::RtaAssignment& m, Assignment* a) const {
+    if (m.aircraft_id.empty()) return "empty aircraft_id";
+    if (m.status > uam_msgs::RtaAssignment::STATUS_REJECTED) return "unknown status " + std::to_string(m.status);
+    if (m.advisory > uam_msgs::RtaAssignment::ADVISORY_COMMIT_REFUSED)
+      return "unknown advisory " + std::to_string(m.advisory);
+    a->late = m.status == uam_msgs::RtaAssignment::STATUS_LATE;
+    a->withdrawn = m.status == uam_msgs::RtaAssignment::STATUS_WITHDRAWN ||
+                   m.status == uam_msgs::RtaAssignment::STATUS_REJECTED;
+    a->rta_s = m.rta.toSec();
+    a->landing_time_s = m.landing_time.toSec();
+    a->latest_s = m.latest.toSec();
+    if (!a->withdrawn) {
+      const double now = sim_->now(), window = params_.max_time_offset_s;
+      std::string why = badTime("rta", a->rta_s, now, window);
+      if (why.empty() && a->landing_time_s != 0.0) why = badTime("landing_time", a->landing_time_s, now, window);
+      if (why.empty() && a->landing_time_s != 0.0 && a->landing_time_s < a->rta_s) why = "landing_time before rta";
+      if (why.empty() && a->latest_s != 0.0) why = badTime("latest", a->latest_s, now, window);
+      if (why.empty() && !(finite(m.delay) && finite(m.lateness))) why = "delay or lateness is not finite";
+      if (!why.empty()) return why;
+    }
+    a->pad = static_cast<int>(std::min<uint32_t>(m.pad, 1u << 30));
+    a->message = m.message;
+    a->frozen = m.frozen;
+    a->scheduler_epoch = m.scheduler_epoch;
+    a->revision = m.revision;
+    a->advisory = static_cast<Advisory>(m.advisory);
+    return "";
+  }
+
+  /// Applies an assignment from /uam/rta (@p from_schedule false) or /uam/schedule; true if applied.
+  bool apply(const uam_msgs::RtaAssignment& m, bool from_schedule) {
     Assignment a;
-    a.rta_s = m.rta.toSec();
-    a.landing_time_s = m.landing_time.toSec();
-    a.pad = static_cast<int>(m.pad);
-    a.late = m.status == uam_msgs::RtaAssignment::STATUS_LATE;
-    a.withdrawn = m.status == uam_msgs::RtaAssignment::STATUS_WITHDRAWN ||
-                  m.status == uam_msgs::RtaAssignment::STATUS_REJECTED;
-    a.message = m.message;
-    a.frozen = m.frozen;
-    a.latest_s = m.latest.toSec();
-    if (a.withdrawn && withdrawn_.count(m.aircraft_id)) return;  // the answer to our own withdrawal
+    const std::string bad = toAssignment(m, &a);
+    if (!bad.empty()) {
+      rejectInput(from_schedule ? "/uam/schedule entry" : "RTA", m.aircraft_id, bad);
+      return false;
+    }
+    if (a.withdrawn && withdrawn_.count(m.aircraft_id)) return false;  // the answer to our own withdrawal
+    if (from_schedule && !sim_->isNewer(m.aircraft_id, a)) return false;
     if (m.pad >= static_cast<uint32_t>(scenario_.vertiport.num_pads))
       ROS_WARN_THROTTLE_NAMED(10.0, kLog, "%s: pad %u does not exist (vertiport has %d): using pad 0",
                               m.aircraft_id.c_str(), m.pad, scenario_.vertiport.num_pads);
     std::vector<SimEvent> events;
     std::string why;
-    if (!sim_->assign(m.aircraft_id, a, &events, &why))
-      ROS_WARN_THROTTLE_NAMED(10.0, kLog, "RTA for %s ignored: %s", m.aircraft_id.c_str(), why.c_str());
+    const bool applied = sim_->assign(m.aircraft_id, a, &events, &why);
+    if (!applied) {
+      if (why.rfind("stale", 0) == 0) {
+        ++count_stale_;
+        ROS_DEBUG_NAMED(kLog, "RTA for %s ignored: %s", m.aircraft_id.c_str(), why.c_str());
+      } else {
+        ROS_WARN_THROTTLE_NAMED(10.0, kLog, "RTA for %s ignored: %s", m.aircraft_id.c_str(), why.c_str());
+      }
+    }
+    handle(events);
+    return applied;
+  }
+
+  /// Revision gaps on /uam/rta: per aircraft within one scheduler epoch, every revision is published.
+  void checkRevision(const uam_msgs::RtaAssignment& m) {
+    auto& [epoch, revision] = last_rta_version_[m.aircraft_id];
+    if (epoch == m.scheduler_epoch && m.revision > revision + 1) {
+      ++revision_gaps_;
+      ROS_WARN_THROTTLE_NAMED(10.0, kLog, "/uam/rta: %s jumped from revision %u to %u (%ld gaps so far)",
+                              m.aircraft_id.c_str(), revision, m.revision, revision_gaps_);
+    }
+    if (epoch != m.scheduler_epoch || m.revision > revision) {
+      epoch = m.scheduler_epoch;
+      revision = m.revision;
+    }
+  }
+
+  void onRta(const ros::MessageEvent<uam_msgs::RtaAssignment const>& event) {
+    guarded("/uam/rta", [&]() {
+      const uam_msgs::RtaAssignment& m = *event.getConstMessage();
+      ++count_rta_;
+      countFrom("/uam/rta", event.getPublisherName(), m.header.seq);
+      checkRevision(m);
+      apply(m, false);
+    });
+  }
+
+  void onSchedule(const uam_msgs::Schedule::ConstPtr& msg) {
+    guarded("/uam/schedule", [&]() {
+      ++count_schedules_;
+      for (const uam_msgs::RtaAssignment& m : msg->assignments)
+        if (apply(m, true)) {
+          ++recovered_from_schedule_;
+          ROS_INFO_THROTTLE_NAMED(10.0, kLog, "%s: assignment revision %u taken from /uam/schedule",
+                                  m.aircraft_id.c_str(), m.revision);
+        }
+    });
+  }
+
+  void onEpoch(const uam_msgs::SchedulerEpoch::ConstPtr& msg) {
+    guarded("/uam/scheduler_epoch", [&]() {
+      if (epochs_seen_ > 0 && msg->epoch == last_epoch_) return;
+      const bool flying = !sim_->flyingSnapshots().empty();
+      ++epochs_seen_;
+      last_epoch_ = msg->epoch;
+      ROS_INFO_NAMED(kLog, "scheduler epoch %lu from %s (epoch %ld seen)%s", static_cast<unsigned long>(msg->epoch),
+                     msg->node.c_str(), epochs_seen_, epochs_seen_ > 1 || flying ? ": re-announcing" : "");
+      if (epochs_seen_ > 1 || flying) {
+        reannounce_pending_ = true;
+        reannounce_deadline_ = ros::WallTime::now() + ros::WallDuration(params_.reannounce_wait_s);
+      }
+    });
+  }
+
+  /// Re-announces every flying aircraft once the new scheduler listens (or the wait is over).
+  void reannounceIfDue() {
+    if (!reannounce_pending_) return;
+    const bool listening = eta_pub_.getNumSubscribers() >= static_cast<uint32_t>(params_.min_eta_subscribers);
+    if (!listening && ros::WallTime::now() < reannounce_deadline_) return;
+    reannounce_pending_ = false;
+    const std::vector<SimEvent> events = sim_->reannounce(sim_->now());
+    long commits = 0;
+    for (const SimEvent& e : events) commits += e.type == SimEvent::Type::Commit;
+    ++reannouncements_;
+    reannounced_ += static_cast<long>(events.size());
+    ROS_INFO_NAMED(kLog, "re-announced %zu flying aircraft to scheduler epoch %lu (%ld commits)%s", events.size(),
+                   static_cast<unsigned long>(last_epoch_), commits,
+                   listening ? "" : ": the new scheduler is not subscribed yet");
     handle(events);
   }
 
+  /// Why a trajectory is unusable ("" if fine).
+  std::string checkTrajectory(const uam_msgs::Trajectory4D& m) const {
+    if (m.aircraft_id.empty()) return "empty aircraft_id";
+    const double now = sim_->now(), window = params_.max_time_offset_s;
+    std::string why = badTime("header.stamp", m.header.stamp.toSec(), now, window);
+    if (why.empty()) why = badTime("rta", m.rta.toSec(), now, window);
+    if (!why.empty()) return why;
+    for (std::size_t i = 0; i < m.points.size(); ++i) {
+      const auto& p = m.points[i];
+      for (double v : {p.position.x, p.position.y, p.position.z, p.velocity.x, p.velocity.y, p.velocity.z, p.power,
+                       p.time_from_start.toSec()})
+        if (!finite(v)) return "point " + std::to_string(i) + " has a NaN or Inf value";
+      if (std::fabs(p.time_from_start.toSec()) > window) return "point " + std::to_string(i) + " time out of range";
+    }
+    return "";
+  }
+
   void onTrajectory(const ros::MessageEvent<uam_msgs::Trajectory4D const>& event) {
-    const uam_msgs::Trajectory4D& m = *event.getConstMessage();
-    ++count_traj_;
-    countFrom("/uam/trajectories", event.getPublisherName(), m.header.seq);
-    std::vector<ProfileSample> samples;
-    samples.reserve(m.points.size());
-    for (const auto& p : m.points) {
-      ProfileSample s;
-      s.time_s = (m.header.stamp + p.time_from_start).toSec();
-      s.x_m = p.position.x;
-      s.y_m = p.position.y;
-      s.z_m = p.position.z;
-      s.vx_mps = p.velocity.x;
-      s.vy_mps = p.velocity.y;
-      s.vz_mps = p.velocity.z;
-      s.power_W = p.power;
-      s.phase = p.phase >= 1 && p.phase <= 4 ? static_cast<Phase>(p.phase) : Phase::Unknown;
-      if (!samples.empty() && s.time_s <= samples.back().time_s) continue;  // duplicate collocation time
-      samples.push_back(s);
+    guarded("/uam/trajectories", [&]() {
+      const uam_msgs::Trajectory4D& m = *event.getConstMessage();
+      ++count_traj_;
+      countFrom("/uam/trajectories", event.getPublisherName(), m.header.seq);
+      const std::string bad = checkTrajectory(m);
+      if (!bad.empty()) {
+        ++count_traj_rejected_;
+        rejectInput("trajectory", m.aircraft_id, bad);
+        return;
+      }
+      std::vector<ProfileSample> samples;
+      samples.reserve(m.points.size());
+      const double t0 = m.header.stamp.toSec();
+      for (const auto& p : m.points) {
+        ProfileSample s;
+        s.time_s = t0 + p.time_from_start.toSec();
+        s.x_m = p.position.x;
+        s.y_m = p.position.y;
+        s.z_m = p.position.z;
+        s.vx_mps = p.velocity.x;
+        s.vy_mps = p.velocity.y;
+        s.vz_mps = p.velocity.z;
+        s.power_W = p.power;
+        s.phase = p.phase >= 1 && p.phase <= 4 ? static_cast<Phase>(p.phase) : Phase::Unknown;
+        if (!samples.empty() && s.time_s <= samples.back().time_s) continue;  // duplicate collocation time
+        samples.push_back(s);
+      }
+      std::string why;
+      try {
+        if (samples.size() < 2) throw ScenarioError("fewer than two points");
+        if (!sim_->setTrajectory(m.aircraft_id, FlightProfile(std::move(samples), "trajectory " + m.aircraft_id),
+                                 m.rta.toSec(), &why))
+          throw ScenarioError(why);
+        ++count_traj_used_;
+      } catch (const std::exception& e) {
+        ++count_traj_rejected_;
+        ROS_WARN_THROTTLE_NAMED(10.0, kLog, "trajectory for %s not flown: %s", m.aircraft_id.c_str(), e.what());
+      }
+    });
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    int flying = 0, pending = 0, landed = 0, diverted = 0;
+    for (const AircraftRecord& r : sim_->records()) {
+      flying += r.status == AircraftStatus::Flying;
+      pending += r.status == AircraftStatus::Pending;
+      landed += r.status == AircraftStatus::Landed;
+      diverted += r.status == AircraftStatus::Diverted;
     }
-    std::string why;
-    try {
-      if (samples.size() < 2) throw ScenarioError("fewer than two points");
-      if (!sim_->setTrajectory(m.aircraft_id, FlightProfile(std::move(samples), "trajectory " + m.aircraft_id),
-                                m.rta.toSec(), &why))
-        throw ScenarioError(why);
-      ++count_traj_used_;
-    } catch (const std::exception& e) {
-      ++count_traj_rejected_;
-      ROS_WARN_THROTTLE_NAMED(10.0, kLog, "trajectory for %s not flown: %s", m.aircraft_id.c_str(), e.what());
-    }
+    if (callback_errors_ > 0 || count_invalid_ > 0 || revision_gaps_ > 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "callback errors, invalid messages or revision gaps");
+    else
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+    stat.add("flying", flying);
+    stat.add("pending", pending);
+    stat.add("landed", landed);
+    stat.add("diverted", diverted);
+    stat.add("RTAs received", count_rta_);
+    stat.add("recovered from schedule", recovered_from_schedule_);
+    stat.add("revision gaps", revision_gaps_);
+    stat.add("trajectories flown", count_traj_used_);
+    stat.add("trajectories rejected", count_traj_rejected_);
+    stat.add("scheduler epochs seen", epochs_seen_);
+    stat.add("invalid messages", count_invalid_);
+    stat.add("callback errors", callback_errors_);
+    stat.add("last error", last_error_);
   }
 
   void publishStates(double t) {
@@ -520,7 +787,7 @@ class UamSimNode {
       state_pub_.publish(toState(s));
       ++count_states_;
       geometry_msgs::TransformStamped tf;
-      tf.header.stamp = ros::Time(t);
+      tf.header.stamp = safeRosTime(t);
       tf.header.frame_id = "vertiport";
       tf.child_frame_id = s.record->arrival.id;
       tf.transform.translation.x = s.sample.x_m;
@@ -546,7 +813,7 @@ class UamSimNode {
     arr.markers.push_back(clear);
     auto base = [&](const std::string& ns, int id, int type) {
       visualization_msgs::Marker m;
-      m.header.stamp = ros::Time(t);
+      m.header.stamp = safeRosTime(t);
       m.header.frame_id = "vertiport";
       m.ns = ns;
       m.id = id;
@@ -596,41 +863,64 @@ class UamSimNode {
     int fallback_only = 0;
     for (const AircraftRecord& r : sim_->records())
       if (r.status == AircraftStatus::Landed && r.source == ProfileSource::Fallback) ++fallback_only;
-    std::ostringstream j;
-    j << std::setprecision(10) << "{\"scenario\":\"" << jsonEscape(scenario_.name) << "\",\"operations\":\""
-      << operationsName(scenario_.operations) << "\",\"seed\":" << scenario_.seed
-      << ",\"num_pads\":" << scenario_.vertiport.num_pads << ",\"start_time\":" << scenario_.start_time_s
-      << ",\"end_time\":" << t << ",\"time_factor\":" << scenario_.time_factor << ",\"wall_time_s\":" << wall_s
-      << ",\"timed_out\":" << (timed_out ? "true" : "false") << ",\"aircraft\":" << s.aircraft
-      << ",\"landed\":" << s.landed << ",\"diverted\":" << s.diverted << ",\"late\":" << s.late
-      << ",\"not_finished\":" << s.pending << ",\"landed_on_optimized_trajectory\":" << s.optimized
-      << ",\"landed_on_fallback\":" << fallback_only << ",\"flew_fallback\":" << s.flew_fallback
-      << ",\"makespan_s\":" << s.makespan_s << ",\"mean_delay_s\":" << s.mean_delay_s
-      << ",\"max_delay_s\":" << s.max_delay_s << ",\"total_energy_J\":" << s.total_energy_J
-      << ",\"late_ids\":" << jsonList(s.late_ids) << ",\"diverted_ids\":" << jsonList(s.diverted_ids)
-      << ",\"optimized_ids\":" << jsonList(s.optimized_ids)
-      << ",\"published\":{\"/uam/eta_requests\":" << count_eta_ << ",\"/uam/vehicle_states\":" << count_states_
-      << ",\"/uam/landings\":" << count_landings_ << ",\"/uam/markers\":" << count_markers_
-      << ",\"/uam/sim_summary\":1,\"tf_transforms\":" << count_tf_ << "},\"received\":{\"/uam/rta\":" << count_rta_
-      << ",\"/uam/trajectories\":" << count_traj_ << ",\"trajectories_flown\":" << count_traj_used_
-      << ",\"trajectories_rejected\":" << count_traj_rejected_ << "},\"upstream\":{";
-    // per topic and publisher: received here, and published by that node (its header.seq counter)
-    bool first_topic = true;
-    for (const auto& [topic, by_node] : upstream_) {
-      j << (first_topic ? "" : ",") << "\"" << topic << "\":{";
-      first_topic = false;
-      bool first_node = true;
+    nlohmann::json j;
+    j["scenario"] = scenario_.name;
+    j["operations"] = operationsName(scenario_.operations);
+    j["seed"] = scenario_.seed;
+    j["num_pads"] = scenario_.vertiport.num_pads;
+    j["start_time"] = scenario_.start_time_s;
+    j["end_time"] = t;
+    j["time_factor"] = scenario_.time_factor;
+    j["wall_time_s"] = wall_s;
+    j["timed_out"] = timed_out;
+    j["aircraft"] = s.aircraft;
+    j["landed"] = s.landed;
+    j["diverted"] = s.diverted;
+    j["late"] = s.late;
+    j["not_finished"] = s.pending;
+    j["landed_on_optimized_trajectory"] = s.optimized;
+    j["landed_on_fallback"] = fallback_only;
+    j["flew_fallback"] = s.flew_fallback;
+    j["makespan_s"] = s.makespan_s;
+    j["mean_delay_s"] = s.mean_delay_s;
+    j["max_delay_s"] = s.max_delay_s;
+    j["total_energy_J"] = s.total_energy_J;
+    j["late_ids"] = s.late_ids;
+    j["diverted_ids"] = s.diverted_ids;
+    j["optimized_ids"] = s.optimized_ids;
+    j["go_arounds"] = s.go_arounds;
+    j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
+                      {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
+                      {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
+                      {"commits", count_commits_}};
+    j["received"] = {{"/uam/rta", count_rta_},
+                     {"/uam/trajectories", count_traj_},
+                     {"/uam/schedule", count_schedules_},
+                     {"trajectories_flown", count_traj_used_},
+                     {"trajectories_rejected", count_traj_rejected_},
+                     {"stale_assignments", count_stale_},
+                     {"invalid_messages", count_invalid_}};
+    // per topic and publisher name: received here, and published by that node (its header.seq counter),
+    // summed over its instances; per instance (a restarted node is a new instance) in upstream_instances
+    nlohmann::json upstream = nlohmann::json::object(), instances = nlohmann::json::object();
+    for (const auto& [topic, by_node] : upstream_)
       for (const auto& [node, c] : by_node) {
-        j << (first_node ? "" : ",") << "\"" << jsonEscape(node) << "\":{\"received\":" << c.received
-          << ",\"published\":" << c.published << "}";
-        first_node = false;
+        upstream[topic][node] = {{"received", c.received()}, {"published", c.published()}};
+        nlohmann::json list = nlohmann::json::array();
+        for (const PublisherCount& i : c.instances) list.push_back({{"received", i.received}, {"published", i.published}});
+        instances[topic][node] = list;
       }
-      j << "}";
-    }
-    j << "},\"end_of_run\":{\"stopped_nodes\":" << jsonList(stopped_nodes_)
-      << ",\"all_stopped\":" << (upstream_stopped_ ? "true" : "false") << ",\"wait_s\":" << stop_wait_s_ << "}}";
+    j["upstream"] = upstream;
+    j["upstream_instances"] = instances;
+    j["scheduler_epochs_seen"] = epochs_seen_;
+    j["reannouncements"] = reannouncements_;
+    j["reannounced"] = reannounced_;
+    j["recovered_from_schedule"] = recovered_from_schedule_;
+    j["revision_gaps"] = revision_gaps_;
+    j["callback_errors"] = callback_errors_;
+    j["end_of_run"] = {{"stopped_nodes", stopped_nodes_}, {"all_stopped", upstream_stopped_}, {"wait_s", stop_wait_s_}};
     std_msgs::String msg;
-    msg.data = j.str();
+    msg.data = j.dump();  // NaN and Inf are written as null
     summary_pub_.publish(msg);
     if (!params_.summary_file.empty()) std::ofstream(params_.summary_file) << msg.data << "\n";
     std::ostringstream text;
@@ -639,13 +929,17 @@ class UamSimNode {
          << "aircraft " << s.aircraft << ": landed " << s.landed << ", diverted " << s.diverted << ", late "
          << s.late << (s.pending ? ", NOT FINISHED " + std::to_string(s.pending) : "") << "\n"
          << "landed on optimized trajectory " << s.optimized << ", on kinematic fallback " << fallback_only
-         << " (flew fallback at some point: " << s.flew_fallback << ")\n"
+         << " (flew fallback at some point: " << s.flew_fallback << "), go-arounds " << s.go_arounds << "\n"
          << "makespan " << s.makespan_s << " s, mean delay " << s.mean_delay_s << " s, max delay " << s.max_delay_s
          << " s, total energy " << s.total_energy_J / 3.6e6 << " kWh\n"
          << "simulated " << t - scenario_.start_time_s << " s in " << wall_s << " s wall (factor "
          << scenario_.time_factor << ")\n"
-         << "messages: " << count_eta_ << " ETA requests, " << count_rta_ << " RTAs, " << count_traj_
-         << " trajectories (" << count_traj_used_ << " flown), " << count_landings_ << " landings/diversions\n";
+         << "messages: " << count_eta_ << " ETA requests (" << count_commits_ << " commits), " << count_rta_
+         << " RTAs, " << count_traj_ << " trajectories (" << count_traj_used_ << " flown), " << count_landings_
+         << " landings/diversions\n"
+         << "scheduler epochs " << epochs_seen_ << " (re-announced " << reannounced_ << " aircraft), recovered from "
+         << "/uam/schedule " << recovered_from_schedule_ << ", revision gaps " << revision_gaps_
+         << ", callback errors " << callback_errors_ << "\n";
     ROS_INFO_STREAM_NAMED(kLog, text.str());
   }
 
@@ -655,16 +949,25 @@ class UamSimNode {
   std::unique_ptr<TrafficSimulator> sim_;
   bool ok_ = false;
   ros::Publisher clock_pub_, eta_pub_, state_pub_, landing_pub_, marker_pub_, summary_pub_;
-  ros::Subscriber rta_sub_, traj_sub_;
+  ros::Subscriber rta_sub_, traj_sub_, schedule_sub_, epoch_sub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
+  diagnostic_updater::Updater diag_;
+  ros::WallTime next_diagnostics_;
   std::set<std::string> withdrawn_;
-  std::map<std::string, std::map<std::string, PublisherCount>> upstream_;  ///< topic -> publisher -> counts
+  std::map<std::string, std::map<std::string, PublisherInstances>> upstream_;  ///< topic -> publisher -> counts
+  std::map<std::string, std::pair<uint64_t, uint32_t>> last_rta_version_;     ///< aircraft -> (epoch, revision)
   std::vector<std::string> stopped_nodes_;
   bool upstream_stopped_ = true;  ///< nothing to stop counts as stopped
   double stop_wait_s_ = 0.0;
-  long count_eta_ = 0, count_states_ = 0, count_landings_ = 0, count_markers_ = 0, count_tf_ = 0;
-  long count_rta_ = 0, count_traj_ = 0, count_traj_used_ = 0, count_traj_rejected_ = 0;
+  uint64_t last_epoch_ = 0;
+  bool reannounce_pending_ = false;
+  ros::WallTime reannounce_deadline_;
+  std::string last_error_;
+  long count_eta_ = 0, count_states_ = 0, count_landings_ = 0, count_markers_ = 0, count_tf_ = 0, count_commits_ = 0;
+  long count_rta_ = 0, count_traj_ = 0, count_traj_used_ = 0, count_traj_rejected_ = 0, count_schedules_ = 0;
+  long count_stale_ = 0, count_invalid_ = 0, callback_errors_ = 0;
+  long epochs_seen_ = 0, reannouncements_ = 0, reannounced_ = 0, recovered_from_schedule_ = 0, revision_gaps_ = 0;
 };
 
 }  // namespace uam_sim
