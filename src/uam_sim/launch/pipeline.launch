@@ -1,7 +1,9 @@
 <?xml version="1.0"?>
 <!-- The whole arrival-management pipeline on simulated time (included by the scenario launch files):
-     uam_sim (traffic, /clock, replay) -> uam_scheduler -> uam_trajopt -> uam_sim, plus rosbag record.
-     Every node runs on /clock published by uam_sim (use_sim_time). -->
+     uam_sim (traffic, /clock, replay) -> uam_scheduler -> uam_trajopt worker(s) -> uam_sim, plus rosbag record.
+     Every node runs on /clock published by uam_sim (use_sim_time). The scheduler respawns after a crash
+     (the sim re-announces every flying aircraft to the new scheduler epoch); the trajectory workers
+     respawn unless respawn_trajopt is false (docs/reliability.md). -->
 <launch>
   <!-- scenario name: config/scenarios/<scenario>.yaml -->
   <arg name="scenario" default="emergent"/>
@@ -14,6 +16,10 @@
   <!-- false: run without the scheduler / optimizer (the sim then holds or flies its kinematic fallback) -->
   <arg name="use_scheduler" default="true"/>
   <arg name="use_trajopt" default="true"/>
+  <!-- number of trajectory-optimizer workers (uam_trajopt, uam_trajopt_1, ...; src/uam_trajopt/launch/workers.launch) -->
+  <arg name="num_trajopt_workers" default="1"/>
+  <!-- restart a trajectory worker that died (its aircraft move to the other workers meanwhile) -->
+  <arg name="respawn_trajopt" default="true"/>
   <!-- simulated seconds per wall second; 0 = the scenario's time_factor -->
   <arg name="time_factor" default="0"/>
   <!-- replay a traffic CSV (id,class,entry_time_s,distance_m,bearing_deg,altitude_m[,vehicle_type,initial_soc])
@@ -36,16 +42,20 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <node if="$(arg use_scheduler)" pkg="uam_scheduler" type="uam_scheduler_node" name="uam_scheduler" output="screen">
+  <!-- respawned after a crash; a new instance publishes a new epoch on /uam/scheduler_epoch -->
+  <node if="$(arg use_scheduler)" pkg="uam_scheduler" type="uam_scheduler_node" name="uam_scheduler" output="screen"
+        respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg scheduler_config)"/>
   </node>
 
   <!-- nice: the solver is background work; the sim's clock and the bag recorder (whose subscriber queue holds
        100 messages) must not starve behind it on a small machine -->
-  <node if="$(arg use_trajopt)" pkg="uam_trajopt" type="uam_trajopt_node" name="uam_trajopt" output="screen"
-        launch-prefix="nice -n 10">
-    <rosparam command="load" file="$(arg trajopt_config)"/>
-  </node>
+  <include if="$(arg use_trajopt)" file="$(find uam_trajopt)/launch/workers.launch">
+    <arg name="num_workers" value="$(arg num_trajopt_workers)"/>
+    <arg name="config" value="$(arg trajopt_config)"/>
+    <arg name="respawn" value="$(arg respawn_trajopt)"/>
+    <arg name="launch_prefix" value="nice -n 10"/>
+  </include>
 
   <node pkg="uam_sim" type="uam_sim_node" name="uam_sim" output="screen" required="$(arg sim_required)">
     <param name="config_dir" value="$(arg config_dir)"/>
@@ -61,9 +71,9 @@
     <param name="startup_timeout_s" value="30.0"/>
     <param name="settle_time_s" value="1.5"/>
     <param name="shutdown_delay_s" value="1.5"/>
-    <!-- end of run: stop the scheduler and the optimizer before the summary counts are taken, so that
-         no /uam message follows them (an optimizer backlog would otherwise publish after the run) -->
-    <param name="stop_nodes_at_end" value="$(eval ('uam_scheduler ' if arg('use_scheduler') else '') + ('uam_trajopt' if arg('use_trajopt') else ''))"/>
+    <!-- end of run: stop the scheduler and every optimizer worker (uam_trajopt*) before the summary counts are
+         taken, so that no /uam message follows them (an optimizer backlog would otherwise publish after the run) -->
+    <param name="stop_nodes_at_end" value="$(eval ('uam_scheduler ' if arg('use_scheduler') else '') + ('uam_trajopt*' if arg('use_trajopt') else ''))"/>
   </node>
 
   <group if="$(arg record)">

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Integration test of the whole pipeline (issue 5 item 5), run by rostest with pipeline_*.test.
+"""Integration test of the whole pipeline, run by rostest with pipeline_*.test.
 
 Listens to every /uam topic while uam_sim runs a short seeded scenario with the scheduler (and
 the trajectory optimizer when launched), waits for the sim's summary, stops the bag recorder,
@@ -22,43 +22,25 @@ Private params: ~bag (path the recorder writes), ~with_scheduler (false: the sim
 runs, so the sim must have stopped it at the end), ~emergent (bool: check the
 emergent pair rule on RTAs).
 """
-import importlib.machinery
-import importlib.util
-import json
 import os
 import sys
-import time
 import unittest
 
-import rosbag
-import rosnode
 import rospy
 import rostest
-from std_msgs.msg import String
-from uam_msgs.msg import EtaRequest, RtaAssignment, Trajectory4D, VehicleState
+from uam_msgs.msg import EtaRequest, RtaAssignment, VehicleState
 
-PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TOL_S = 1.0  # [s] tolerance of every timing check (stated by the issue)
-
-
-def load_analysis():
-    path = os.path.join(PKG_DIR, 'scripts', 'analyze_bag')
-    loader = importlib.machinery.SourceFileLoader('uam_analyze_bag', path)
-    spec = importlib.util.spec_from_loader('uam_analyze_bag', loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline_checks as checks  # noqa: E402
+from pipeline_checks import TOL_S, load_analysis  # noqa: E402
 
 
 class PipelineTest(unittest.TestCase):
     def setUp(self):
-        self.eta, self.rta, self.traj, self.landings = [], [], [], []
+        self.listener = checks.PipelineListener()
+        self.eta, self.rta, self.traj = self.listener.eta, self.listener.rta, self.listener.traj
+        self.landings = self.listener.landings
         self.summary = None
-        rospy.Subscriber('/uam/eta_requests', EtaRequest, self.eta.append, queue_size=1000)
-        rospy.Subscriber('/uam/rta', RtaAssignment, self.rta.append, queue_size=1000)
-        rospy.Subscriber('/uam/trajectories', Trajectory4D, self.traj.append, queue_size=1000)
-        rospy.Subscriber('/uam/landings', VehicleState, self.landings.append, queue_size=1000)
-        rospy.Subscriber('/uam/sim_summary', String, self.on_summary, queue_size=1)
         self.bag = rospy.get_param('~bag')
         self.timeout_s = rospy.get_param('~timeout_s', 120.0)
         self.expect_late = rospy.get_param('~expect_late', False)
@@ -67,29 +49,14 @@ class PipelineTest(unittest.TestCase):
         self.emergent = rospy.get_param('~emergent', True)
         self.with_scheduler = rospy.get_param('~with_scheduler', True)
 
-    def on_summary(self, msg):
-        self.summary = json.loads(msg.data)
-
     def wait_summary(self):
-        deadline = time.time() + self.timeout_s
-        while self.summary is None and time.time() < deadline and not rospy.is_shutdown():
-            time.sleep(0.2)
-        self.assertIsNotNone(self.summary, 'no /uam/sim_summary within %.0f s wall' % self.timeout_s)
+        self.summary = self.listener.wait_summary(self, self.timeout_s)
 
     def stop_recorder(self):
-        time.sleep(1.0)  # the sim keeps the clock alive for its shutdown delay; let the recorder drain
-        rosnode.kill_nodes(['/uam_bag_recorder'])
-        deadline = time.time() + 30.0
-        while time.time() < deadline and (not os.path.exists(self.bag) or os.path.exists(self.bag + '.active')):
-            time.sleep(0.2)
-        self.assertTrue(os.path.exists(self.bag) and not os.path.exists(self.bag + '.active'),
-                        'bag %s not closed' % self.bag)
+        checks.stop_recorder(self, self.bag)
 
     def final_assignments(self):
-        final = {}
-        for m in self.rta:
-            final[m.aircraft_id] = m
-        return final
+        return self.listener.final_assignments()
 
     def test_pipeline(self):
         self.wait_summary()
@@ -111,15 +78,8 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(len(requested), s['aircraft'])
 
         # separation of the scheduled RTAs: every pair, emergent rule (leader's landing before trailer's MF1)
-        sched = sorted(final.values(), key=lambda m: m.rta.to_sec())
         if self.emergent:
-            for i, lead in enumerate(sched):
-                for trail in sched[i + 1:]:
-                    if lead.pad != trail.pad:
-                        continue
-                    self.assertGreaterEqual(trail.rta.to_sec(), lead.landing_time.to_sec() - 1e-3,
-                                            '%s starts its descent before %s landed' % (trail.aircraft_id,
-                                                                                       lead.aircraft_id))
+            checks.check_pair_rule(self, final)
         # actual landings per pad: the trailer lands at least its own descent time after the leader
         landed = {m.aircraft_id: m.header.stamp.to_sec() for m in self.landings
                   if m.phase == VehicleState.PHASE_LANDED}
@@ -156,12 +116,8 @@ class PipelineTest(unittest.TestCase):
             self.assertGreater(s['landed_on_optimized_trajectory'], 0, s)
 
         # the bag holds every published message
-        with rosbag.Bag(self.bag) as bag:
-            counts = {t: i.message_count for t, i in bag.get_type_and_topic_info().topics.items()}
-        for topic in ('/uam/eta_requests', '/uam/vehicle_states', '/uam/landings', '/uam/markers'):
-            self.assertEqual(counts.get(topic, 0), s['published'][topic], topic)
-        for topic in ('/uam/rta', '/uam/trajectories'):
-            self.assertEqual(counts.get(topic, 0), s['received'][topic], topic)
+        counts = checks.bag_counts(self.bag)
+        checks.check_bag_holds_sim_counts(self, s, counts)
         # end-of-run handshake: the upstream nodes were stopped before the sim counted
         end = s['end_of_run']
         self.assertTrue(end['all_stopped'], end)
@@ -172,6 +128,8 @@ class PipelineTest(unittest.TestCase):
             for node, c in by_node.items():
                 self.assertEqual(c['received'], c['published'], '%s from %s: the sim missed messages' % (topic, node))
             self.assertEqual(sum(c['received'] for c in by_node.values()), s['received'][topic], topic)
+        instances = checks.check_upstream_instances(self, s, self.bag)
+        self.assertEqual(instances.get('/uam/rta', {}), {'/uam_scheduler': 1})  # no restart here
         self.assertEqual(counts.get('/uam/eta_requests', 0), len(self.eta))
         self.assertEqual(counts.get('/uam/rta', 0), len(self.rta))
         self.assertEqual(counts.get('/uam/trajectories', 0), len(self.traj))
@@ -198,8 +156,7 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(s['end_of_run']['stopped_nodes'], [], s['end_of_run'])
         withdrawals = {m.aircraft_id for m in self.eta if m.action == EtaRequest.ACTION_WITHDRAW}
         self.assertEqual(len(withdrawals), s['aircraft'])
-        with rosbag.Bag(self.bag) as bag:
-            counts = {t: i.message_count for t, i in bag.get_type_and_topic_info().topics.items()}
+        counts = checks.bag_counts(self.bag)
         for topic in ('/uam/eta_requests', '/uam/vehicle_states', '/uam/landings', '/uam/markers'):
             self.assertEqual(counts.get(topic, 0), s['published'][topic], topic)
         self.assertEqual(counts.get('/uam/eta_requests', 0), len(self.eta))

@@ -401,15 +401,22 @@ class UamSimNode {
     return ok;
   }
 
-  /// True once none of `nodes` is registered and our subscriptions hold no link to a publisher the
-  /// master no longer lists (so everything they sent us has been read and queued).
-  bool upstreamGone(const std::vector<std::string>& nodes) {
+  /// True once each of `nodes` has been seen unregistered (a respawned instance may register again
+  /// later) and our subscriptions hold no link to a publisher the master no longer lists (so
+  /// everything they sent us has been read and queued).
+  bool upstreamGone(const std::vector<std::string>& nodes, std::set<std::string>* seen_gone) {
+    bool all_gone = true;
     for (const std::string& node : nodes) {
+      if (seen_gone->count(node)) continue;
       XmlRpc::XmlRpcValue request, response, payload;
       request[0] = ros::this_node::getName();
       request[1] = node;
-      if (ros::master::execute("lookupNode", request, response, payload, false)) return false;
+      if (ros::master::execute("lookupNode", request, response, payload, false))
+        all_gone = false;
+      else
+        seen_gone->insert(node);
     }
+    if (!all_gone) return false;
     XmlRpc::XmlRpcValue request, response, state;
     request[0] = ros::this_node::getName();
     if (!ros::master::execute("getSystemState", request, response, state, false)) return false;
@@ -437,10 +444,11 @@ class UamSimNode {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(params_.stop_timeout_s);
     ros::WallRate r(50.0);
     upstream_stopped_ = false;
+    std::set<std::string> seen_gone;
     while (ros::ok() && ros::WallTime::now() < deadline) {
       publishClock(t);
       ros::spinOnce();
-      if (upstreamGone(stopped_nodes_)) {
+      if (upstreamGone(stopped_nodes_, &seen_gone)) {
         upstream_stopped_ = true;
         break;
       }
