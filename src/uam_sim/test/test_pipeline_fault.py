@@ -22,6 +22,7 @@ import time
 import unittest
 import xmlrpc.client
 
+import rosgraph
 import rosnode
 import rospy
 import rostest
@@ -32,7 +33,7 @@ import pipeline_checks as checks  # noqa: E402
 
 def node_pid(node):
     """The process id of a ROS node through its slave API (what `rosnode info` uses)."""
-    uri = rosnode.get_api_uri(rospy.get_master(), node, skip_cache=True)
+    uri = rosnode.get_api_uri(rosgraph.Master('/uam_fault_test'), node, skip_cache=True)
     code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/uam_fault_test')
     if code != 1:
         raise RuntimeError('getPid of %s failed' % node)
