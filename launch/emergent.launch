@@ -1,8 +1,9 @@
 <?xml version="1.0"?>
-<!-- Emergent operations (SPEC 4/5): single pad, 10 arrivals in 30 min, 50/50 winged/wingless
+<!-- Emergent operations: single pad, 10 arrivals in 30 min, 50/50 winged/wingless
      (config/scenarios/emergent.yaml). `make run` runs this one.
      Args (all optional): time_factor (0 = scenario's 50), use_trajopt, use_scheduler, traffic_file
-     (replay a traffic CSV), record, bag (output path), divert_late, rviz. See src/uam_sim/launch/pipeline.launch. -->
+     (replay a traffic CSV), record, bag (output path), divert_late, rviz, num_trajopt_workers (1),
+     respawn_trajopt (true). See src/uam_sim/launch/pipeline.launch. -->
 <launch>
   <arg name="time_factor" default="0"/>
   <arg name="use_trajopt" default="true"/>
@@ -13,6 +14,8 @@
   <arg name="summary_file" default=""/>
   <arg name="divert_late" default="false"/>
   <arg name="rviz" default="false"/>
+  <arg name="num_trajopt_workers" default="1"/>
+  <arg name="respawn_trajopt" default="true"/>
   <include file="$(find uam_sim)/launch/pipeline.launch">
     <arg name="scenario" value="emergent"/>
     <arg name="ops" value="emergent"/>
@@ -25,5 +28,7 @@
     <arg name="summary_file" value="$(arg summary_file)"/>
     <arg name="divert_late" value="$(arg divert_late)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="num_trajopt_workers" value="$(arg num_trajopt_workers)"/>
+    <arg name="respawn_trajopt" value="$(arg respawn_trajopt)"/>
   </include>
 </launch>

@@ -6,7 +6,7 @@ the trajectory optimizer when launched), waits for the sim's summary, stops the 
 then checks:
   - every ETA request got an RTA; the run ended with every aircraft landed or diverted;
   - the scheduled RTAs respect the emergent separation rule between every pair (leader i before
-    trailer j: RTA_j >= landing_i, the leader's landing; SPEC 4) and the actual landings respect
+    trailer j: RTA_j >= landing_i, the leader's landing) and the actual landings respect
     it per pad (landing_j - landing_i >= t_v(j) - 1 s);
   - every Trajectory4D ends (reaches the meter fix) within 1 s of its RTA, and every aircraft
     landed within 1 s of the end of the plan it flew;
