@@ -24,7 +24,7 @@ add_library(uam_sim_core
   src/simulator.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include ${uam_scheduler_INCLUDE_DIRS})
-target_link_libraries(uam_sim_core PRIVATE yaml-cpp)
+target_link_libraries(uam_sim_core PRIVATE yaml-cpp PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(uam_sim_core PRIVATE -Wall -Wextra)
 
 # ---- adapter from uam_vehicle_models to the simulator's VehiclePerformance (ROS-free) ----

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 namespace uam_sim {
 
 bool isNewerVersion(std::uint64_t epoch, std::uint32_t revision, std::uint64_t held_epoch,
@@ -150,6 +152,25 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
   }
   now_s_ = t;
   return events;
+}
+
+nlohmann::json summaryToJson(const SimSummary& s) {
+  return {{"aircraft", s.aircraft},
+          {"landed", s.landed},
+          {"diverted", s.diverted},
+          {"late", s.late},
+          {"not_finished", s.pending},
+          {"landed_on_optimized_trajectory", s.optimized},
+          {"landed_on_fallback", s.landed_on_fallback},
+          {"flew_fallback", s.flew_fallback},
+          {"makespan_s", s.makespan_s},
+          {"mean_delay_s", s.mean_delay_s},
+          {"max_delay_s", s.max_delay_s},
+          {"total_energy_J", s.total_energy_J},
+          {"late_ids", s.late_ids},
+          {"diverted_ids", s.diverted_ids},
+          {"optimized_ids", s.optimized_ids},
+          {"go_arounds", s.go_arounds}};
 }
 
 bool TrafficSimulator::isNewer(const std::string& id, const Assignment& a) const {
@@ -335,6 +356,7 @@ SimSummary TrafficSimulator::summary() const {
         ++s.optimized;
         s.optimized_ids.push_back(r.arrival.id);
       }
+      if (r.source == ProfileSource::Fallback) ++s.landed_on_fallback;
     }
     if (r.status == AircraftStatus::Diverted) {
       ++s.diverted;

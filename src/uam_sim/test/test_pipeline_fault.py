@@ -91,13 +91,13 @@ class PipelineFaultTest(unittest.TestCase):
         rospy.loginfo('SIGKILLed /uam_scheduler (pid %d) while %s held frozen slots', pid, sorted(frozen))
         self.wait_for('a new scheduler epoch', lambda: self.listener.epochs and
                       self.listener.epochs[-1].epoch != first_epoch)
+        new_epoch = self.listener.epochs[-1].epoch  # (the end-of-run stop respawns it once more)
         s = self.listener.wait_summary(self, max(1.0, self.deadline - time.time()))
         self.assertGreaterEqual(s['scheduler_epochs_seen'], 2, s)
         self.assertGreaterEqual(s['reannouncements'], 1, s)
         self.assertGreaterEqual(s['reannounced'], len(frozen), s)
         final, instances = self.common_checks(s)
         self.assertEqual(instances['/uam/rta'], {'/uam_scheduler': 2})  # the killed instance and its successor
-        new_epoch = self.listener.epochs[-1].epoch
         for a, held in frozen.items():
             self.assertEqual(final[a].scheduler_epoch, new_epoch, '%s: no assignment from the new scheduler' % a)
             self.assertLessEqual(abs(final[a].rta.to_sec() - held.rta.to_sec()), checks.TOL_S,

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
+
+#include <nlohmann/json.hpp>
 
 #include "uam_sim/simulator.h"
 
@@ -472,4 +475,19 @@ TEST(Simulator, RefusedCommitLeavesTheDescentForTheNewSlot) {
   ASSERT_EQ(commits.size(), 1u);       // its new descent (unfrozen slot) commits to the new slot
   EXPECT_DOUBLE_EQ(commits[0].slot_rta_s, 1450.0);
   EXPECT_EQ(sim.summary().go_arounds, 1);
+}
+
+TEST(Simulator, SummaryJsonIsValidWithNanAndControlCharacters) {
+  SimSummary s;
+  s.aircraft = 2;
+  s.mean_delay_s = std::numeric_limits<double>::quiet_NaN();
+  s.total_energy_J = std::numeric_limits<double>::infinity();
+  s.late_ids = {"line\nbreak", "quote\"back\\slash\ttab"};
+  const std::string text = summaryToJson(s).dump();
+  const nlohmann::json parsed = nlohmann::json::parse(text);  // throws on invalid JSON
+  EXPECT_TRUE(parsed.at("mean_delay_s").is_null());
+  EXPECT_TRUE(parsed.at("total_energy_J").is_null());
+  EXPECT_EQ(parsed.at("aircraft"), 2);
+  EXPECT_EQ(parsed.at("late_ids").at(0), "line\nbreak");
+  EXPECT_EQ(parsed.at("late_ids").at(1), "quote\"back\\slash\ttab");
 }

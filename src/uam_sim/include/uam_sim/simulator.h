@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "uam_sim/profile.h"
 #include "uam_sim/traffic.h"
 
@@ -120,6 +122,7 @@ struct AircraftSnapshot {
 struct SimSummary {
   int aircraft = 0, landed = 0, diverted = 0, late = 0, pending = 0;
   int flew_fallback = 0, optimized = 0;  ///< landed on an optimized trajectory / flew fallback at some point
+  int landed_on_fallback = 0;            ///< landed on the kinematic fallback
   double makespan_s = 0.0;               ///< last landing after the scenario start [s]
   double total_energy_J = 0.0;
   double mean_delay_s = 0.0, max_delay_s = 0.0;  ///< RTA - first ETA over assigned aircraft [s]
@@ -127,6 +130,12 @@ struct SimSummary {
   std::vector<std::string> late_ids, diverted_ids;
   std::vector<std::string> optimized_ids;  ///< landed on an optimized trajectory
 };
+
+/// The run's results as the sim summary's JSON keys (aircraft, landed, diverted, late, not_finished,
+/// landed_on_optimized_trajectory, landed_on_fallback, flew_fallback, makespan_s, mean_delay_s,
+/// max_delay_s, total_energy_J, late_ids, diverted_ids, optimized_ids, go_arounds). The library escapes
+/// every string; NaN and Inf are written as null by dump().
+nlohmann::json summaryToJson(const SimSummary& summary);
 
 class TrafficSimulator {
  public:

@@ -868,10 +868,8 @@ class UamSimNode {
 
   void finish(double t, double wall_s, bool timed_out) {
     const SimSummary s = sim_->summary();
-    int fallback_only = 0;
-    for (const AircraftRecord& r : sim_->records())
-      if (r.status == AircraftStatus::Landed && r.source == ProfileSource::Fallback) ++fallback_only;
-    nlohmann::json j;
+    const int fallback_only = s.landed_on_fallback;
+    nlohmann::json j = summaryToJson(s);
     j["scenario"] = scenario_.name;
     j["operations"] = operationsName(scenario_.operations);
     j["seed"] = scenario_.seed;
@@ -881,22 +879,6 @@ class UamSimNode {
     j["time_factor"] = scenario_.time_factor;
     j["wall_time_s"] = wall_s;
     j["timed_out"] = timed_out;
-    j["aircraft"] = s.aircraft;
-    j["landed"] = s.landed;
-    j["diverted"] = s.diverted;
-    j["late"] = s.late;
-    j["not_finished"] = s.pending;
-    j["landed_on_optimized_trajectory"] = s.optimized;
-    j["landed_on_fallback"] = fallback_only;
-    j["flew_fallback"] = s.flew_fallback;
-    j["makespan_s"] = s.makespan_s;
-    j["mean_delay_s"] = s.mean_delay_s;
-    j["max_delay_s"] = s.max_delay_s;
-    j["total_energy_J"] = s.total_energy_J;
-    j["late_ids"] = s.late_ids;
-    j["diverted_ids"] = s.diverted_ids;
-    j["optimized_ids"] = s.optimized_ids;
-    j["go_arounds"] = s.go_arounds;
     j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
                       {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
                       {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
