@@ -67,6 +67,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pipeline_overload.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_short_fallback.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_short.test DEPENDENCIES uam_sim_node)
+  # The sim's recovery logic against a scripted scheduler (no scheduler, optimizer or recorder).
+  add_rostest(test/sim_recovery.test DEPENDENCIES uam_sim_node)
   # Fault tests: the scheduler, then one of two trajectory workers, SIGKILLed mid-run.
   add_rostest(test/pipeline_fault_scheduler.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_fault_worker.test DEPENDENCIES uam_sim_node)
