@@ -6,7 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models)
+find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models diagnostic_updater)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED cbc)
 find_package(yaml-cpp REQUIRED)
@@ -14,7 +14,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_scheduler_core
-  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models
+  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models diagnostic_updater
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${CBC_INCLUDE_DIRS})
@@ -30,6 +30,7 @@ add_library(uam_scheduler_core
   src/io.cpp
   src/traffic.cpp
   src/rta_stability.cpp
+  src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES})
@@ -57,10 +58,12 @@ if(CATKIN_ENABLE_TESTING)
     test/test_io.cpp
     test/test_rta_stability.cpp
     test/test_traffic.cpp
+    test/test_arrival_manager.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
+  add_rostest(test/scheduler_load.test DEPENDENCIES uam_scheduler_node)
 endif()
