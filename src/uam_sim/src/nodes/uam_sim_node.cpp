@@ -153,6 +153,7 @@ struct SimNodeParams {
   /// A new scheduler epoch: wait up to this long for the new scheduler to subscribe to
   /// /uam/eta_requests (min_eta_subscribers) before re-announcing [s, wall].
   double reannounce_wait_s = 3.0;
+  int reannounce_attempts = 3;  ///< re-announcements to one epoch at most (the later ones only while unanswered)
   /// Incoming times (RTA, landing, trajectory stamps) further than this from the current time are
   /// rejected as out of range [s].
   double max_time_offset_s = 86400.0;
@@ -275,11 +276,13 @@ class UamSimNode {
     param("schedule_queue_size", &p.schedule_queue_size);
     param("eta_queue_size", &p.eta_queue_size);
     param("reannounce_wait_s", &p.reannounce_wait_s);
+    param("reannounce_attempts", &p.reannounce_attempts);
     param("max_time_offset_s", &p.max_time_offset_s);
     for (const auto& [name, value] : {std::pair<const char*, int>{"rta_queue_size", p.rta_queue_size},
                                       {"trajectory_queue_size", p.trajectory_queue_size},
                                       {"schedule_queue_size", p.schedule_queue_size},
-                                      {"eta_queue_size", p.eta_queue_size}})
+                                      {"eta_queue_size", p.eta_queue_size},
+                                      {"reannounce_attempts", p.reannounce_attempts}})
       if (value < 1) {
         ROS_ERROR_NAMED(kLog, "~%s must be >= 1 (got %d)", name, value);
         return;
@@ -654,6 +657,7 @@ class UamSimNode {
       const uam_msgs::RtaAssignment& m = *event.getConstMessage();
       ++count_rta_;
       countFrom("/uam/rta", event.getPublisherName(), m.header.seq);
+      if (m.scheduler_epoch == last_epoch_) epoch_answered_ = true;
       checkRevision(m);
       apply(m, false);
     });
@@ -681,17 +685,32 @@ class UamSimNode {
                      msg->node.c_str(), epochs_seen_, epochs_seen_ > 1 || flying ? ": re-announcing" : "");
       if (epochs_seen_ > 1 || flying) {
         reannounce_pending_ = true;
+        reannounce_attempt_ = 0;
+        awaiting_epoch_answer_ = false;
+        epoch_answered_ = false;
         reannounce_deadline_ = ros::WallTime::now() + ros::WallDuration(params_.reannounce_wait_s);
       }
     });
   }
 
-  /// Re-announces every flying aircraft once the new scheduler listens (or the wait is over).
+  /// Re-announces every flying aircraft once the new scheduler listens (or the wait is over). A
+  /// re-announcement that no assignment of the new epoch answers within reannounce_wait_s (it may have
+  /// left before the new scheduler's subscription was connected) is sent again, up to
+  /// reannounce_attempts times.
   void reannounceIfDue() {
+    if (awaiting_epoch_answer_ && !epoch_answered_ && ros::WallTime::now() >= reannounce_deadline_ &&
+        reannounce_attempt_ < params_.reannounce_attempts && !sim_->flyingSnapshots().empty()) {
+      ROS_WARN_NAMED(kLog, "no answer of scheduler epoch %lu to the re-announcement: sending it again",
+                     static_cast<unsigned long>(last_epoch_));
+      reannounce_pending_ = true;
+    }
     if (!reannounce_pending_) return;
     const bool listening = eta_pub_.getNumSubscribers() >= static_cast<uint32_t>(params_.min_eta_subscribers);
     if (!listening && ros::WallTime::now() < reannounce_deadline_) return;
     reannounce_pending_ = false;
+    ++reannounce_attempt_;
+    awaiting_epoch_answer_ = true;
+    reannounce_deadline_ = ros::WallTime::now() + ros::WallDuration(params_.reannounce_wait_s);
     const std::vector<SimEvent> events = sim_->reannounce(sim_->now());
     long commits = 0;
     for (const SimEvent& e : events) commits += e.type == SimEvent::Type::Commit;
@@ -952,6 +971,9 @@ class UamSimNode {
   double stop_wait_s_ = 0.0;
   uint64_t last_epoch_ = 0;
   bool reannounce_pending_ = false;
+  bool awaiting_epoch_answer_ = false;  ///< a re-announcement went out to the current epoch
+  bool epoch_answered_ = false;         ///< an assignment of the current epoch arrived since
+  int reannounce_attempt_ = 0;
   ros::WallTime reannounce_deadline_;
   std::string last_error_;
   long count_eta_ = 0, count_states_ = 0, count_landings_ = 0, count_markers_ = 0, count_tf_ = 0, count_commits_ = 0;
