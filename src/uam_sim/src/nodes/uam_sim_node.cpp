@@ -223,6 +223,7 @@ class UamSimNode {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     publishStates(t);
     publishMarkers(t);
+    run_over_ = true;
     stopUpstreamNodes(t);
     finish(t, wall_s, timed_out);
     // Keep the clock alive a little so the recorder receives everything before the launch ends.
@@ -678,6 +679,11 @@ class UamSimNode {
   void onEpoch(const uam_msgs::SchedulerEpoch::ConstPtr& msg) {
     guarded("/uam/scheduler_epoch", [&]() {
       if (epochs_seen_ > 0 && msg->epoch == last_epoch_) return;
+      if (run_over_) {  // a scheduler respawned after the end-of-run stop: nothing to announce
+        ROS_INFO_NAMED(kLog, "scheduler epoch %lu from %s after the end of the run: ignored",
+                       static_cast<unsigned long>(msg->epoch), msg->node.c_str());
+        return;
+      }
       const bool flying = !sim_->flyingSnapshots().empty();
       ++epochs_seen_;
       last_epoch_ = msg->epoch;
@@ -900,8 +906,8 @@ class UamSimNode {
     j["timed_out"] = timed_out;
     j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
                       {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
-                      {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
-                      {"commits", count_commits_}};
+                      {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_}};
+    j["commits_sent"] = count_commits_;
     j["received"] = {{"/uam/rta", count_rta_},
                      {"/uam/trajectories", count_traj_},
                      {"/uam/schedule", count_schedules_},
@@ -970,6 +976,7 @@ class UamSimNode {
   bool upstream_stopped_ = true;  ///< nothing to stop counts as stopped
   double stop_wait_s_ = 0.0;
   uint64_t last_epoch_ = 0;
+  bool run_over_ = false;  ///< the simulation loop has ended (end-of-run handshake and summary)
   bool reannounce_pending_ = false;
   bool awaiting_epoch_answer_ = false;  ///< a re-announcement went out to the current epoch
   bool epoch_answered_ = false;         ///< an assignment of the current epoch arrived since
