@@ -101,6 +101,8 @@ class PipelineFaultTest(unittest.TestCase):
         self.assertGreaterEqual(s['reannounced'], len(frozen), s)
         final, instances = self.common_checks(s)
         self.assertEqual(instances['/uam/rta'], {'/uam_scheduler': 2})  # the killed instance and its successor
+        self.assertTrue(s['end_of_run']['all_stopped'], s['end_of_run'])
+        self.assertEqual(sorted(s['end_of_run']['stopped_nodes']), ['/uam_scheduler', '/uam_trajopt'])
         for a, held in frozen.items():
             self.assertEqual(final[a].scheduler_epoch, new_epoch, '%s: no assignment from the new scheduler' % a)
             self.assertLessEqual(abs(final[a].rta.to_sec() - held.rta.to_sec()), checks.TOL_S,
@@ -121,6 +123,9 @@ class PipelineFaultTest(unittest.TestCase):
         rospy.loginfo('SIGKILLed %s (pid %d) after %d trajectories', kill, pid, len(self.listener.traj))
         s = self.listener.wait_summary(self, max(1.0, self.deadline - time.time()))
         self.common_checks(s)
+        # the end-of-run stop (uam_trajopt*) reaches the surviving worker, not the dead one
+        self.assertTrue(s['end_of_run']['all_stopped'], s['end_of_run'])
+        self.assertEqual(sorted(s['end_of_run']['stopped_nodes']), sorted(['/uam_scheduler'] + list(survivors)))
         # 0.5 s wall for a message already on the wire when the worker died
         after = [m for m, t in zip(self.listener.traj, self.listener.traj_wall) if t > killed_at + 0.5]
         self.assertTrue(after, 'no trajectory after the kill')

@@ -11,7 +11,8 @@ answers the re-announcement with assignments of that epoch. Aircraft in order of
 Asserted: every aircraft landed at the landing time of the assignment it had to fly (1 s); the
 re-announcement holds each flying aircraft once, the frozen one as a commit of its slot, the others as
 updates, each with the revision it holds; the summary counts 2 epochs, 1 re-announcement, 1 revision
-gap, >= 1 recovery from /uam/schedule, >= 1 stale and 1 invalid message, 0 callback errors.
+gap, >= 1 recovery from /uam/schedule, >= 1 stale and 1 invalid message, 0 callback errors, and the
+sim's /diagnostics status (hardware id uam_sim) reports the same gap, epochs, invalid message and recovery.
 """
 import json
 import math
@@ -22,6 +23,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import String
 from uam_msgs.msg import EtaRequest, RtaAssignment, Schedule, SchedulerEpoch, VehicleState
 
@@ -45,6 +47,8 @@ class ScriptedScheduler(object):
         rospy.Subscriber('/uam/eta_requests', EtaRequest, self.on_request, queue_size=1000)
         rospy.Subscriber('/uam/landings', VehicleState, self.on_landing, queue_size=100)
         rospy.Subscriber('/uam/sim_summary', String, self.on_summary, queue_size=1)
+        rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diagnostics, queue_size=100)
+        self.diagnostics = None  # the sim's last status: {key: value}
         self.publish_epoch()
 
     def publish_epoch(self):
@@ -132,6 +136,11 @@ class ScriptedScheduler(object):
     def on_summary(self, msg):
         self.summary = json.loads(msg.data)
 
+    def on_diagnostics(self, msg):
+        for status in msg.status:
+            if status.hardware_id == 'uam_sim':
+                self.diagnostics = {kv.key: kv.value for kv in status.values}
+
 
 class SimRecoveryTest(unittest.TestCase):
     def test_recovery(self):
@@ -178,6 +187,12 @@ class SimRecoveryTest(unittest.TestCase):
         self.assertGreaterEqual(s['received']['stale_assignments'], 1, s)
         self.assertEqual(s['received']['invalid_messages'], 1, s)
         self.assertEqual(s['callback_errors'], 0, s)
+        d = sched.diagnostics  # published once per wall second: the last one may precede the final counts
+        self.assertIsNotNone(d, 'no /diagnostics status with hardware id uam_sim')
+        self.assertEqual(d['revision gaps'], '1')
+        self.assertEqual(d['scheduler epochs seen'], '2')
+        self.assertEqual(d['invalid messages'], '1')
+        self.assertGreaterEqual(int(d['recovered from schedule']), 1)
 
 
 if __name__ == '__main__':
