@@ -1,5 +1,5 @@
-# EHang 184: coaxial X8 multirotor (SPEC 2.1). Flat keys, SI units named in the keys, degrees as _deg.
-# Every key is required except abs_smoothing_mps. Values marked "assumed" are not in the SPEC.
+# EHang 184: coaxial X8 multirotor (docs/vehicle_models.md). Flat keys, SI units named in the keys, degrees as _deg.
+# Every key is required except abs_smoothing_mps. Values marked "assumed" are not in the cited publications.
 name: ehang184
 type: multirotor
 vehicle_class: wingless
@@ -32,9 +32,9 @@ thrust_rate_max_g_per_s: 1.0 # |dT/dt| bound [weights per second], assumed
 default_distance_m: 20000.0
 default_cruise_altitude_m: 500.0
 default_final_altitude_m: 5.0
-sea_level_density: true       # the SPEC 2.1 numbers (36.4 kW hover, 39.3 kW trim, 3.06 m/s) are sea-level numbers
+sea_level_density: true       # the docs/vehicle_models.md numbers (36.4 kW hover, 39.3 kW trim, 3.06 m/s) are sea-level numbers
 abs_smoothing_mps: 0.01       # eps of the smooth |V_h| in D_h
-# Battery pack (SPEC 6): 14.4 kWh; the cell layout, resistance and uncertainties are assumed.
+# Battery pack (docs/vehicle_models.md "Battery"): 14.4 kWh; the cell layout, resistance and uncertainties are assumed.
 battery_series_cells: 100
 battery_capacity_Ah: 38.9
 battery_resistance_ohm: 0.1

@@ -1,5 +1,5 @@
-# DJI Phantom 4: plain quadrotor, validation vehicle (SPEC 2.3). Every key is required except
-# abs_smoothing_mps. Values marked "assumed" are not in the SPEC.
+# DJI Phantom 4: plain quadrotor, validation vehicle (docs/vehicle_models.md). Every key is required except
+# abs_smoothing_mps. Values marked "assumed" are not in the cited publications.
 name: phantom4
 type: multirotor
 vehicle_class: wingless
@@ -29,12 +29,12 @@ climb_rate_max_mps: 6.0
 descent_rate_max_mps: 4.0     # positive magnitude: V_h >= -4 m/s
 pitch_rate_max_dps: 120.0   # |dtheta/dt| bound [deg/s], assumed (small agile drone)
 thrust_rate_max_g_per_s: 5.0 # |dT/dt| bound [weights per second], assumed
-default_distance_m: 12000.0   # assumed (the SPEC mission is range-free, 1200 s)
+default_distance_m: 12000.0   # assumed (the Phantom mission is range-free, 1200 s: docs/vehicle_models.md)
 default_cruise_altitude_m: 5.0
 default_final_altitude_m: 5.0
 sea_level_density: false      # ISA (5 m: 1.2244 kg/m^3)
 abs_smoothing_mps: 0.01
-# Battery pack (SPEC 6): 4S 5870 mAh LiPo; resistance and uncertainties assumed; reserve and
+# Battery pack (docs/vehicle_models.md "Battery"): 4S 5870 mAh LiPo; resistance and uncertainties assumed; reserve and
 # required probability as in Taye & Wei.
 battery_series_cells: 4
 battery_capacity_Ah: 5.87

@@ -1,5 +1,5 @@
-# Airbus A^3 Vahana: tandem tilt-wing (SPEC 2.2). Every key is required except abs_smoothing_mps.
-# Values marked "assumed" are not in the SPEC.
+# Airbus A^3 Vahana: tandem tilt-wing (docs/vehicle_models.md). Every key is required except abs_smoothing_mps.
+# Values marked "assumed" are not in the cited publications.
 name: vahana
 type: tiltwing
 vehicle_class: winged
@@ -37,12 +37,12 @@ altitude_max_m: 3000.0        # assumed
 climb_rate_max_mps: 5.0       # assumed
 descent_rate_max_mps: 5.0     # assumed; positive magnitude (the VRS bound, 3.2-3.3 m/s, binds first)
 thrust_rate_max_g_per_s: 1.0 # |dT/dt| bound in the descent [weights per second], assumed
-default_distance_m: 50000.0   # SPEC 2.2 reference case
+default_distance_m: 50000.0   # docs/vehicle_models.md reference case
 default_cruise_altitude_m: 500.0
 default_final_altitude_m: 5.0
 sea_level_density: false      # ISA: reproduces the 151 s descent 500 -> 5 m
 abs_smoothing_mps: 0.01
-# Battery pack (SPEC 6): all values assumed (60 kWh, 200 cells in series).
+# Battery pack (docs/vehicle_models.md "Battery"): all values assumed (60 kWh, 200 cells in series).
 battery_series_cells: 200
 battery_capacity_Ah: 81.0
 battery_resistance_ohm: 0.15

@@ -1,4 +1,4 @@
-# Early expanded operations (SPEC 4, dissertation 5.2.2): four pads on a square around the
+# Early expanded operations (docs/scheduling.md, dissertation 5.2.2): four pads on a square around the
 # centroid under MF1 (first pad north, counter-clockwise).
 name: four_pads
 layout: polygon

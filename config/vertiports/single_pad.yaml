@@ -1,4 +1,4 @@
-# Emergent operations (SPEC 4, dissertation 5.2.1): one pad under MF1.
+# Emergent operations (docs/scheduling.md, dissertation 5.2.1): one pad under MF1.
 name: single_pad
 layout: point              # point | line | polygon | explicit (then pad_positions: [[x, y], ...] in m)
 num_pads: 1

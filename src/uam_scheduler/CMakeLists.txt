@@ -42,7 +42,7 @@ target_link_libraries(uam_scheduler_ros uam_scheduler_core ${catkin_LIBRARIES})
 add_executable(uam_scheduler_node src/nodes/uam_scheduler_node.cpp)
 target_link_libraries(uam_scheduler_node uam_scheduler_ros)
 
-# Command-line tool (SPEC 7): rosrun uam_scheduler uam_schedule INPUT.csv ...
+# Command-line tool (docs/messages.md): rosrun uam_scheduler uam_schedule INPUT.csv ...
 add_executable(uam_schedule src/tools/uam_schedule.cpp)
 target_link_libraries(uam_schedule uam_scheduler_core)
 

@@ -1,4 +1,4 @@
-// Exact state-space dynamic program (SPEC 4 "exact"): states are (set of arrivals placed,
+// Exact state-space dynamic program (docs/scheduling.md "Exact"): states are (set of arrivals placed,
 // boundary state = every placed arrival that can still constrain a later one). Two partial
 // sequences with the same state have the same set of completions, so only the cheaper one is
 // kept. With leader-based separations the boundary is the last arrival and this is the classic

@@ -107,7 +107,7 @@ Schedule solveWithRtaHysteresis(const Problem& problem, const SolverOptions& opt
     candidate_rta[as.arrival_index] = as.rta_s;
   for (const Assignment& as : kept.assignments)
     if (problem.arrivals[as.arrival_index].priority > 0 && as.rta_s > candidate_rta[as.arrival_index] + kTolerance_s)
-      return candidate;  // SPEC 4: a priority arrival gets the earliest slot it can reach
+      return candidate;  // docs/scheduling.md: a priority arrival gets the earliest slot it can reach
   if (kept.cost > candidate.cost + costAllowance(sticky, problem, options.objective, settings.threshold_s) +
                       kTolerance_s * std::max(1.0, std::fabs(candidate.cost)))
     return candidate;

@@ -42,7 +42,7 @@ TimeAdvance::TimeAdvance(const Problem& problem, Objective objective) : problem_
       fcfs_.push_back(i);
   }
   std::sort(fixed_.begin(), fixed_.end(), [](const Placement& a, const Placement& b) { return a.rta_s < b.rta_s; });
-  // SPEC 4: a priority arrival gets the earliest slot it can reach; the others are scheduled around it.
+  // docs/scheduling.md: a priority arrival gets the earliest slot it can reach; the others are scheduled around it.
   std::stable_sort(priority.begin(), priority.end(), [&](int a, int b) {
     if (problem.arrivals[a].priority != problem.arrivals[b].priority)
       return problem.arrivals[a].priority > problem.arrivals[b].priority;

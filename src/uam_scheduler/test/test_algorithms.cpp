@@ -1,4 +1,4 @@
-// Algorithm tests: emergent_12 worked example (SPEC 4), guarantees between methods, pads, priority.
+// Algorithm tests: emergent_12 worked example (docs/scheduling.md), guarantees between methods, pads, priority.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,7 +39,7 @@ std::vector<std::string> order(const Problem& p, const Schedule& s)
 }
 }  // namespace
 
-// SPEC 4 worked example: exact optimum 1807.94 s meeting every latest time (tolerance 0.01 s).
+// docs/scheduling.md worked example: exact optimum 1807.94 s meeting every latest time (tolerance 0.01 s).
 TEST(Emergent12, ExactFindsPublishedOptimum)
 {
   const Problem p = emergent12();
@@ -53,7 +53,7 @@ TEST(Emergent12, ExactFindsPublishedOptimum)
     EXPECT_EQ(a.status, Status::Scheduled) << p.arrivals[a.arrival_index].id;
 }
 
-// The order quoted in SPEC 4 is one optimum: timing it by TA gives 1807.94 s too.
+// The order quoted in docs/scheduling.md is one optimum: timing it by TA gives 1807.94 s too.
 TEST(Emergent12, QuotedOrderHasOptimalMakespan)
 {
   const Problem p = emergent12();
@@ -70,7 +70,7 @@ TEST(Emergent12, QuotedOrderHasOptimalMakespan)
   EXPECT_NEAR(c.lateness_s, 0.0, 1e-9);
 }
 
-// SPEC 4: FCFS + TA and ILS-TA with small windows cannot meet every latest time and say who is LATE.
+// docs/scheduling.md: FCFS + TA and ILS-TA with small windows cannot meet every latest time and say who is LATE.
 // Measured here: FCFS leaves a10 LATE (87.21 s), ILS-TA k = 2 leaves a08 LATE (2.29 s); this ILS-TA
 // (lateness first, ties by sum of RTAs) already meets every window from k = 3 on (checked below).
 TEST(Emergent12, HeuristicsReportLateAircraft)
@@ -220,7 +220,7 @@ TEST(Properties, PadsAreParallelResources)
   }
 }
 
-// SPEC 4 priority: a priority arrival lands at the earliest slot it can reach, the others around it;
+// docs/scheduling.md "Priority": a priority arrival lands at the earliest slot it can reach, the others around it;
 // fixed (frozen) arrivals keep RTA and pad.
 TEST(Properties, PriorityAndFixedArrivals)
 {

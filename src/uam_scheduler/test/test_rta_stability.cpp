@@ -32,7 +32,7 @@ SeparationRules fourPads()
   return rules;
 }
 
-/// Seeded Poisson traffic (ETAs uniform in [0, window]), windows per SPEC 4.
+/// Seeded Poisson traffic (ETAs uniform in [0, window]), windows per docs/scheduling.md.
 std::vector<Arrival> poisson(int count, double window_s, uint32_t seed)
 {
   TrafficSettings t;

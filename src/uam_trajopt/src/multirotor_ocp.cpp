@@ -1,4 +1,4 @@
-// Multirotor phases (SPEC 2.1) and the delay-absorption CONOPs 0-5 of SPEC 3.
+// Multirotor phases (docs/vehicle_models.md) and the delay-absorption CONOPs 0-5 of docs/conops.md.
 #include <uam_trajopt/multirotor_ocp.h>
 
 #include <uam_vehicle_models/atmosphere.h>
@@ -143,7 +143,7 @@ double rampPosition(double v_start, double v_end, double distance, double durati
   return sum * t / (3.0 * n);
 }
 
-/// Pitch and thrust that fly acceleration (a_x, a_h) at state y (SPEC 2.1 solved for u).
+/// Pitch and thrust that fly acceleration (a_x, a_h) at state y (docs/vehicle_models.md solved for u).
 Eigen::Vector2d inverseDynamics(const um::MultirotorModel& m, const Eigen::Vector4d& y, double a_x, double a_h)
 {
   const double mass = m.params().mass_kg;
@@ -186,7 +186,7 @@ void guessPoint(const um::MultirotorModel& m, const Eigen::Vector4d& s0, const E
   z << m.inducedVelocity(c(1), y(kVx), y(kVh), c(0), std::max(0.0, y(kH))).value;
 }
 
-/// Bounds, scales and guess of a phase, written for the full SPEC 2.1 point and then
+/// Bounds, scales and guess of a phase, written for the full docs/vehicle_models.md point and then
 /// restricted to the phase's shape.
 PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const PhaseBuild& b, int intervals,
                     double x_max_m, double pitch_max_rad, const MeshSizes& mesh)

@@ -1,4 +1,4 @@
-// Tilt-wing (Vahana) arrival of SPEC 2.2 on uam_vehicle_models::TiltWingModel.
+// Tilt-wing (Vahana) arrival of docs/vehicle_models.md on uam_vehicle_models::TiltWingModel.
 #include <uam_trajopt/tiltwing_ocp.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // TrajectoryPlanner: request validation, vehicle loading, CONOP problem set-up, sub-problems
-// (NLopt outer problems of SPEC 3), Ipopt solve, feasibility window, post-processing.
+// (NLopt outer problems of docs/conops.md), Ipopt solve, feasibility window, post-processing.
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_trajopt/multirotor_ocp.h>
@@ -535,7 +535,7 @@ MultirotorSetup setupMultirotor(const um::VehicleConfig& cfg, const TrajectoryRe
   return s;
 }
 
-/// Minimum-energy vertical descent duration h0 -> hf (SPEC 3, CONOPs 3 and 4): Ipopt gives the
+/// Minimum-energy vertical descent duration h0 -> hf (docs/conops.md, CONOPs 3 and 4): Ipopt gives the
 /// fastest feasible descent T_min; NLopt (COBYLA, bounded) minimizes E(T) over
 /// [1.02 T_min, 3 T_min], E(T) an Ipopt solve with fixed duration T.
 double minimumEnergyVerticalDescent(PlanContext& ctx, const MultirotorSetup& s, const std::string& vehicle,
@@ -696,7 +696,7 @@ void planMultirotor(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajec
 
 namespace
 {
-/// SPEC 2.3 mission: accelerate, level cruise at constant ground speed, decelerate.
+/// Phantom mission (docs/vehicle_models.md): accelerate, level cruise at constant ground speed, decelerate.
 void planMission(PlanContext& ctx, const um::VehicleConfig& cfg, const TrajectoryRequest& r)
 {
   TrajectoryResult& res = ctx.res;
@@ -733,7 +733,7 @@ void planMission(PlanContext& ctx, const um::VehicleConfig& cfg, const Trajector
   }
 }
 
-/// Vahana arrival (SPEC 2.2): constant or free cruise speed, hover absorbs the remaining delay.
+/// Vahana arrival (docs/vehicle_models.md): constant or free cruise speed, hover absorbs the remaining delay.
 void planTiltWing(PlanContext& ctx, const um::VehicleConfig& cfg, const TrajectoryRequest& r,
                   const TrajectoryResult* warm)
 {

@@ -1,4 +1,4 @@
-// Test helper: an EHang 184 request with SPEC 3 default geometry.
+// Test helper: an EHang 184 request with docs/conops.md default geometry.
 #pragma once
 
 #include <uam_trajopt/trajectory_planner.h>

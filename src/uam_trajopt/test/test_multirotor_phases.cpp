@@ -1,4 +1,4 @@
-// Reduced multirotor phase models (SPEC 2.1 restricted to steady, level and vertical flight):
+// Reduced multirotor phase models (the model of docs/vehicle_models.md restricted to steady, level and vertical flight):
 // derivatives, the level-flight thrust, and what the restrictions buy in the CONOP solves.
 #include <gtest/gtest.h>
 #include <uam_trajopt/multirotor_ocp.h>
@@ -100,7 +100,7 @@ TEST(ReducedMultirotor, LevelThrustHoldsAltitudeAndSteadyIsTheTrim)
 using uam_trajopt_test::ehang;
 
 // CONOPs 3 and 4 fly level and hover, then descend vertically: with the reduced phases the
-// RK4 re-integration lands within the SPEC 3 limits (1 % of 20 km, 2 m of altitude), and the
+// RK4 re-integration lands within the docs/transcription.md limits (1 % of 20 km, 2 m of altitude), and the
 // hover costs exactly hover power times its duration (1e-6 relative).
 TEST(ReducedMultirotor, LevelAndHoverConopsReintegrateWithinTheSpecLimits)
 {

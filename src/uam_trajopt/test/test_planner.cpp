@@ -1,4 +1,4 @@
-// TrajectoryPlanner on the EHang 184 (SPEC 2.1, 3): statuses, CONOP ordering, bookkeeping.
+// TrajectoryPlanner on the EHang 184 (docs/vehicle_models.md, docs/conops.md): statuses, CONOP ordering, bookkeeping.
 #include <gtest/gtest.h>
 #include <uam_trajopt/trajectory_planner.h>
 
@@ -122,7 +122,7 @@ TEST(Planner, Conop0IsALowerBoundAndBookkeepingIsConsistent)
 }
 
 // CONOP 2 at 25 min on a mesh twice as coarse as the default (30 s intervals): the 10 m/s glide and
-// its flare to the fix leave the RK4 re-integration (SPEC 3: within 2 m of the fix altitude and 1 % of
+// its flare to the fix leave the RK4 re-integration (docs/transcription.md: within 2 m of the fix altitude and 1 % of
 // the distance) off by about 28 m on the uniform mesh; mesh refinement brings it within both, at the
 // same energy (0.1 %), and a warm re-solve after a 10 s RTA change keeps the refined mesh (direct
 // primal-dual warm start). (On the default mesh this case lands within 1 m without refinement.)
@@ -226,7 +226,7 @@ namespace
 {
 using namespace uam_trajopt;
 
-// SPEC 2.3 mission: 1200 s at a constant cruise ground speed; range = speed x cruise time.
+// Phantom mission (docs/vehicle_models.md): 1200 s at a constant cruise ground speed; range = speed x cruise time.
 TEST(Phantom, FixedDurationMissionFliesTheCruiseSpeed)
 {
   const TrajectoryPlanner planner{PlannerOptions()};

@@ -1,4 +1,4 @@
-// Vahana tilt-wing arrival (SPEC 2.2, 3): phase-model derivatives, the reported power, and the
+// Vahana tilt-wing arrival (docs/vehicle_models.md, docs/conops.md): phase-model derivatives, the reported power, and the
 // reference case (50 km, h 500 -> 5 m, RTA 1500 s) at the five constant cruise speeds and free speed.
 #include <gtest/gtest.h>
 #include <uam_trajopt/tiltwing_ocp.h>
@@ -106,7 +106,7 @@ const TrajectoryResult& referenceCase(double speed)
   return it->second;
 }
 
-// SPEC 2.2 reference case: phases, durations and the constant cruise speed are consistent.
+// docs/vehicle_models.md reference case: phases, durations and the constant cruise speed are consistent.
 TEST(TiltWing, ReferenceCasePhasesAndBookkeeping)
 {
   const TrajectoryResult& slow = referenceCase(45.5);
@@ -121,11 +121,11 @@ TEST(TiltWing, ReferenceCasePhasesAndBookkeeping)
     total += p.duration_s;
   EXPECT_NEAR(total, 1500.0, 1e-6);
   EXPECT_NEAR(slow.profile.back().h, 5.0, 1e-3);
-  // the vertical descent from 500 m cannot be faster than the VRS-limited ~151 s of SPEC 2.2
+  // the vertical descent from 500 m cannot be faster than the VRS-limited ~151 s of docs/vehicle_models.md
   EXPECT_GT(slow.phases[3].duration_s, 150.0);
 }
 
-// SPEC 3 mesh accuracy at every constant cruise speed of the reference case: open-loop RK4 from
+// docs/transcription.md mesh accuracy at every constant cruise speed of the reference case: open-loop RK4 from
 // the optimal controls lands within 2 m of the fix altitude and 1 % (500 m) of the distance.
 // The long descents of the fast cruises (up to 745 s, most of it hovering at 5 m, where any
 // velocity error is integrated open loop) missed by up to 50 m with thrust as a plain control
@@ -167,7 +167,7 @@ TEST(TiltWing, SlowestCruiseIsCheapestAndFreeSpeedFindsIt)
   EXPECT_LT(f.reintegration_error_distance_m, 0.01 * 50000.0);
 }
 
-// SPEC 3: the energy at the default mesh is within 0.5 % of a twice-finer mesh, on the case with
+// docs/transcription.md: the energy at the default mesh is within 0.5 % of a twice-finer mesh, on the case with
 // the longest descent (80 m/s cruise).
 TEST(TiltWing, EnergyConvergedOnTwiceFinerMesh)
 {

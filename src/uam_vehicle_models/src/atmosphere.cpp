@@ -5,7 +5,7 @@
 
 namespace uam_vehicle_models {
 namespace {
-// SPEC preamble: rho(h) = 1.225 (1 - 2.25577e-5 h)^4.2559.
+// docs/vehicle_models.md: rho(h) = 1.225 (1 - 2.25577e-5 h)^4.2559.
 constexpr double kLapseFactor_per_m = 2.25577e-5;
 constexpr double kDensityExponent = 4.2559;
 constexpr double kMinBase = 1e-9;

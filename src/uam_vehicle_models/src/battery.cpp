@@ -1,4 +1,4 @@
-// Li-ion pack: Rint equivalent circuit, SoC integration, Monte Carlo feasibility (SPEC 6, Taye & Wei).
+// Li-ion pack: Rint equivalent circuit, SoC integration, Monte Carlo feasibility (docs/vehicle_models.md "Battery", Taye & Wei).
 #include <uam_vehicle_models/battery.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Multirotor point-mass model and momentum-theory power (SPEC 2.1, 2.3).
+// Multirotor point-mass model and momentum-theory power (docs/vehicle_models.md).
 #include <uam_vehicle_models/multirotor.h>
 
 #include <algorithm>
@@ -76,7 +76,7 @@ Eigen::Vector4d MultirotorModel::dynamics(const MultirotorState& y, const Multir
   const double theta = u(0), thrust = u(1);
   const double m = params_.mass_kg;
   const double rho = density(h), drho_dh = densityDerivative(h);
-  // D_x = kx rho V_x |V_x|: equal to SPEC 3's smooth kx rho V_x^2 on the NLP's V_x >= 0, and still
+  // D_x = kx rho V_x |V_x|: equal to docs/conops.md's smooth kx rho V_x^2 on the NLP's V_x >= 0, and still
   // opposing the motion when an open-loop re-integration overshoots to V_x < 0
   const double kx = 0.5 * params_.drag_coefficient * params_.flat_plate_front_m2;
   const double kh = 0.5 * params_.drag_coefficient * params_.flat_plate_top_m2;    // D_h = kh rho V_h |V_h|

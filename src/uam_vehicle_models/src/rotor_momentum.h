@@ -1,4 +1,4 @@
-// Momentum-theory relations of n identical rotors sharing a thrust T (SPEC 2.1, 2.3), one copy for the
+// Momentum-theory relations of n identical rotors sharing a thrust T (docs/vehicle_models.md), one copy for the
 // multirotor and the tilt-wing model (internal, not installed). Params: any struct with num_rotors,
 // rotor_radius_m and sea_level_density; Scalar: any struct with value, d_thrust and d_altitude.
 #pragma once

@@ -1,4 +1,4 @@
-// Tandem tilt-wing (Vahana) model: cruise, transition, vertical descent (SPEC 2.2).
+// Tandem tilt-wing (Vahana) model: cruise, transition, vertical descent (docs/vehicle_models.md).
 #include <uam_vehicle_models/tiltwing.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Vehicle configuration loading (flat-key YAML, SPEC 2: "vehicles are data") and type-independent helpers.
+// Vehicle configuration loading (flat-key YAML, docs/vehicle_models.md: "vehicles are data") and type-independent helpers.
 #include <uam_vehicle_models/vehicle.h>
 
 #include <algorithm>
@@ -108,7 +108,7 @@ const std::vector<FieldSpec<TiltWingParams>>& tiltWingFields() {
   return fields;
 }
 
-// Optional battery block (SPEC 6): all keys required as soon as one battery_ key is present.
+// Optional battery block (docs/vehicle_models.md "Battery"): all keys required as soon as one battery_ key is present.
 const std::vector<FieldSpec<BatteryParams>>& batteryFields() {
   using P = BatteryParams;
   static const std::vector<FieldSpec<P>> fields = {

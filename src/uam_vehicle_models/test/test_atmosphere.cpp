@@ -1,4 +1,4 @@
-// ISA density (SPEC preamble) and its derivative.
+// ISA density (docs/vehicle_models.md) and its derivative.
 #include <gtest/gtest.h>
 
 #include <cmath>

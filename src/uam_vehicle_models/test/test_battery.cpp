@@ -1,4 +1,4 @@
-// Battery pack model and Monte Carlo feasibility (SPEC 6).
+// Battery pack model and Monte Carlo feasibility (docs/vehicle_models.md "Battery").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Multirotor model (SPEC 2.1, 2.3): known-consequence numbers, derivative checks, solver robustness.
+// Multirotor model (docs/vehicle_models.md): known-consequence numbers, derivative checks, solver robustness.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +24,7 @@ uvm::MultirotorModel withIsa(const std::string& name) {
 }
 }  // namespace
 
-// ---- SPEC 2.1 known consequences (EHang 184). All of them are sea-level numbers: the YAML pins
+// ---- docs/vehicle_models.md known consequences (EHang 184). All of them are sea-level numbers: the YAML pins
 // sea_level_density: true, and the ISA comparisons below show that ISA at 500 m does not reproduce them.
 
 TEST(EhangKnownNumbers, HoverAtSeaLevel) {
@@ -32,8 +32,8 @@ TEST(EhangKnownNumbers, HoverAtSeaLevel) {
   const double w = model.weight_N();
   EXPECT_NEAR(w, 240.0 * 9.80665, 1e-9);
   const double vh = model.hoverInducedVelocity(w, 0.0).value;
-  EXPECT_NEAR(vh, 7.73, 0.005);                       // SPEC: v_h = 7.73 m/s
-  EXPECT_NEAR(model.hoverPower(0.0), 36.4e3, 0.05e3);  // SPEC: P = 2 m g v_h = 36.4 kW
+  EXPECT_NEAR(vh, 7.73, 0.005);                       // reference: v_h = 7.73 m/s
+  EXPECT_NEAR(model.hoverPower(0.0), 36.4e3, 0.05e3);  // reference: P = 2 m g v_h = 36.4 kW
   EXPECT_NEAR(model.hoverPower(0.0), 2.0 * w * vh, 1e-9 * w * vh);
   // Hover as a trim at zero speed: T = m g, theta = 0, same power.
   const uvm::MultirotorLevelTrim hover = model.levelTrim(0.0, 0.0);
@@ -44,11 +44,11 @@ TEST(EhangKnownNumbers, HoverAtSeaLevel) {
 
 TEST(EhangKnownNumbers, LevelTrimAtCruiseSpeed) {
   const uvm::MultirotorLevelTrim trim = ehang().levelTrim(27.78, 0.0);
-  EXPECT_NEAR(trim.theta_rad / kDeg, 23.0, 0.05);   // SPEC: 23.0 deg
-  EXPECT_NEAR(trim.thrust_N, 2557.0, 1.5);          // SPEC: 2557 N (measured 2556.2)
-  EXPECT_NEAR(trim.induced_W, 11.5e3, 0.05e3);      // SPEC: induced 11.5 kW (measured 11.54)
-  EXPECT_NEAR(trim.parasite_W, 27.7e3, 0.05e3);     // SPEC: parasite 27.7 kW (measured 27.71)
-  // SPEC total 39.3 kW; its own split sums to 39.2, measured 39.25: +-0.1 kW covers the rounding.
+  EXPECT_NEAR(trim.theta_rad / kDeg, 23.0, 0.05);   // reference: 23.0 deg
+  EXPECT_NEAR(trim.thrust_N, 2557.0, 1.5);          // reference: 2557 N (measured 2556.2)
+  EXPECT_NEAR(trim.induced_W, 11.5e3, 0.05e3);      // reference: induced 11.5 kW (measured 11.54)
+  EXPECT_NEAR(trim.parasite_W, 27.7e3, 0.05e3);     // reference: parasite 27.7 kW (measured 27.71)
+  // reference total 39.3 kW; its own split sums to 39.2, measured 39.25: +-0.1 kW covers the rounding.
   EXPECT_NEAR(trim.power_W, 39.3e3, 0.1e3);
   EXPECT_NEAR(trim.power_W, trim.induced_W + trim.parasite_W, 1e-9 * trim.power_W);
   // The induced velocity satisfies the momentum-theory fixed point.
@@ -61,7 +61,7 @@ TEST(EhangKnownNumbers, LevelTrimAtCruiseSpeed) {
 TEST(EhangKnownNumbers, FixedPitchCannotReachCruise) {
   const uvm::MultirotorModel model = ehang();
   const double v6 = model.maxLevelSpeed(6.0 * kDeg, 0.0);
-  EXPECT_NEAR(v6, 13.8, 0.05);  // SPEC: 13.8 m/s (measured 13.835)
+  EXPECT_NEAR(v6, 13.8, 0.05);  // reference: 13.8 m/s (measured 13.835)
   EXPECT_LT(v6, model.params().cruise_speed_mps);
   EXPECT_NEAR(model.levelTrim(v6, 0.0).theta_rad, 6.0 * kDeg, 1e-9);
   // The collective-pitch bound (25 deg) reaches the cruise speed.
@@ -71,12 +71,12 @@ TEST(EhangKnownNumbers, FixedPitchCannotReachCruise) {
 TEST(EhangKnownNumbers, VrsSafeDescent) {
   const uvm::MultirotorModel model = ehang();
   const double rate = model.maxVrsSafeDescentRate(0.0);
-  EXPECT_NEAR(rate, 3.06, 0.005);  // SPEC: 0.28 sqrt(2) v_h = 3.06 m/s
+  EXPECT_NEAR(rate, 3.06, 0.005);  // reference: 0.28 sqrt(2) v_h = 3.06 m/s
   EXPECT_NEAR(rate, 0.28 * std::sqrt(2.0) * model.hoverInducedVelocity(model.weight_N(), 0.0).value, 1e-12);
   // The bound is exactly vrsRatio = -0.28 in axial descent at hover thrust.
   EXPECT_NEAR(model.vrsRatio(model.weight_N(), 0.0, -rate, 0.0, 0.0).value, -0.28, 1e-12);
   const double t = model.fastestVerticalDescentTime(500.0, 5.0);
-  // SPEC: "a little over 160 s" (dissertation 165 s, which includes transients we leave out).
+  // docs/vehicle_models.md: "a little over 160 s" (dissertation 165 s, which includes transients we leave out).
   EXPECT_GT(t, 160.0);
   EXPECT_LT(t, 165.0);
   EXPECT_NEAR(t, 495.0 / rate, 1e-6 * t);  // sea level: constant rate (measured 161.76 s)
@@ -86,7 +86,7 @@ TEST(EhangKnownNumbers, VrsSafeDescent) {
 
 TEST(EhangKnownNumbers, IsaDensityDoesNotReproduceTheSeaLevelNumbers) {
   // With ISA the same vehicle hovers at 500 m with v_h = 7.92 m/s and descends 500 -> 5 m in 159.8 s
-  // (< 160 s): the SPEC numbers are the sea-level ones.
+  // (< 160 s): the reference numbers (docs/vehicle_models.md) are the sea-level ones.
   const uvm::MultirotorModel isa = withIsa("ehang184");
   EXPECT_NEAR(isa.hoverInducedVelocity(isa.weight_N(), 500.0).value, 7.917, 0.005);
   const double t_isa = isa.fastestVerticalDescentTime(500.0, 5.0);
@@ -146,7 +146,7 @@ TEST(EhangSteadyHelpers, PowerLimitCapsMaxLevelSpeed) {
   EXPECT_DOUBLE_EQ(uvm::MultirotorModel(p).maxLevelSpeed(25.0 * kDeg, 0.0), 0.0);
 }
 
-// ---- Phantom 4 (SPEC 2.3) ----
+// ---- Phantom 4 (docs/vehicle_models.md) ----
 
 TEST(PhantomKnownNumbers, MinimumPowerSpeedRegion) {
   // The dissertation's mission (fixed 1200 s, range free, 5 m -> 5 m) minimizes the integral of P

@@ -1,4 +1,4 @@
-// Tilt-wing model (SPEC 2.2): descent time, cruise trim, transition, derivative checks.
+// Tilt-wing model (docs/vehicle_models.md): descent time, cruise trim, transition, derivative checks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +16,7 @@ uvm::TiltWingModel vahana() { return uvm::TiltWingModel(uvm_test::loadTestVehicl
 }  // namespace
 
 TEST(VahanaKnownNumbers, VerticalDescentTime) {
-  // SPEC 2.2: fastest VRS-safe descent 500 -> 5 m about 150 s (dissertation 151 s). This is an ISA
+  // docs/vehicle_models.md: fastest VRS-safe descent 500 -> 5 m about 150 s (dissertation 151 s). This is an ISA
   // number (vahana.yaml: sea_level_density false): measured 151.59 s; at sea level the same model
   // gives 153.44 s. Tolerance: within 1 s of 151 s.
   const uvm::TiltWingModel model = vahana();
@@ -49,7 +49,7 @@ TEST(VahanaKnownNumbers, HoverAndTransitionPower) {
 TEST(VahanaCruise, TrimSatisfiesLevelFlightOverTheSpeedRange) {
   const uvm::TiltWingModel model = vahana();
   double previous_alpha = 1.0;
-  for (double v : {45.5, 50.0, 60.0, 70.0, 80.0}) {  // SPEC 2.2 reference speeds
+  for (double v : {45.5, 50.0, 60.0, 70.0, 80.0}) {  // docs/vehicle_models.md reference speeds
     const uvm::TiltWingCruiseTrim trim = model.cruiseTrim(v, 500.0);
     EXPECT_NEAR(model.cruiseAcceleration(v, trim.alpha_rad, trim.thrust_N, 500.0).value, 0.0, 1e-9) << v;
     EXPECT_NEAR(model.cruiseVerticalForceResidual(v, trim.alpha_rad, trim.thrust_N, 500.0).value, 0.0, 1e-6) << v;
@@ -71,7 +71,7 @@ TEST(VahanaCruise, TrimSatisfiesLevelFlightOverTheSpeedRange) {
   // Below the stall speed the trim needs C_L > cl_max: a clear error.
   EXPECT_THROW(model.cruiseTrim(20.0, 500.0), std::runtime_error);
   EXPECT_THROW(model.cruiseTrim(-1.0, 500.0), std::invalid_argument);
-  // Consistency of the SPEC data: C_L = cl_max at V_stall (35 m/s) at sea level, within 0.5 %.
+  // Consistency of the vehicle data: C_L = cl_max at V_stall (35 m/s) at sea level, within 0.5 %.
   uvm::TiltWingParams sea = model.params();
   sea.sea_level_density = true;
   const double cl_at_stall = 2.0 * model.weight_N() / (1.225 * 35.0 * 35.0 * sea.wing_area_m2);

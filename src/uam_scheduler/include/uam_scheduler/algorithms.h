@@ -1,6 +1,6 @@
 /**
  * @file algorithms.h
- * @brief Sequencing and scheduling algorithms (SPEC 4): FCFS + time advance, ILS-TA,
+ * @brief Sequencing and scheduling algorithms (docs/scheduling.md): FCFS + time advance, ILS-TA,
  *        ILS-MILP (CBC/Clp timing), and an exact solver (state-space DP or warm-started MILP).
  *
  * Every algorithm first places priority arrivals (earliest slot they can reach, in order of

@@ -1,6 +1,6 @@
 /**
  * @file rta_stability.h
- * @brief RTA hysteresis for dynamic operation (SPEC 4 "dynamic operation"): between two
+ * @brief RTA hysteresis for dynamic operation (docs/scheduling.md "Dynamic operation"): between two
  *        reschedules an aircraft keeps the RTA and pad it already holds when the new schedule
  *        would move it by less than a threshold, unless keeping it breaks a separation, its time
  *        window, a priority arrival's slot or makes the schedule later (more lateness).

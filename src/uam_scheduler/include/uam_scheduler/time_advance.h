@@ -1,6 +1,6 @@
 /**
  * @file time_advance.h
- * @brief Time advance (TA, SPEC 4): place arrivals one after another at the earliest time that
+ * @brief Time advance (TA, docs/scheduling.md): place arrivals one after another at the earliest time that
  *        respects the separations to every earlier arrival, the fixed arrivals and a pad.
  *
  * Shared by FCFS, ILS-TA and the exact DP. Landing order equals sequence order

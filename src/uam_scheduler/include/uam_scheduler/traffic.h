@@ -1,6 +1,6 @@
 /**
  * @file traffic.h
- * @brief Seeded Poisson arrival traffic (SPEC 5): the arrival process itself, shared by the
+ * @brief Seeded Poisson arrival traffic (docs/scheduling.md "Traffic"): the arrival process itself, shared by the
  *        simulator's airways (uam_sim/traffic.h), and scheduling instances for tests and benchmarks.
  */
 #pragma once
@@ -65,7 +65,7 @@ struct TrafficSettings
 };
 
 /// Generate arrivals a001.. sorted by ETA (poissonArrivalTimes() in count mode, then one class draw per
-/// arrival from the same std::mt19937), with earliest/latest computed per SPEC 4.
+/// arrival from the same std::mt19937), with earliest/latest computed per docs/scheduling.md.
 std::vector<Arrival> generatePoissonTraffic(const TrafficSettings& settings);
 
 }  // namespace uam_scheduler

@@ -1,5 +1,5 @@
 /// @file multirotor_ocp.h
-/// @brief Multirotor (EHang 184, DJI Phantom 4) phases and the CONOP 0-5 problems of SPEC 3.
+/// @brief Multirotor (EHang 184, DJI Phantom 4) phases and the CONOP 0-5 problems of docs/conops.md.
 #pragma once
 
 #include <uam_trajopt/ocp.h>
@@ -11,7 +11,7 @@
 
 namespace uam_trajopt
 {
-/// SPEC 2.1 point-mass model as a phase. The controls theta, T of SPEC 2.1 are carried as
+/// The multirotor point-mass model (docs/vehicle_models.md) as a phase. Its controls theta, T are carried as
 /// states driven by their rates (continuous controls across phases, no control ringing on the
 /// singular arcs of the energy-optimal problem): w = [x, h, V_x, V_h, theta, T | dtheta/dt,
 /// dT/dt | v_i]; path constraints g = [induced-velocity residual (= 0), power (<= P_max),
@@ -29,7 +29,7 @@ public:
   int numAlgebraic() const override { return 1; }
   int numPathConstraints() const override { return 5; }
   /// Re-integration integrates [x, h, V_x, V_h] under the collocated pitch and thrust (the
-  /// controls of SPEC 2.1).
+  /// controls of docs/vehicle_models.md).
   int numIntegratedStates() const override { return 4; }
   void evaluate(const double* w, double* out, double* jacobian) const override;
   const uam_vehicle_models::MultirotorModel& model() const { return *model_; }
@@ -47,7 +47,7 @@ private:
 };
 
 /// The flight a multirotor phase is restricted to. Each restriction is its own reduced model of
-/// SPEC 2.1 (no state that the restriction holds constant is carried, so no redundant
+/// docs/vehicle_models.md (no state that the restriction holds constant is carried, so no redundant
 /// constraints, and level flight cannot drift in altitude when re-integrated):
 enum class MultirotorPhaseShape
 {
@@ -57,7 +57,7 @@ enum class MultirotorPhaseShape
   Vertical   ///< [h, V_h, T | dT/dt | v_i] above a fixed point, theta = 0, V_x = 0
 };
 
-/// SPEC 2.1 restricted to a MultirotorPhaseShape: maps its point to the full model's point,
+/// the model of docs/vehicle_models.md restricted to a MultirotorPhaseShape: maps its point to the full model's point,
 /// evaluates MultirotorPhaseDynamics there and keeps the outputs of its own states, with the
 /// chain rule through the map (d T / d theta = m g sin(theta) / cos^2(theta) in level flight).
 /// Path constraints: [induced-velocity residual (= 0), power (<= P_max), VRS ratio] (Steady: none).
@@ -160,7 +160,7 @@ struct MeshSizes
   int intervalsFor(double duration_s, size_t phase) const;
 };
 
-/// CONOP problem of SPEC 3 (phases, bounds, linkages, RTA event, initial guess from trim).
+/// CONOP problem of docs/conops.md (phases, bounds, linkages, RTA event, initial guess from trim).
 FlightOcp buildMultirotorConop(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
                                const MultirotorMission& mission, Conop conop, OcpObjective objective,
                                double time_to_arrival_s, const MeshSizes& mesh);
@@ -171,7 +171,7 @@ FlightOcp buildVerticalDescent(std::shared_ptr<const uam_vehicle_models::Multiro
                                const MultirotorMission& mission, OcpObjective objective, double duration_s,
                                const MeshSizes& mesh);
 
-/// DJI Phantom mission (SPEC 2.3): fixed total duration, h0 -> h0, 0.1 m/s at both ends,
+/// DJI Phantom mission (docs/vehicle_models.md): fixed total duration, h0 -> h0, 0.1 m/s at both ends,
 /// range free, constant cruise ground speed: accelerate, cruise at `cruise_speed_mps`, decelerate
 /// (the two transients last at most 30 s each and never exceed the cruise speed).
 FlightOcp buildConstantSpeedMission(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,

@@ -1,5 +1,5 @@
 /// @file tiltwing_ocp.h
-/// @brief Tandem tilt-wing (Airbus Vahana) arrival of SPEC 2.2: level cruise, constant-altitude
+/// @brief Tandem tilt-wing (Airbus Vahana) arrival of docs/vehicle_models.md: level cruise, constant-altitude
 /// transition (drag-only deceleration), hover above the vertiport absorbing the remaining delay,
 /// vertical descent; the RTA is on the end of the descent.
 #pragma once
@@ -19,7 +19,7 @@ namespace uam_trajopt
 ///  - hover:      w = [x];              L = hover power
 ///  - descent:    w = [h, V_c, T | dT/dt]; g = [V_c / v_h (VRS), P];
 ///                L = T (V_c + v_i) / eta + w_T (dT/dt)^2
-/// In the descent the thrust T of SPEC 2.2 is a state driven by its rate (as on the multirotor):
+/// In the descent the thrust T of docs/vehicle_models.md is a state driven by its rate (as on the multirotor):
 /// with T as a plain control the energy-optimal descent is a singular arc, T rang between nodes
 /// and midpoints and open-loop RK4 missed the fix by up to 50 m. The small rate regularization
 /// w_T (dT/dt)^2 is not energy: the planner reports the integral of P (toProfile's power) alone.

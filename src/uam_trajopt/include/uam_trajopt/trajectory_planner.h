@@ -1,5 +1,5 @@
 /// @file trajectory_planner.h
-/// @brief Energy-optimal arrival with an RTA (SPEC 3): request/result types and the planner
+/// @brief Energy-optimal arrival with an RTA (docs/conops.md): request/result types and the planner
 /// that builds the multiphase OCP of a vehicle and CONOP, solves it and post-processes it.
 /// ROS-free; the node and the CLI are thin wrappers around TrajectoryPlanner::plan().
 #pragma once
@@ -39,7 +39,7 @@ enum class FlightPhase : std::uint8_t
 /// "cruise", "transition", "hover", "descent".
 const char* phaseName(FlightPhase phase);
 
-/// Delay-absorption concepts of SPEC 3 (multirotor).
+/// Delay-absorption concepts of docs/conops.md (multirotor).
 enum class Conop : int
 {
   Free = 0,            ///< cruise and descent free (relaxation of all others)
@@ -71,7 +71,7 @@ struct TrajectoryRequest
   bool fixed_pitch = false;         ///< multirotor fixed-pitch (+-pitch_max_fixed_deg) variant
   int cruise_mode = 0;              ///< tilt-wing / phantom4: CruiseMode
   double cruise_speed_mps = 0.0;    ///< constant cruise speed [m/s]; 0 = nominal
-  /// Multirotor validation mission of SPEC 2.3 instead of an arrival: time_to_arrival is the
+  /// Multirotor validation mission of docs/vehicle_models.md instead of an arrival: time_to_arrival is the
   /// fixed mission duration, altitude initial_altitude -> same, 0.1 m/s at both ends, range
   /// free, level cruise at cruise_speed in between.
   bool fixed_duration_mission = false;
@@ -213,7 +213,7 @@ public:
   /// Solve one request. warm_start: a previous result of the same vehicle/CONOP (ignored otherwise).
   TrajectoryResult plan(const TrajectoryRequest& request, const TrajectoryResult* warm_start = nullptr) const;
 
-  /// SPEC 2.3 / NLopt outer problem: the constant cruise speed minimizing the energy of the
+  /// docs/vehicle_models.md / NLopt outer problem: the constant cruise speed minimizing the energy of the
   /// fixed-duration mission (request.fixed_duration_mission is implied). Returns the result at
   /// that speed; speed_mps receives it.
   TrajectoryResult optimalMissionSpeed(const TrajectoryRequest& request, double& speed_mps) const;

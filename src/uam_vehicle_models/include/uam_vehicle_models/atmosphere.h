@@ -1,5 +1,5 @@
 /// @file atmosphere.h
-/// ISA troposphere density and physical constants (SPEC: preamble, "Air density").
+/// ISA troposphere density and physical constants (docs/vehicle_models.md "Air density").
 #pragma once
 
 namespace uam_vehicle_models {

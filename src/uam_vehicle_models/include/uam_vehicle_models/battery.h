@@ -1,6 +1,6 @@
 /// @file battery.h
 /// Li-ion pack model driven by a trajectory's power profile and Monte Carlo feasibility
-/// assessment (SPEC 6, after Taye & Wei): state of charge over time, probability of landing
+/// assessment (docs/vehicle_models.md "Battery", after Taye & Wei): state of charge over time, probability of landing
 /// above the reserve, go / hold decision, longest extra hover that keeps the required probability.
 #pragma once
 
@@ -65,7 +65,7 @@ struct FeasibilityAssessment {
   int samples = 0;
 };
 
-/// Battery pack model (SPEC 6).
+/// Battery pack model (docs/vehicle_models.md "Battery").
 class BatteryModel {
  public:
   /// @throws std::invalid_argument if validateBatteryParams() rejects @p params.
@@ -100,7 +100,7 @@ class BatteryModel {
   /// says go [s]: per Monte Carlo sample (the same samples as assess(profile, seed)), the mission is
   /// discharged and hoverTimeToLimit_s() taken; the answer is the largest d with a share >=
   /// required_success_probability of samples reaching d. 0 if the profile alone is a "hold";
-  /// at most @p max_hover_s. Used for the latest landing time L(i) of SPEC 6.
+  /// at most @p max_hover_s. Meant for the latest landing time L(i) (docs/vehicle_models.md "Battery"); no caller yet.
   double maxAdditionalHover_s(const std::vector<PowerSample>& profile, double hover_power_W,
                               double max_hover_s = 7200.0, std::uint64_t seed = 1) const;
 

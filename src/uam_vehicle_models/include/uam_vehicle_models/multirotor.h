@@ -1,6 +1,6 @@
 /// @file multirotor.h
 /// Multirotor (coaxial X8 EHang 184, plain quadrotor DJI Phantom 4) point-mass model with
-/// momentum-theory power (SPEC 2.1, 2.3): dynamics, induced velocity, power, vortex-ring-state
+/// momentum-theory power (docs/vehicle_models.md): dynamics, induced velocity, power, vortex-ring-state
 /// ratio, all with analytic first derivatives, plus steady-state helpers.
 #pragma once
 
@@ -8,8 +8,8 @@
 
 namespace uam_vehicle_models {
 
-/// Parameters of a multirotor. Defaults are the EHang 184 of SPEC 2.1; values marked
-/// "assumed" are not in the SPEC and are documented in config/vehicles/ehang184.yaml.
+/// Parameters of a multirotor. Defaults are the EHang 184 of docs/vehicle_models.md; values marked
+/// "assumed" are not in the cited publications and are documented in config/vehicles/ehang184.yaml.
 struct MultirotorParams {
   double mass_kg = 240.0;                 ///< take-off mass [kg]
   int num_rotors = 8;                     ///< total number of rotors (thrust per rotor T_r = T / num_rotors)
@@ -40,7 +40,7 @@ struct MultirotorParams {
   double default_distance_m = 20000.0;        ///< default along-track distance to go [m]
   double default_cruise_altitude_m = 500.0;   ///< default cruise / metering-fix altitude [m]
   double default_final_altitude_m = 5.0;      ///< default final altitude of the descent [m]
-  /// Pin the density to 1.225 kg/m^3 (true) or use the ISA troposphere (false). The SPEC 2.1
+  /// Pin the density to 1.225 kg/m^3 (true) or use the ISA troposphere (false). The docs/vehicle_models.md
   /// EHang numbers are sea-level numbers.
   bool sea_level_density = true;
   /// eps of the smooth |V_h| ~ sqrt(V_h^2 + eps^2) used in D_h [m/s] (optional key, default 0.01).
@@ -94,7 +94,7 @@ struct MultirotorLevelTrim {
   double parasite_W = 0.0;              ///< T V_x sin(theta) = D_x V_x [W]
 };
 
-/// Multirotor point-mass model (SPEC 2.1). All functions are const and thread-safe.
+/// Multirotor point-mass model (docs/vehicle_models.md). All functions are const and thread-safe.
 class MultirotorModel {
  public:
   /// @throws std::invalid_argument if validateMultirotorParams() rejects @p params.
@@ -107,7 +107,7 @@ class MultirotorModel {
   double density(double altitude_m) const;            ///< air density [kg/m^3] per params().sea_level_density
   double densityDerivative(double altitude_m) const;  ///< d rho / d h [kg/m^4]
 
-  /// Dynamics dy/dt = f(y, u) of SPEC 2.1:
+  /// Dynamics dy/dt = f(y, u) of docs/vehicle_models.md:
   ///   dx/dt = V_x, dh/dt = V_h, dV_x/dt = (T sin theta - D_x)/m, dV_h/dt = (T cos theta - D_h - m g)/m,
   ///   D_x = 0.5 rho C_D F_x V_x^2 (valid for V_x >= 0, the optimizer's bound),
   ///   D_h = 0.5 rho C_D F_h V_h sqrt(V_h^2 + eps^2) (smooth V_h |V_h|, eps = abs_smoothing_mps),

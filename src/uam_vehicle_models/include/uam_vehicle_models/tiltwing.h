@@ -1,13 +1,13 @@
 /// @file tiltwing.h
-/// Tandem tilt-wing (Airbus Vahana) model of SPEC 2.2: level cruise, constant-altitude
+/// Tandem tilt-wing (Airbus Vahana) model of docs/vehicle_models.md: level cruise, constant-altitude
 /// transition (deceleration by drag) and vertical descent, with analytic first derivatives,
 /// plus steady-state helpers.
 #pragma once
 
 namespace uam_vehicle_models {
 
-/// Parameters of a tilt-wing. Defaults are the Vahana of SPEC 2.2; values marked "assumed"
-/// are not in the SPEC and are documented in config/vehicles/vahana.yaml.
+/// Parameters of a tilt-wing. Defaults are the Vahana of docs/vehicle_models.md; values marked "assumed"
+/// are not in the cited publications and are documented in config/vehicles/vahana.yaml.
 struct TiltWingParams {
   double mass_kg = 752.2;                 ///< mass [kg]
   double span_m = 6.87;                   ///< reference span b_ref [m]
@@ -46,10 +46,10 @@ struct TiltWingParams {
   /// Descent-rate bound as a positive magnitude: V_c >= -descent_rate_max_mps [m/s] (assumed).
   double descent_rate_max_mps = 5.0;
   double thrust_rate_max_g_per_s = 1.0;  ///< |dT/dt| bound in the descent, weights per second [1/s] (assumed)
-  double default_distance_m = 50000.0;       ///< default along-track distance [m] (SPEC reference case)
+  double default_distance_m = 50000.0;       ///< default along-track distance [m] (reference case, docs/vehicle_models.md)
   double default_cruise_altitude_m = 500.0;  ///< default cruise altitude [m]
   double default_final_altitude_m = 5.0;     ///< default final altitude [m]
-  /// Pin the density to 1.225 kg/m^3; false = ISA (the 151 s descent of SPEC 2.2 is an ISA number).
+  /// Pin the density to 1.225 kg/m^3; false = ISA (the 151 s descent of docs/vehicle_models.md is an ISA number).
   bool sea_level_density = false;
   /// eps of the smooth |V_c| ~ sqrt(V_c^2 + eps^2) in the vertical drag [m/s] (optional key, default 0.01).
   double abs_smoothing_mps = 0.01;
@@ -81,7 +81,7 @@ struct TiltWingCruiseTrim {
   double parasite_W = 0.0;         ///< zero-lift-drag power D_0 V / eta_prop [W]
 };
 
-/// Tilt-wing model (SPEC 2.2). The lift model C_L = a (alpha - alpha_0) (a = lift_curve_slope_per_rad)
+/// Tilt-wing model (docs/vehicle_models.md). The lift model C_L = a (alpha - alpha_0) (a = lift_curve_slope_per_rad)
 /// closes the level-flight condition T sin(alpha) + L = W, so cruise has the controls (alpha, T).
 class TiltWingModel {
  public:

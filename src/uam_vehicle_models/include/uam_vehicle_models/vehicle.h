@@ -18,7 +18,7 @@ class Node;
 
 namespace uam_vehicle_models {
 
-/// Separation class of an aircraft (SPEC 4): multirotors are wingless, tilt-wings winged.
+/// Separation class of an aircraft (docs/scheduling.md): multirotors are wingless, tilt-wings winged.
 enum class VehicleClass { Wingless, Winged };
 
 /// "wingless" / "winged".
@@ -38,7 +38,7 @@ struct VehicleConfig {
   std::string type;                  ///< "multirotor" or "tiltwing"
   VehicleClass vehicle_class = VehicleClass::Wingless;
   std::variant<MultirotorParams, TiltWingParams> params;  ///< MultirotorParams iff type == "multirotor"
-  /// Battery pack (SPEC 6) if the file has the battery_* keys (all of them, or none).
+  /// Battery pack (docs/vehicle_models.md "Battery") if the file has the battery_* keys (all of them, or none).
   std::optional<BatteryParams> battery;
   std::string source;                ///< file path or rosparam namespace it was loaded from
 
