@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Scheduler benchmark (issue 4 item 4): makespan and solve time of FCFS, ILS-TA (k = 2..8), ILS-MILP (k = 3)
+# Scheduler benchmark: makespan and solve time of FCFS, ILS-TA (k = 2..8), ILS-MILP (k = 3)
 # and the exact solver on seeded Poisson traffic, plus the landing-pad study (80 arrivals/h, N = 1..6).
 # Writes benchmarks/results/scheduler_bench.md, scheduler_pads.csv and scheduler_pads.png.
 #   benchmarks/scheduler_bench.sh [--quick]      (needs the workspace built; uses devel_*/ or devel/)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Standard OCP problems on the uam_trajopt core, exact Hessian vs Ipopt L-BFGS (issue 3, item 2).
+# Standard OCP problems on the uam_trajopt core, exact Hessian vs Ipopt L-BFGS.
 # usage: benchmarks/trajopt_standard.sh [path/to/uam_ocp_benchmark] [NODES]
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"

@@ -195,8 +195,8 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   const double weight = model->weight_N();
   const double hover_power = std::max(1e-6, model->hoverPower(0.0));
   // rate regularization: 0.02 rad/s, or 1 % of the weight per second, costs 2 % of hover power
-  // (twice the weights of session 4: 20 % fewer Ipopt iterations over 27 CONOP 0 requests, and on the
-  // EHang grid the same energies within -0.16..+0.07 %; README, "Vehicle problems")
+  // (these weights take 20 % fewer Ipopt iterations than half of them over 27 CONOP 0 requests, with
+  // the same EHang grid energies within -0.16..+0.07 %; docs/transcription.md)
   const double w_theta = mesh.pitch_rate_weight > 0 ? mesh.pitch_rate_weight : 0.02 * hover_power / (0.02 * 0.02);
   const double w_thrust =
       mesh.thrust_rate_weight > 0 ? mesh.thrust_rate_weight : 0.02 * hover_power / std::pow(0.01 * weight, 2);

@@ -1,4 +1,4 @@
-// Standard OCP test problems (issue 3 item 2); each is the textbook statement.
+// Standard OCP test problems (docs/transcription.md); each is the textbook statement.
 #include <uam_trajopt/standard_problems.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The OCP core on the standard problems of issue 3 item 2, with derived optimal values.
+// The OCP core on the standard problems (docs/transcription.md), with derived optimal values.
 #include <gtest/gtest.h>
 #include <uam_trajopt/solve_clock.h>
 #include <uam_trajopt/standard_problems.h>

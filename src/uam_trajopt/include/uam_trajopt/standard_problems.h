@@ -1,5 +1,5 @@
 /// @file standard_problems.h
-/// @brief Standard optimal-control test problems validating the OCP core (issue 3, item 2).
+/// @brief Standard optimal-control test problems validating the OCP core (docs/transcription.md).
 #pragma once
 
 #include <uam_trajopt/ocp.h>
