@@ -1,4 +1,4 @@
-// Multirotor phases (SPEC 2.1) and the delay-absorption CONOPs 0-5 of SPEC 3.
+// Multirotor phases (docs/vehicle_models.md) and the delay-absorption CONOPs 0-5 of docs/conops.md.
 #include <uam_trajopt/multirotor_ocp.h>
 
 #include <uam_vehicle_models/atmosphere.h>
@@ -143,7 +143,7 @@ double rampPosition(double v_start, double v_end, double distance, double durati
   return sum * t / (3.0 * n);
 }
 
-/// Pitch and thrust that fly acceleration (a_x, a_h) at state y (SPEC 2.1 solved for u).
+/// Pitch and thrust that fly acceleration (a_x, a_h) at state y (docs/vehicle_models.md solved for u).
 Eigen::Vector2d inverseDynamics(const um::MultirotorModel& m, const Eigen::Vector4d& y, double a_x, double a_h)
 {
   const double mass = m.params().mass_kg;
@@ -186,7 +186,7 @@ void guessPoint(const um::MultirotorModel& m, const Eigen::Vector4d& s0, const E
   z << m.inducedVelocity(c(1), y(kVx), y(kVh), c(0), std::max(0.0, y(kH))).value;
 }
 
-/// Bounds, scales and guess of a phase, written for the full SPEC 2.1 point and then
+/// Bounds, scales and guess of a phase, written for the full docs/vehicle_models.md point and then
 /// restricted to the phase's shape.
 PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const PhaseBuild& b, int intervals,
                     double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
@@ -195,8 +195,8 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
   const double weight = model->weight_N();
   const double hover_power = std::max(1e-6, model->hoverPower(0.0));
   // rate regularization: 0.02 rad/s, or 1 % of the weight per second, costs 2 % of hover power
-  // (twice the weights of session 4: 20 % fewer Ipopt iterations over 27 CONOP 0 requests, and on the
-  // EHang grid the same energies within -0.16..+0.07 %; README, "Vehicle problems")
+  // (these weights take 20 % fewer Ipopt iterations than half of them over 27 CONOP 0 requests, with
+  // the same EHang grid energies within -0.16..+0.07 %; docs/transcription.md)
   const double w_theta = mesh.pitch_rate_weight > 0 ? mesh.pitch_rate_weight : 0.02 * hover_power / (0.02 * 0.02);
   const double w_thrust =
       mesh.thrust_rate_weight > 0 ? mesh.thrust_rate_weight : 0.02 * hover_power / std::pow(0.01 * weight, 2);
