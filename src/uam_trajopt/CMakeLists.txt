@@ -7,6 +7,13 @@ find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs diagnostic_updater uam_m
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED ipopt)
+# src/ipopt_linear_solver.cpp hands MultifrontalLdl to Ipopt through the MA27 routines of Ipopt
+# 3.11's HSL loader (LSL_setMA27, 3.11 signatures); other versions changed that interface.
+if(NOT IPOPT_VERSION MATCHES "^3\\.11\\.")
+  message(FATAL_ERROR "uam_trajopt needs Ipopt 3.11.x (pkg-config ipopt reports '${IPOPT_VERSION}'): "
+    "src/ipopt_linear_solver.cpp implements the MA27 interface of Ipopt 3.11's linear-solver loader "
+    "(LSL_setMA27); port it to this version's interface first.")
+endif()
 pkg_check_modules(NLOPT REQUIRED nlopt)
 
 catkin_package(
@@ -23,8 +30,6 @@ add_library(uam_trajopt_core
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
-  src/solve_clock.cpp
-  src/mumps_save_size.cpp
   src/multifrontal_ldl.cpp
   src/ipopt_linear_solver.cpp
   src/worker_pool.cpp
@@ -32,7 +37,7 @@ add_library(uam_trajopt_core
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
 # only the ROS-free vehicle-model core, never roscpp
-target_link_libraries(uam_trajopt_core PUBLIC uam_vehicle_models ${IPOPT_LDFLAGS} ${NLOPT_LDFLAGS} ${CMAKE_DL_LIBS})
+target_link_libraries(uam_trajopt_core PUBLIC uam_vehicle_models ${IPOPT_LDFLAGS} ${NLOPT_LDFLAGS})
 
 # ---- ROS side: message conversions + node ----
 add_library(uam_trajopt_ros src/ros_conversions.cpp)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 extern "C"
@@ -24,19 +25,48 @@ namespace
 {
 using uam_trajopt::MultifrontalLdl;
 
-constexpr int kTag = 0x4d464c44;  // marks IKEEP / IW words written here
+constexpr int kTag = 0x4d464c44;  // first handle word of IKEEP / IW: written here
+constexpr int kHandleWords = 3;   // tag, registry index, serial number
 
 // Ipopt calls MA27 from the thread that runs the solve, so each thread keeps its own
 // factorizations: solves in different threads never see (or free) each other's.
-thread_local std::vector<std::unique_ptr<MultifrontalLdl>> t_solvers;
+struct Registered
+{
+  std::unique_ptr<MultifrontalLdl> solver;
+  int serial;
+};
+thread_local std::vector<Registered> t_solvers;
+thread_local int t_next_serial = 1;
+thread_local std::string t_failure;  // why the shim stopped this thread's solve; empty if it did not
 std::mutex g_counters_mutex;
 uam_trajopt::MultifrontalLdlCounters g_counters;
 
-MultifrontalLdl* solverOf(const int* words)
+/// Ends the solve: Ipopt reports NonIpopt_Exception_Thrown, solveOcp the message.
+[[noreturn]] void fail(const char* routine, const std::string& why)
 {
-  if (words[0] != kTag || words[1] < 0)
-    return nullptr;
-  return static_cast<size_t>(words[1]) < t_solvers.size() ? t_solvers[words[1]].get() : nullptr;
+  t_failure = std::string("MultifrontalLdl MA27 interface: ") + routine + ": " + why;
+  throw uam_trajopt::MultifrontalLdlInterfaceError(t_failure);
+}
+
+/// The factorization whose handle Ipopt passed back in `words` (IKEEP or IW); fails loudly when the
+/// handle is not one this thread's registry holds (Ipopt's arrays were not written here, or the
+/// factorization was released or belongs to another thread).
+MultifrontalLdl& solverOf(const char* routine, const int* words, int length)
+{
+  if (length < kHandleWords || words[0] != kTag)
+    fail(routine, "no factorization handle in Ipopt's work array (not analysed by this interface)");
+  const int index = words[1], serial = words[2];
+  if (index < 0 || static_cast<size_t>(index) >= t_solvers.size() || t_solvers[index].serial != serial)
+    fail(routine, "factorization " + std::to_string(serial) + " is not registered in this thread (released, "
+                  "or analysed in another thread): the solve cannot continue");
+  return *t_solvers[index].solver;
+}
+
+void writeHandle(int* words, int index)
+{
+  words[0] = kTag;
+  words[1] = index;
+  words[2] = t_solvers[index].serial;
 }
 
 void ma27id(int* icntl, double* cntl)
@@ -70,49 +100,41 @@ void ma27ad(int* N, int* NZ, const int* IRN, const int* ICN, int*, int*, int* IK
   }
   auto solver = std::make_unique<MultifrontalLdl>();
   solver->analyse(n, row, col);
-  IKEEP[0] = kTag;
-  IKEEP[1] = static_cast<int>(t_solvers.size());
-  t_solvers.push_back(std::move(solver));
+  t_solvers.push_back({std::move(solver), t_next_serial++});
+  writeHandle(IKEEP, static_cast<int>(t_solvers.size()) - 1);
   std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.analyses;
   *NSTEPS = 1;
-  INFO[4] = std::max(1, nz);  // "real workspace": Ipopt's values array only
-  INFO[5] = 2;                // "integer workspace": the tag of this factorization
+  INFO[4] = std::max(1, nz);    // "real workspace": Ipopt's values array only
+  INFO[5] = kHandleWords;       // "integer workspace": the handle of this factorization
   *OPS = 0.0;
 }
 
-void ma27bd(int*, int*, const int*, const int*, double* A, int*, int* IW, int* LIW, int* IKEEP, int*, int* MAXFRT,
-            int*, int*, double* CNTL, int* INFO)
+void ma27bd(int* N, int*, const int*, const int*, double* A, int*, int* IW, int* LIW, int* IKEEP, int*,
+            int* MAXFRT, int*, int*, double* CNTL, int* INFO)
 {
   std::fill(INFO, INFO + 20, 0);
-  MultifrontalLdl* solver = solverOf(IKEEP);
-  if (!solver || *LIW < 2)
-  {
-    INFO[0] = -1;  // not analysed here: Ipopt reports a fatal linear-solver error
-    return;
-  }
-  const MultifrontalLdl::Status status = solver->factorize(A, CNTL[0]);
-  IW[0] = kTag;
-  IW[1] = IKEEP[1];
-  *MAXFRT = std::max(1, solver->largestFront());
-  INFO[14] = solver->negativeEigenvalues();
+  MultifrontalLdl& solver = solverOf("MA27BD", IKEEP, 3 * *N);  // IKEEP: 3 N words
+  if (*LIW < kHandleWords)
+    fail("MA27BD", "IW (" + std::to_string(*LIW) + " words) cannot hold the factorization handle");
+  const MultifrontalLdl::Status status = solver.factorize(A, CNTL[0]);
+  std::copy(IKEEP, IKEEP + kHandleWords, IW);
+  *MAXFRT = std::max(1, solver.largestFront());
+  INFO[14] = solver.negativeEigenvalues();
   if (status == MultifrontalLdl::Status::Singular)
   {
     INFO[0] = 3;  // rank deficient: Ipopt perturbs the KKT system and factorizes again
-    INFO[1] = solver->rank();
+    INFO[1] = solver.rank();
   }
   std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.factorizations;
-  g_counters.delayed_pivots += solver->delayedPivots();
-  g_counters.largest_front = std::max(g_counters.largest_front, solver->largestFront());
+  g_counters.delayed_pivots += solver.delayedPivots();
+  g_counters.largest_front = std::max(g_counters.largest_front, solver.largestFront());
 }
 
-void ma27cd(int*, double*, int*, int* IW, int*, double*, int*, double* RHS, int*, int*, int*, double*)
+void ma27cd(int*, double*, int*, int* IW, int* LIW, double*, int*, double* RHS, int*, int*, int*, double*)
 {
-  MultifrontalLdl* solver = solverOf(IW);
-  if (!solver)
-    return;
-  solver->solve(RHS);
+  solverOf("MA27CD", IW, *LIW).solve(RHS);
   std::lock_guard<std::mutex> lock(g_counters_mutex);
   ++g_counters.solves;
 }
@@ -131,6 +153,13 @@ int releaseMultifrontalLdlFactors()
   const int n = static_cast<int>(t_solvers.size());
   t_solvers.clear();
   return n;
+}
+
+std::string takeMultifrontalLdlFailure()
+{
+  std::string failure;
+  failure.swap(t_failure);
+  return failure;
 }
 
 MultifrontalLdlCounters multifrontalLdlCounters()

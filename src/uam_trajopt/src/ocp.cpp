@@ -6,7 +6,6 @@
 // Optimal Control, 2nd ed., sec. 4.6.6). Path constraints hold at nodes and midpoints.
 #include <uam_trajopt/ocp.h>
 #include <uam_trajopt/ipopt_linear_solver.h>
-#include <uam_trajopt/solve_clock.h>
 
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
@@ -17,7 +16,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <malloc.h>
 #include <mutex>
 #include <sstream>
 
@@ -26,6 +24,7 @@ namespace uam_trajopt
 namespace
 {
 constexpr double kInf = 1e20;  // Ipopt's default nlp_upper_bound_inf
+constexpr double kLongestTimeLimitS = 1e9;  // larger max_cpu_time_s (inf included): no limit in practice
 
 double clampInf(double v) { return std::max(-kInf, std::min(kInf, v)); }
 
@@ -652,15 +651,26 @@ public:
     return true;
   }
 
-  /// Stops a solve that has stayed in Ipopt's feasibility restoration for more than
+  /// The solve's wall-clock deadline (SolverOptions::max_cpu_time_s after solveOcp began).
+  void setDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+  /// True once intermediate_callback stopped the solve at the deadline.
+  bool deadlineReached() const { return deadline_reached_; }
+
+  /// Stops a solve once its wall-clock deadline has passed (checked once per iteration, restoration
+  /// iterations included), and one that has stayed in Ipopt's feasibility restoration for more than
   /// SolverOptions::max_restoration_iterations iterations in a row (an infeasible request wanders
-  /// there until the CPU limit; feasible ones leave it within tens of iterations), or for more than
+  /// there until the time limit; feasible ones leave it within tens of iterations), or for more than
   /// max_total_restoration_iterations in all.
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override
   {
+    if (std::chrono::steady_clock::now() >= deadline_)
+    {
+      deadline_reached_ = true;
+      return false;
+    }
     const bool restoring = mode == Ipopt::RestorationPhaseMode;
     restoration_run_ = restoring ? restoration_run_ + 1 : 0;
     restoration_total_ += restoring ? 1 : 0;
@@ -808,6 +818,8 @@ private:
   bool evaluated_ = false;
   int restoration_run_ = 0;    // consecutive iterations in the restoration phase
   int restoration_total_ = 0;  // iterations in the restoration phase in all
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  bool deadline_reached_ = false;
   bool carry_multipliers_ = false;
 };
 
@@ -1208,33 +1220,17 @@ void unpack(const OcpProblem& problem, const Layout& L, OcpSolution& sol)
 
 }  // namespace
 
-namespace
-{
-/// MUMPS allocates its factorization workspace on every factorization and frees it again; glibc
-/// hands such blocks back to the kernel (trim, or mmap/munmap) and page-faults them in again the next
-/// time. On a 500-variable problem that was about 30 % of the solve in the kernel. Keep freed
-/// memory in the process instead (the peak is held, a few MB per solve here).
-void keepFreedMemoryInProcess()
-{
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);  // glibc's maximum on 64-bit
-    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-    mallopt(M_TOP_PAD, 16 * 1024 * 1024);
-  });
-}
-}  // namespace
-
 bool knownLinearSolver(const std::string& name) { return name == "multifrontal" || name == "mumps"; }
 
 OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
 {
-  keepFreedMemoryInProcess();
   OcpSolution sol;
   const auto start = std::chrono::steady_clock::now();
-  const std::string invalid = !knownLinearSolver(options.linear_solver)
-                                  ? "linear_solver must be multifrontal or mumps, got '" + options.linear_solver + "'"
-                                  : validateProblem(problem);
+  const std::string invalid =
+      !knownLinearSolver(options.linear_solver)
+          ? "linear_solver must be multifrontal or mumps, got '" + options.linear_solver + "'"
+      : !(options.max_cpu_time_s > 0.0) ? "max_cpu_time_s must be positive, got " + std::to_string(options.max_cpu_time_s)
+                                        : validateProblem(problem);
   if (!invalid.empty())
   {
     sol.status = SolveStatus::InvalidProblem;
@@ -1242,6 +1238,9 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     return sol;
   }
   Ipopt::SmartPtr<OcpNlp> nlp = new OcpNlp(problem, options, sol);
+  const double limit_s = std::min(options.max_cpu_time_s, kLongestTimeLimitS);
+  nlp->setDeadline(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(limit_s)));
   // MUMPS keeps global state and is not thread-safe (coin-or/Ipopt#298, #733): one Ipopt
   // application with MUMPS exists at a time in this process; it is declared after the lock, so it
   // is destroyed (MUMPS terminated) before the lock is released. MultifrontalLdl solves run in
@@ -1261,7 +1260,10 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   app->Options()->SetNumericValue("tol", options.tolerance);
   app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  // max_cpu_time_s is enforced on the wall clock by OcpNlp::intermediate_callback. Ipopt's own
+  // max_cpu_time stays at its default (1e6 s): it counts the CPU time of the whole process, which
+  // parallel solves in other threads advance too, so as a limit on one solve it would stop that
+  // solve early for no fault of its own.
   app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   if (options.linear_solver == "multifrontal")
   {
@@ -1337,14 +1339,22 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
     sol.message = "Ipopt initialization failed";
     return sol;
   }
-  Ipopt::ApplicationReturnStatus status;
-  {
-    const SolveClockScope clock;  // Ipopt's task timers read the wall clock, not the kernel
-    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  }
+  takeMultifrontalLdlFailure();  // a failure of an earlier solve in this thread is not this one's
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   sol.status = mapStatus(status);
   sol.message = ipoptStatusText(status);
-  if (sol.stopped_in_restoration)
+  const std::string linear_solver_failure = takeMultifrontalLdlFailure();
+  if (!linear_solver_failure.empty())
+  {
+    sol.status = SolveStatus::Failed;
+    sol.message = linear_solver_failure;
+  }
+  else if (nlp->deadlineReached())
+  {
+    sol.status = SolveStatus::TimeLimit;
+    sol.message = "wall-time limit max_cpu_time_s = " + std::to_string(options.max_cpu_time_s) + " s reached";
+  }
+  else if (sol.stopped_in_restoration)
   {
     std::string limits;
     if (options.max_restoration_iterations > 0)

@@ -1,12 +1,13 @@
 // The OCP core on the standard problems of issue 3 item 2, with derived optimal values.
 #include <gtest/gtest.h>
-#include <uam_trajopt/solve_clock.h>
+#include <uam_trajopt/ipopt_linear_solver.h>
 #include <uam_trajopt/standard_problems.h>
 
-#include <sys/resource.h>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
+#include <thread>
 
 namespace
 {
@@ -286,39 +287,97 @@ TEST(StandardProblems, CpuTimeLimitStopsTheSolve)
   EXPECT_LT(sol.solve_time_s, 2.0);
 }
 
-// Ipopt's task timers read the solve clock inside a solve (solve_clock.h); outside one, getrusage is
-// still the kernel's: it reports the process's peak resident set (the solve clock reports only time,
-// every other field 0), and the readings counter does not move.
-TEST(SolveClock, AnswersIpoptsTimersInsideASolveAndTheKernelOutside)
+/// The dynamics of another phase, with an action run before every evaluation (the solve's
+/// surroundings as a test needs them).
+class DecoratedDynamics : public PhaseDynamics
 {
-  ASSERT_TRUE(solveClockActive()) << "getrusage does not resolve to solve_clock.cpp (link order)";
-  const long before = solveClockReadings();
-  const OcpSolution sol = solveStandard("double_integrator", 20, HessianMode::Exact);
-  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
-  const long during = solveClockReadings() - before;
-  EXPECT_GT(during, 10 * sol.iterations) << "Ipopt's timers did not read the solve clock";
+public:
+  DecoratedDynamics(std::shared_ptr<const PhaseDynamics> inner, std::function<void()> before_evaluation)
+    : inner_(std::move(inner)), before_evaluation_(std::move(before_evaluation))
+  {
+  }
+  int numStates() const override { return inner_->numStates(); }
+  int numControls() const override { return inner_->numControls(); }
+  int numAlgebraic() const override { return inner_->numAlgebraic(); }
+  int numPathConstraints() const override { return inner_->numPathConstraints(); }
+  int numIntegratedStates() const override { return inner_->numIntegratedStates(); }
+  void evaluate(const double* w, double* out, double* jacobian) const override
+  {
+    before_evaluation_();
+    inner_->evaluate(w, out, jacobian);
+  }
+  bool hasExactHessian() const override { return inner_->hasExactHessian(); }
+  void hessian(const double* w, const double* weights, double* H) const override { inner_->hessian(w, weights, H); }
 
-  struct rusage usage;
-  ASSERT_EQ(getrusage(RUSAGE_SELF, &usage), 0);
-  EXPECT_GT(usage.ru_maxrss, 0) << "outside a solve getrusage must be the kernel's";
-  EXPECT_EQ(solveClockReadings() - before, during);
-}
+private:
+  std::shared_ptr<const PhaseDynamics> inner_;
+  std::function<void()> before_evaluation_;
+};
 
-// Inside a solve MUMPS's save-size count is skipped (solve_clock.h), one per MUMPS call at least
-// (a factorization and a solve per iteration); the solve's result does not depend on it.
-TEST(SolveClock, SkipsMumpsSaveSizeInsideASolve)
+StandardProblem decoratedStandard(const std::string& name, int intervals, std::function<void()> before_evaluation)
 {
-  const long before = mumpsSaveSizeSkips();
   StandardProblem sp;
   std::string error;
-  ASSERT_TRUE(makeStandardProblem("double_integrator", 20, sp, error)) << error;
+  EXPECT_TRUE(makeStandardProblem(name, intervals, sp, error)) << error;
+  for (PhaseSpec& phase : sp.problem.phases)
+    phase.dynamics = std::make_shared<DecoratedDynamics>(phase.dynamics, before_evaluation);
+  return sp;
+}
+
+// max_cpu_time_s limits the wall time of a solve. Dynamics that wait 2 ms in each of their first 41
+// point evaluations (the initial point: 82 ms) use almost no CPU time, yet the 50 ms limit has
+// passed before Ipopt's first iteration ends: the solve stops there with TIME_LIMIT. Without the
+// waits the same problem is solved in one iteration (DoubleIntegratorMinimumEnergyIsSix).
+TEST(StandardProblems, TimeLimitIsTheWallTimeOfTheSolve)
+{
+  auto evaluations = std::make_shared<int>(0);
+  const StandardProblem sp = decoratedStandard("double_integrator", 20, [evaluations] {
+    if ((*evaluations)++ < 41)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  });
   SolverOptions options;
   options.hessian = HessianMode::Exact;
-  options.linear_solver = "mumps";
+  options.max_cpu_time_s = 0.05;
   const OcpSolution sol = solveOcp(sp.problem, options);
-  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
-  EXPECT_GE(mumpsSaveSizeSkips() - before, 2 * sol.iterations) << "the interposition is not in effect";
-  EXPECT_NEAR(sol.objective, 6.0, 1e-6);
-  EXPECT_FALSE(insideSolve());
+  EXPECT_EQ(sol.status, SolveStatus::TimeLimit) << sol.message;
+  EXPECT_NE(sol.message.find("max_cpu_time_s"), std::string::npos) << sol.message;
+}
+
+TEST(StandardProblems, NonPositiveTimeLimitIsInvalid)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("double_integrator", 5, sp, error)) << error;
+  for (double limit : {0.0, -1.0, std::nan("")})
+  {
+    SolverOptions options;
+    options.max_cpu_time_s = limit;
+    const OcpSolution sol = solveOcp(sp.problem, options);
+    EXPECT_EQ(sol.status, SolveStatus::InvalidProblem) << limit;
+    EXPECT_NE(sol.message.find("max_cpu_time_s"), std::string::npos) << sol.message;
+  }
+}
+
+// The MA27 interface keeps its factorizations in a per-thread registry and finds them again by
+// the handle it wrote into Ipopt's work arrays. Releasing the registry while the solve runs (before
+// every point evaluation, so before every factorization after the first; Goddard's problem takes
+// tens of iterations) loses the handle: the solve ends with status Failed and the interface's
+// message, never with a skipped KKT solve.
+TEST(MultifrontalLdlInterface, LostFactorizationHandleEndsTheSolveWithAMessage)
+{
+  const StandardProblem sp = decoratedStandard("goddard", 50, [] { releaseMultifrontalLdlFactors(); });
+  SolverOptions options;
+  options.hessian = HessianMode::Exact;
+  options.linear_solver = "multifrontal";
+  const OcpSolution sol = solveOcp(sp.problem, options);
+  EXPECT_EQ(sol.status, SolveStatus::Failed) << sol.message;
+  EXPECT_NE(sol.message.find("MultifrontalLdl MA27 interface"), std::string::npos) << sol.message;
+  EXPECT_NE(sol.message.find("not registered in this thread"), std::string::npos) << sol.message;
+  EXPECT_EQ(takeMultifrontalLdlFailure(), "") << "the failure belongs to that solve only";
+
+  // the next solve in this thread is not affected
+  const OcpSolution next = solveStandard("double_integrator", 20, HessianMode::Exact);
+  ASSERT_EQ(next.status, SolveStatus::Optimal) << next.message;
+  EXPECT_NEAR(next.objective, 6.0, 1e-6);
 }
 }  // namespace

@@ -9,12 +9,35 @@
 /// ma27_pivtolmax) included. SolverOptions::linear_solver "multifrontal" selects it. Unlike MUMPS
 /// (global state, one solve per process at a time) it lets solves run in parallel threads: Ipopt
 /// 3.11 keeps its only shared counter (TaggedObject's tag) thread-local.
+///
+/// MA27's calling convention has no place for a handle, so MA27AD writes one (a tag, the index in
+/// the calling thread's registry of factorizations and a serial number) into the IKEEP array
+/// Ipopt keeps for it, and MA27BD copies it into IW for MA27CD. A routine that finds no valid
+/// handle there (the factorization was released, or belongs to another thread) throws
+/// MultifrontalLdlInterfaceError: Ipopt ends the solve (NonIpopt_Exception_Thrown) and solveOcp
+/// reports status Failed with this interface's message. The signatures are those of Ipopt 3.11's
+/// HSL loader (LSL_setMA27); CMakeLists.txt refuses to configure with another
+/// Ipopt version.
 #pragma once
+
+#include <stdexcept>
+#include <string>
 
 namespace uam_trajopt
 {
 /// Hand MultifrontalLdl to Ipopt as MA27 (idempotent, thread-safe).
 void registerMultifrontalLdlWithIpopt();
+
+/// Why an MA27 routine of this interface stopped a solve (see file doc).
+class MultifrontalLdlInterfaceError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The message of the last MultifrontalLdlInterfaceError in this thread, cleared by this call;
+/// empty if there was none since the last call.
+std::string takeMultifrontalLdlFailure();
 
 /// Free the factorizations Ipopt left behind in this thread (call once its application is
 /// destroyed: Ipopt frees only its own MA27 work arrays). Each thread keeps its own, so solves in

@@ -151,7 +151,7 @@ enum class SolveStatus
   Optimal,          ///< Ipopt Solve_Succeeded
   Acceptable,       ///< Ipopt Solved_To_Acceptable_Level
   Infeasible,       ///< Ipopt reports a (locally) infeasible problem
-  TimeLimit,        ///< CPU-time limit reached
+  TimeLimit,        ///< wall-time limit SolverOptions::max_cpu_time_s reached
   IterationLimit,   ///< iteration limit reached
   Failed,           ///< any other Ipopt failure
   InvalidProblem    ///< the problem definition is inconsistent (message says why)
@@ -176,7 +176,9 @@ struct SolverOptions
   double tolerance = 1e-7;
   double acceptable_tolerance = 1e-5;
   int max_iterations = 3000;
-  double max_cpu_time_s = 20.0;  ///< Ipopt max_cpu_time [s]: wall time of one solve (solve_clock.h); never hang
+  /// Limit on the wall time of one solve [s] (> 0), from solveOcp's start; checked once per Ipopt
+  /// iteration, so a solve ends within one iteration after it (status TimeLimit). Never hang.
+  double max_cpu_time_s = 20.0;
   /// Stop (status Failed) after this many consecutive iterations in Ipopt's feasibility
   /// restoration phase; 0 = no limit. Infeasible early-RTA requests used to wander there for
   /// thousands of iterations (EHang fixed pitch, CONOP 1 at 23 min: 8 s).
