@@ -28,6 +28,13 @@ constexpr double kLongestTimeLimitS = 1e9;  // larger max_cpu_time_s (inf includ
 
 double clampInf(double v) { return std::max(-kInf, std::min(kInf, v)); }
 
+std::string shortNumber(double v)
+{
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 Eigen::VectorXd filled(int n, double v) { return Eigen::VectorXd::Constant(n, v); }
 
 bool sized(const Eigen::VectorXd& v, int n) { return v.size() == n; }
@@ -1229,7 +1236,7 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   const std::string invalid =
       !knownLinearSolver(options.linear_solver)
           ? "linear_solver must be multifrontal or mumps, got '" + options.linear_solver + "'"
-      : !(options.max_cpu_time_s > 0.0) ? "max_cpu_time_s must be positive, got " + std::to_string(options.max_cpu_time_s)
+      : !(options.max_cpu_time_s > 0.0) ? "max_cpu_time_s must be positive, got " + shortNumber(options.max_cpu_time_s)
                                         : validateProblem(problem);
   if (!invalid.empty())
   {
@@ -1352,7 +1359,7 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   else if (nlp->deadlineReached())
   {
     sol.status = SolveStatus::TimeLimit;
-    sol.message = "wall-time limit max_cpu_time_s = " + std::to_string(options.max_cpu_time_s) + " s reached";
+    sol.message = "wall-time limit max_cpu_time_s = " + shortNumber(options.max_cpu_time_s) + " s reached";
   }
   else if (sol.stopped_in_restoration)
   {
