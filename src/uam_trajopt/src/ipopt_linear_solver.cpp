@@ -155,6 +155,8 @@ int releaseMultifrontalLdlFactors()
   return n;
 }
 
+Ma27Routines multifrontalLdlMa27Routines() { return {&ma27ad, &ma27bd, &ma27cd, &ma27id}; }
+
 std::string takeMultifrontalLdlFailure()
 {
   std::string failure;

@@ -234,6 +234,46 @@ TEST(MultifrontalLdl, IpoptSolvesTheStandardProblemsWithIt)
   }
 }
 
+// MA27's routines as Ipopt calls them, on [[4, 1], [1, -3]] (lower triangle, 1-based): MA27BD
+// reports one negative eigenvalue and MA27CD solves A x = (5, -2) to x = (1, 1). Once the
+// factorization is released (or IW never held its handle), MA27CD throws and leaves the reason for
+// solveOcp instead of returning an unsolved right-hand side.
+TEST(MultifrontalLdl, Ma27SolveWithoutItsFactorizationThrows)
+{
+  const Ma27Routines ma27 = multifrontalLdlMa27Routines();
+  releaseMultifrontalLdlFactors();
+  takeMultifrontalLdlFailure();
+  int n = 2, nz = 3, liw = 10, la = 3, nsteps = 0, iflag = 0, maxfrt = 0;
+  const int irn[] = {1, 2, 2}, icn[] = {1, 1, 2};
+  double a[] = {4.0, 1.0, -3.0}, cntl[5], ops = 0.0, w[2];
+  int icntl[30], info[20], iw[10] = {0}, ikeep[6] = {0}, iw1[4] = {0};
+  ma27.ma27id(icntl, cntl);
+  ma27.ma27ad(&n, &nz, irn, icn, iw, &liw, ikeep, iw1, &nsteps, &iflag, icntl, cntl, info, &ops);
+  ASSERT_EQ(info[0], 0);
+  ma27.ma27bd(&n, &nz, irn, icn, a, &la, iw, &liw, ikeep, &nsteps, &maxfrt, iw1, icntl, cntl, info);
+  ASSERT_EQ(info[0], 0);
+  EXPECT_EQ(info[14], 1) << "negative eigenvalues";
+  double rhs[] = {5.0, -2.0};
+  ma27.ma27cd(&n, a, &la, iw, &liw, w, &maxfrt, rhs, iw1, &nsteps, icntl, cntl);
+  EXPECT_NEAR(rhs[0], 1.0, 1e-14);
+  EXPECT_NEAR(rhs[1], 1.0, 1e-14);
+  EXPECT_EQ(takeMultifrontalLdlFailure(), "");
+
+  EXPECT_EQ(releaseMultifrontalLdlFactors(), 1);
+  double unsolved[] = {5.0, -2.0};
+  EXPECT_THROW(ma27.ma27cd(&n, a, &la, iw, &liw, w, &maxfrt, unsolved, iw1, &nsteps, icntl, cntl),
+               MultifrontalLdlInterfaceError);
+  const std::string released = takeMultifrontalLdlFailure();
+  EXPECT_NE(released.find("MA27CD"), std::string::npos) << released;
+  EXPECT_NE(released.find("not registered in this thread"), std::string::npos) << released;
+
+  int blank[10] = {0};
+  EXPECT_THROW(ma27.ma27cd(&n, a, &la, blank, &liw, w, &maxfrt, unsolved, iw1, &nsteps, icntl, cntl),
+               MultifrontalLdlInterfaceError);
+  const std::string no_handle = takeMultifrontalLdlFailure();
+  EXPECT_NE(no_handle.find("no factorization handle"), std::string::npos) << no_handle;
+}
+
 // Solves in parallel threads (the node's planning threads) are independent: each thread keeps its
 // own factorizations, so one finishing (and freeing its own) never touches another's. Every
 // parallel solve reproduces the sequential objective and iteration count exactly.

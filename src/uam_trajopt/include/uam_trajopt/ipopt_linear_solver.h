@@ -39,6 +39,20 @@ public:
 /// empty if there was none since the last call.
 std::string takeMultifrontalLdlFailure();
 
+/// The four MA27 routines handed to Ipopt (MA27's Fortran calling convention: every argument by
+/// pointer, 1-based indices), for tests that drive the interface without Ipopt.
+struct Ma27Routines
+{
+  void (*ma27ad)(int* N, int* NZ, const int* IRN, const int* ICN, int* IW, int* LIW, int* IKEEP, int* IW1,
+                 int* NSTEPS, int* IFLAG, int* ICNTL, double* CNTL, int* INFO, double* OPS);
+  void (*ma27bd)(int* N, int* NZ, const int* IRN, const int* ICN, double* A, int* LA, int* IW, int* LIW,
+                 int* IKEEP, int* NSTEPS, int* MAXFRT, int* IW1, int* ICNTL, double* CNTL, int* INFO);
+  void (*ma27cd)(int* N, double* A, int* LA, int* IW, int* LIW, double* W, int* MAXFRT, double* RHS, int* IW1,
+                 int* NSTEPS, int* ICNTL, double* CNTL);
+  void (*ma27id)(int* ICNTL, double* CNTL);
+};
+Ma27Routines multifrontalLdlMa27Routines();
+
 /// Free the factorizations Ipopt left behind in this thread (call once its application is
 /// destroyed: Ipopt frees only its own MA27 work arrays). Each thread keeps its own, so solves in
 /// several threads at once are independent. Returns how many were freed.
