@@ -9,8 +9,9 @@ set -euo pipefail
 export PATH=/usr/bin:$PATH
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
-dir="${1:-$root/../shared/examples/orlib_airland}"
-[[ $# -gt 0 ]] && shift
+[[ $# -gt 0 ]] || { echo "usage: benchmarks/orlib_airland.sh DIR [orlib_bench options] (DIR: the OR-Library airland1..13 files)" >&2; exit 2; }
+dir="$1"
+shift
 bin="${ORLIB_BENCH_BIN:-}"
 if [[ -z "$bin" ]]; then
   for d in "$root"/devel/lib/uam_scheduler "$root"/devel_*/lib/uam_scheduler; do

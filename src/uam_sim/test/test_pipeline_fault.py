@@ -80,9 +80,8 @@ class PipelineFaultTest(unittest.TestCase):
         checks.check_bag_holds_sim_counts(self, s, counts)
         instances = checks.check_upstream_instances(self, s, self.bag)
         a = checks.check_no_violations(self, self.bag)
-        # analyze_bag counts per publisher name: only a restarted node's runs may differ from it there
-        restarted = {'%s from %s' % (t, n) for t, by_node in instances.items() for n, k in by_node.items() if k > 1}
-        self.assertEqual(set(a['count_mismatches']) - restarted, set(), a['count_mismatches'])
+        # analyze_bag counts per publisher instance too: every count matches, the restarted node's included
+        self.assertTrue(a['counts_match'], a['count_mismatches'])
         return final, instances
 
     def run_scheduler_fault(self):

@@ -1,4 +1,4 @@
-// Profile interpolation, ETA (SPEC 4) and the kinematic fallback.
+// Profile interpolation, ETA (docs/scheduling.md) and the kinematic fallback.
 #include <gtest/gtest.h>
 
 #include <cmath>

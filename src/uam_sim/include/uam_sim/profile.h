@@ -1,6 +1,6 @@
 /// @file profile.h
 /// Flight profiles flown by the simulator: time-stamped samples (from a Trajectory4D or the
-/// kinematic fallback), linear interpolation, ETA computation (SPEC 4). ROS-free.
+/// kinematic fallback), linear interpolation, ETA computation (docs/scheduling.md). ROS-free.
 #pragma once
 
 #include <cstdint>
@@ -58,7 +58,7 @@ struct VehiclePerformance {
   double battery_capacity_J = 0.0;   ///< nominal pack energy [J]; 0 = unknown (SoC reported NaN)
 };
 
-/// Time from now to MF1 at nominal cruise speed (SPEC 4). Emergent: distance / V_cruise (MF1 is
+/// Time from now to MF1 at nominal cruise speed (docs/scheduling.md). Emergent: distance / V_cruise (MF1 is
 /// above the pad). Early expanded: (distance - r_MG) / V_cruise + t_transition.
 double timeToMf1_s(double distance_to_go_m, double cruise_speed_mps, Operations ops,
                    const VertiportConfig& vertiport);

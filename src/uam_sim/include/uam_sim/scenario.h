@@ -1,5 +1,5 @@
 /// @file scenario.h
-/// Scenario and vertiport configuration (SPEC 4 and 5): airways with Poisson traffic,
+/// Scenario and vertiport configuration (docs/scheduling.md): airways with Poisson traffic,
 /// vertiport geometry (pads, metering gate), simulation settings. Loaded from YAML
 /// (config/scenarios/<name>.yaml, config/vertiports/<name>.yaml). ROS-free.
 #pragma once
@@ -25,7 +25,7 @@ AircraftClass parseAircraftClass(const std::string& text, const std::string& con
 /// Lower-case name of the class ("wingless" / "winged").
 std::string aircraftClassName(AircraftClass cls);
 
-/// Operations concept of the vertiport (SPEC 4).
+/// Operations concept of the vertiport (docs/scheduling.md).
 enum class Operations { Emergent, Expanded };
 Operations parseOperations(const std::string& text, const std::string& context);
 std::string operationsName(Operations ops);
@@ -47,7 +47,7 @@ struct AirwayConfig {
   double initial_soc_max = 0.9;
 };
 
-/// Vertiport geometry (SPEC 4): pads around the centroid under MF1, metering gate circle.
+/// Vertiport geometry (docs/scheduling.md): pads around the centroid under MF1, metering gate circle.
 struct VertiportConfig {
   std::string name = "default";
   std::string layout = "point";          ///< point | line | polygon | explicit (pad_positions given)
