@@ -10,6 +10,7 @@ find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models diagn
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED cbc)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -33,7 +34,7 @@ add_library(uam_scheduler_core
   src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
-target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models)
+target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models nlohmann_json::nlohmann_json)
 
 # ROS node (thin layer over the core).
 add_library(uam_scheduler_ros src/nodes/scheduler_node.cpp)
@@ -44,13 +45,13 @@ target_link_libraries(uam_scheduler_node uam_scheduler_ros)
 
 # Command-line tool (docs/messages.md): rosrun uam_scheduler uam_schedule INPUT.csv ...
 add_executable(uam_schedule src/tools/uam_schedule.cpp)
-target_link_libraries(uam_schedule uam_scheduler_core)
+target_link_libraries(uam_schedule uam_scheduler_core nlohmann_json::nlohmann_json)
 
 # Benchmarks (run by hand, not part of the tests).
 add_executable(scheduler_bench src/tools/scheduler_bench.cpp)
 target_link_libraries(scheduler_bench uam_scheduler_core)
 add_executable(arrival_manager_bench src/tools/arrival_manager_bench.cpp)
-target_link_libraries(arrival_manager_bench uam_scheduler_core)
+target_link_libraries(arrival_manager_bench uam_scheduler_core nlohmann_json::nlohmann_json)
 add_executable(orlib_bench src/tools/orlib_bench.cpp)
 target_link_libraries(orlib_bench uam_scheduler_core)
 
@@ -65,7 +66,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_arrival_manager.cpp
     test/test_cli.cpp
   )
-  target_link_libraries(test_uam_scheduler_core uam_scheduler_core)
+  target_link_libraries(test_uam_scheduler_core uam_scheduler_core nlohmann_json::nlohmann_json)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
     UAM_SCHEDULE_EXE="$<TARGET_FILE:uam_schedule>")

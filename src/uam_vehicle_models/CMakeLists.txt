@@ -6,6 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(catkin REQUIRED COMPONENTS roscpp)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT REQUIRED nlopt)
 
@@ -41,7 +42,7 @@ target_compile_options(uam_vehicle_models_ros PRIVATE -Wall -Wextra)
 
 # ---- CLI: rosrun uam_vehicle_models uam_vehicle_info --vehicle NAME [--speed V] ----
 add_executable(uam_vehicle_info src/tools/vehicle_info.cpp)
-target_link_libraries(uam_vehicle_info uam_vehicle_models)
+target_link_libraries(uam_vehicle_info uam_vehicle_models nlohmann_json::nlohmann_json)
 target_compile_options(uam_vehicle_info PRIVATE -Wall -Wextra)
 
 # ---- benchmark table: rosrun uam_vehicle_models uam_vehicle_models_bench ----
@@ -60,9 +61,10 @@ if(CATKIN_ENABLE_TESTING)
     test/test_yaml_util.cpp
     test/test_text_input.cpp
     test/test_cli_util.cpp
+    test/test_json_util.cpp
   )
   if(TARGET ${PROJECT_NAME}_test)
-    target_link_libraries(${PROJECT_NAME}_test uam_vehicle_models uam_vehicle_models_ros yaml-cpp)
+    target_link_libraries(${PROJECT_NAME}_test uam_vehicle_models uam_vehicle_models_ros yaml-cpp nlohmann_json::nlohmann_json)
     target_compile_definitions(${PROJECT_NAME}_test PRIVATE
       UAM_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config"
       UAM_VEHICLE_INFO_EXE="$<TARGET_FILE:uam_vehicle_info>")

@@ -11,36 +11,11 @@
 #include <memory>
 #include <sstream>
 
+#include <uam_vehicle_models/json_util.h>
 #include <uam_vehicle_models/text_input.h>
 
 namespace uam_scheduler
 {
-namespace
-{
-std::string jsonEscape(const std::string& s)
-{
-  std::string o;
-  for (char c : s)
-  {
-    if (c == '"' || c == '\\')
-      o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20)
-      continue;
-    o += c;
-  }
-  return o;
-}
-
-std::string jsonNumber(double v)
-{
-  if (!std::isfinite(v))
-    return "null";
-  std::ostringstream os;
-  os << std::setprecision(10) << v;
-  return os.str();
-}
-}  // namespace
-
 std::string toString(Status status)
 {
   return status == Status::Late ? "LATE" : "SCHEDULED";
@@ -183,26 +158,31 @@ void writeScheduleCsv(std::ostream& out, const Problem& problem, const Schedule&
 
 std::string scheduleSummaryJson(const Problem& problem, const Schedule& s)
 {
-  std::ostringstream os;
-  os << "{\"method\":\"" << jsonEscape(s.method) << "\",\"objective\":\"" << toString(s.objective)
-     << "\",\"n\":" << problem.size() << ",\"pads\":" << problem.num_pads << ",\"makespan\":" << jsonNumber(s.makespan_s)
-     << ",\"cost\":" << jsonNumber(s.cost) << ",\"late\":" << s.num_late
-     << ",\"total_lateness_s\":" << jsonNumber(s.total_lateness_s) << ",\"lower_bound\":" << jsonNumber(s.lower_bound)
-     << ",\"gap\":" << jsonNumber(s.gap) << ",\"proven_optimal\":" << (s.proven_optimal ? "true" : "false")
-     << ",\"solve_time_s\":" << jsonNumber(s.solve_time_s) << ",\"late_ids\":[";
-  bool first = true;
+  namespace json = uam_vehicle_models::json;
+  json::Object late_ids = json::Object::array(), sequence = json::Object::array();
   for (const Assignment& a : s.assignments)
   {
-    if (a.status != Status::Late)
-      continue;
-    os << (first ? "" : ",") << '"' << jsonEscape(problem.arrivals[a.arrival_index].id) << '"';
-    first = false;
+    const std::string& id = problem.arrivals[a.arrival_index].id;
+    if (a.status == Status::Late)
+      late_ids.push_back(id);
+    sequence.push_back(id);
   }
-  os << "],\"sequence\":[";
-  for (size_t k = 0; k < s.assignments.size(); ++k)
-    os << (k ? "," : "") << '"' << jsonEscape(problem.arrivals[s.assignments[k].arrival_index].id) << '"';
-  os << "]}";
-  return os.str();
+  json::Object out;
+  out["method"] = s.method;
+  out["objective"] = toString(s.objective);
+  out["n"] = problem.size();
+  out["pads"] = problem.num_pads;
+  out["makespan"] = json::number(s.makespan_s);
+  out["cost"] = json::number(s.cost);
+  out["late"] = s.num_late;
+  out["total_lateness_s"] = json::number(s.total_lateness_s);
+  out["lower_bound"] = json::number(s.lower_bound);
+  out["gap"] = json::number(s.gap);
+  out["proven_optimal"] = s.proven_optimal;
+  out["solve_time_s"] = json::number(s.solve_time_s);
+  out["late_ids"] = std::move(late_ids);
+  out["sequence"] = std::move(sequence);
+  return json::line(out);
 }
 
 }  // namespace uam_scheduler

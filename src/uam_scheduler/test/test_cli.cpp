@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include <sys/wait.h>
 
 namespace
@@ -72,6 +74,18 @@ TEST(ScheduleCli, BadOptionsGiveOneLineAndExitCode2)
     EXPECT_NE(r.err.find(c.second), std::string::npos) << c.first << ": " << r.err;
     EXPECT_EQ(lastLine(r.out).rfind("{\"error\":\"", 0), 0u) << c.first << ": " << r.out;
   }
+}
+
+TEST(ScheduleCli, ErrorLineIsJsonForAFileNameWithQuoteBackslashNewlineAndTab)
+{
+  const std::string name = ::testing::TempDir() + "/no\"such\\file\nwith\ttab.csv";
+  const RunResult r = runSchedule("'" + name + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(lastLine(r.out))) << r.out;
+  const std::string message = j.at("error").get<std::string>();
+  // oneLine() turns the newline into "; "; quote, backslash and tab come back as they were.
+  EXPECT_NE(message.find("no\"such\\file; with\ttab.csv"), std::string::npos) << message;
 }
 
 TEST(ScheduleCli, TypedOptionsStillScheduleTheEmergentCase)

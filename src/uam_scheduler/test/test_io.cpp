@@ -1,7 +1,10 @@
 // CSV / OR-Library readers: clear errors naming the line or field; output formats.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "uam_scheduler/io.h"
 
@@ -74,6 +77,39 @@ TEST(Io, OutputsCarryTheContractFields)
   for (const char* key : { "\"makespan\":156", "\"solve_time_s\":", "\"method\":\"fcfs\"", "\"n\":2", "\"late\":1",
                            "\"cost\":156", "\"late_ids\":[\"b\"]" })
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+}
+
+TEST(Io, SummaryJsonKeepsQuotesBackslashesControlCharactersAndWritesNonFiniteAsNull)
+{
+  // Ids with a quote, a backslash, a newline and a tab; a NaN gap and an infinite bound.
+  const std::string odd_a = "a\"q\\b\nc", odd_b = "t\tb";
+  std::istringstream in("id,type,eta,earliest,latest\nx,winged,10,5,100\ny,wingless,20,5,30\n");
+  std::vector<Arrival> arrivals = readArrivalsCsv(in);
+  arrivals[0].id = odd_a;
+  arrivals[1].id = odd_b;
+  const Problem p = buildProblem(arrivals, SeparationRules{});
+  SolverOptions o;
+  o.method = Method::Fcfs;
+  Schedule s = solve(p, o);
+  s.gap = std::nan("");
+  s.lower_bound = INFINITY;
+  const std::string line = scheduleSummaryJson(p, s);
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  const nlohmann::json j = nlohmann::json::parse(line);
+  EXPECT_EQ(j.at("sequence"), nlohmann::json::array({ odd_a, odd_b }));
+  EXPECT_EQ(j.at("late_ids"), nlohmann::json::array({ odd_b }));  // 5 + 151 > 30
+  EXPECT_TRUE(j.at("gap").is_null());
+  EXPECT_TRUE(j.at("lower_bound").is_null());
+  EXPECT_DOUBLE_EQ(j.at("makespan").get<double>(), 156.0);
+  EXPECT_EQ(j.at("late").get<int>(), 1);
+  EXPECT_EQ(j.at("proven_optimal").get<bool>(), false);
+  std::vector<std::string> keys;
+  const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(line);
+  for (const auto& item : ordered.items())
+    keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{ "method", "objective", "n", "pads", "makespan", "cost", "late",
+                                              "total_lateness_s", "lower_bound", "gap", "proven_optimal",
+                                              "solve_time_s", "late_ids", "sequence" }));
 }
 
 TEST(Io, CsvAcceptsByteOrderMarkAndCrlf)

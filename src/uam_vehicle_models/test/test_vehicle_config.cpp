@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <uam_vehicle_models/vehicle.h>
@@ -224,12 +224,10 @@ std::string lastLine(const std::string& text) {
   return pos == std::string::npos ? trimmed : trimmed.substr(pos + 1);
 }
 
-/// Numeric value of "key": number in a flat JSON object; NaN if null, throws if absent.
+/// Numeric value of "key" in a JSON object; NaN if null, throws if absent or if the text is not JSON.
 double jsonNumber(const std::string& json, const std::string& key) {
-  const std::regex pattern("\"" + key + "\": (null|[-+0-9.eE]+)");
-  std::smatch match;
-  if (!std::regex_search(json, match, pattern)) throw std::runtime_error("key " + key + " missing in " + json);
-  return match[1] == "null" ? std::nan("") : std::stod(match[1]);
+  const nlohmann::json value = nlohmann::json::parse(json).at(key);
+  return value.is_null() ? std::nan("") : value.get<double>();
 }
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "uam_scheduler/io.h"
 
 #include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/json_util.h>
 #include <uam_vehicle_models/text_input.h>
 
 using namespace uam_scheduler;
@@ -62,14 +63,7 @@ CLI::Validator parsedBy(Parse parse, const std::string& name)
 
 void printJsonError(const std::string& message)
 {
-  std::string escaped;
-  for (char c : cli::oneLine(message))
-  {
-    if (c == '"' || c == '\\')
-      escaped += '\\';
-    escaped += c;
-  }
-  std::cout << "{\"error\":\"" << escaped << "\"}" << std::endl;
+  std::cout << uam_vehicle_models::json::line({ { "error", cli::oneLine(message) } }) << std::endl;
 }
 
 void applySeparation(const std::string& spec, SeparationRules& rules, bool& matrix_given)

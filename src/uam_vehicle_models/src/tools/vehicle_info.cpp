@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/json_util.h>
 #include <uam_vehicle_models/vehicle.h>
 
 namespace uvm = uam_vehicle_models;
@@ -30,35 +31,6 @@ struct Options {
   std::string config_dir = uvm::defaultConfigDir();
 };
 
-/// Ordered JSON object with numbers, strings and nulls.
-class JsonObject {
- public:
-  void number(const std::string& key, double value) {
-    if (!std::isfinite(value)) return null(key);
-    char buffer[64];
-    std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-    fields_.emplace_back(key, buffer);
-  }
-  void null(const std::string& key) { fields_.emplace_back(key, "null"); }
-  void string(const std::string& key, const std::string& value) {
-    std::string escaped = "\"";
-    for (char c : value) {
-      if (c == '"' || c == '\\') escaped += '\\';
-      escaped += c;
-    }
-    fields_.emplace_back(key, escaped + "\"");
-  }
-  std::string str() const {
-    std::ostringstream out;
-    out << "{";
-    for (size_t i = 0; i < fields_.size(); ++i) out << (i ? ", " : "") << "\"" << fields_[i].first << "\": " << fields_[i].second;
-    out << "}";
-    return out.str();
-  }
-
- private:
-  std::vector<std::pair<std::string, std::string>> fields_;
-};
 
 // ---- parts both vehicle types report (Model: MultirotorModel or TiltWingModel) ----
 
@@ -96,25 +68,25 @@ void printVerticalDescent(const VerticalDescent& descent) {
             << descent.time_500_to_5_s << " s (no accel/decel)\n";
 }
 
-void addVerticalDescentJson(const VerticalDescent& descent, JsonObject& json) {
-  json.number("max_descent_rate_mps", descent.rate_mps);
-  json.number("vertical_descent_time_500_to_5_s", descent.time_500_to_5_s);
+void addVerticalDescentJson(const VerticalDescent& descent, uvm::json::Object& json) {
+  json["max_descent_rate_mps"] = uvm::json::number(descent.rate_mps);
+  json["vertical_descent_time_500_to_5_s"] = uvm::json::number(descent.time_500_to_5_s);
 }
 
 /// Trim point (MultirotorLevelTrim or TiltWingCruiseTrim); angle_rad: pitch, or angle of attack.
 template <class Trim>
-void addTrimJson(const Trim& trim, double angle_rad, JsonObject& json) {
-  json.number("speed_mps", trim.speed_mps);
-  json.number("theta_deg", angle_rad * kRadToDeg);
-  json.number("thrust_N", trim.thrust_N);
-  json.number("power_W", trim.power_W);
-  json.number("induced_W", trim.induced_W);
-  json.number("parasite_W", trim.parasite_W);
+void addTrimJson(const Trim& trim, double angle_rad, uvm::json::Object& json) {
+  json["speed_mps"] = uvm::json::number(trim.speed_mps);
+  json["theta_deg"] = uvm::json::number(angle_rad * kRadToDeg);
+  json["thrust_N"] = uvm::json::number(trim.thrust_N);
+  json["power_W"] = uvm::json::number(trim.power_W);
+  json["induced_W"] = uvm::json::number(trim.induced_W);
+  json["parasite_W"] = uvm::json::number(trim.parasite_W);
 }
 
 // ---- per type ----
 
-void reportMultirotor(const uvm::MultirotorParams& params, const Options& options, JsonObject& json) {
+void reportMultirotor(const uvm::MultirotorParams& params, const Options& options, uvm::json::Object& json) {
   const uvm::MultirotorModel model(params);
   const auto [h, v] = operatingPoint(params, options);
   const uvm::MultirotorLevelTrim trim = model.levelTrim(v, h);
@@ -135,17 +107,17 @@ void reportMultirotor(const uvm::MultirotorParams& params, const Options& option
   printVerticalDescent(descent);
   std::cout << "minimum-power speed " << v_min_power << " m/s\n";
 
-  json.number("altitude_m", h);
-  json.number("hover_power_W", hover_W);
-  json.number("hover_induced_velocity_mps", v_hover);
+  json["altitude_m"] = uvm::json::number(h);
+  json["hover_power_W"] = uvm::json::number(hover_W);
+  json["hover_induced_velocity_mps"] = uvm::json::number(v_hover);
   addTrimJson(trim, trim.theta_rad, json);
-  json.number("max_level_speed_6deg_mps", vmax6);
-  json.number("max_level_speed_pitch_max_mps", vmax_pitch);
+  json["max_level_speed_6deg_mps"] = uvm::json::number(vmax6);
+  json["max_level_speed_pitch_max_mps"] = uvm::json::number(vmax_pitch);
   addVerticalDescentJson(descent, json);
-  json.number("min_power_speed_mps", v_min_power);
+  json["min_power_speed_mps"] = uvm::json::number(v_min_power);
 }
 
-void reportTiltWing(const uvm::TiltWingParams& params, const Options& options, JsonObject& json) {
+void reportTiltWing(const uvm::TiltWingParams& params, const Options& options, uvm::json::Object& json) {
   const uvm::TiltWingModel model(params);
   const auto [h, v] = operatingPoint(params, options);
   const uvm::TiltWingCruiseTrim trim = model.cruiseTrim(v, h);
@@ -163,17 +135,17 @@ void reportTiltWing(const uvm::TiltWingParams& params, const Options& options, J
             << " s, " << transition_m << " m\n";
   printVerticalDescent(descent);
 
-  json.number("altitude_m", h);
-  json.number("hover_power_W", hover_W);
+  json["altitude_m"] = uvm::json::number(h);
+  json["hover_power_W"] = uvm::json::number(hover_W);
   // theta_deg: angle of attack; induced_W: induced-drag power; parasite_W: zero-lift-drag power.
   addTrimJson(trim, trim.alpha_rad, json);
-  json.number("lift_coefficient", trim.lift_coefficient);
-  json.null("max_level_speed_6deg_mps");
-  json.null("max_level_speed_pitch_max_mps");
+  json["lift_coefficient"] = uvm::json::number(trim.lift_coefficient);
+  json["max_level_speed_6deg_mps"] = nullptr;
+  json["max_level_speed_pitch_max_mps"] = nullptr;
   addVerticalDescentJson(descent, json);
-  json.null("min_power_speed_mps");
-  json.number("transition_time_s", transition_s);
-  json.number("transition_distance_m", transition_m);
+  json["min_power_speed_mps"] = nullptr;
+  json["transition_time_s"] = uvm::json::number(transition_s);
+  json["transition_distance_m"] = uvm::json::number(transition_m);
 }
 
 }  // namespace
@@ -195,22 +167,22 @@ int main(int argc, char** argv) {
     const uvm::VehicleConfig config = uvm::loadVehicleConfig(options.vehicle, options.config_dir);
     std::cout << "vehicle " << config.name << " (" << config.type << ", " << uvm::vehicleClassName(config.vehicle_class)
               << ") from " << config.source << "\n";
-    JsonObject json;
-    json.string("vehicle", config.name);
-    json.string("type", config.type);
-    json.string("vehicle_class", uvm::vehicleClassName(config.vehicle_class));
-    json.number("mass_kg", uvm::mass_kg(config));
+    uvm::json::Object json;
+    json["vehicle"] = config.name;
+    json["type"] = config.type;
+    json["vehicle_class"] = uvm::vehicleClassName(config.vehicle_class);
+    json["mass_kg"] = uvm::json::number(uvm::mass_kg(config));
     if (config.isMultirotor()) reportMultirotor(config.multirotor(), options, json);
     else reportTiltWing(config.tiltWing(), options, json);
     if (config.battery) {
       const uvm::BatteryModel battery(*config.battery);
       std::cout << "battery: " << battery.nominalEnergy_J() / 3.6e6 << " kWh nominal, reserve SoC "
                 << config.battery->reserve_soc << "\n";
-      json.number("battery_energy_J", battery.nominalEnergy_J());
+      json["battery_energy_J"] = uvm::json::number(battery.nominalEnergy_J());
     } else {
-      json.null("battery_energy_J");
+      json["battery_energy_J"] = nullptr;
     }
-    std::cout << json.str() << std::endl;
+    std::cout << uvm::json::line(json) << std::endl;
     return 0;
   } catch (const std::exception& e) {
     return uvm::cli::reportError("uam_vehicle_info", e.what());
