@@ -42,7 +42,7 @@ target_compile_options(uam_sim_node PRIVATE -Wall -Wextra)
 
 # ---- CLI: rosrun uam_sim uam_traffic --scenario NAME [--output OUT.csv] ----
 add_executable(uam_traffic src/tools/generate_traffic.cpp)
-target_link_libraries(uam_traffic uam_sim_core ${uam_vehicle_models_LIBRARIES})
+target_link_libraries(uam_traffic uam_sim_core ${uam_vehicle_models_LIBRARIES} nlohmann_json::nlohmann_json)
 target_include_directories(uam_traffic PRIVATE include ${catkin_INCLUDE_DIRS})
 target_compile_options(uam_traffic PRIVATE -Wall -Wextra)
 

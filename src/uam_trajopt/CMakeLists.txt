@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp nav_msgs diagnostic_updater uam_msgs uam_vehicle_models)
 find_package(Eigen3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED ipopt)
 # src/ipopt_linear_solver.cpp hands MultifrontalLdl to Ipopt through the MA27 routines of Ipopt
@@ -49,9 +50,9 @@ target_link_libraries(uam_trajopt_node uam_trajopt_ros)
 
 # ---- CLIs (devel space: rosrun uam_trajopt <tool>) ----
 add_executable(uam_ocp_benchmark src/tools/uam_ocp_benchmark.cpp)
-target_link_libraries(uam_ocp_benchmark uam_trajopt_core)
+target_link_libraries(uam_ocp_benchmark uam_trajopt_core nlohmann_json::nlohmann_json)
 add_executable(uam_trajopt_cli src/tools/uam_trajopt_cli.cpp)
-target_link_libraries(uam_trajopt_cli uam_trajopt_core)
+target_link_libraries(uam_trajopt_cli uam_trajopt_core nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/json_util.h>
 #include <uam_vehicle_models/vehicle.h>
 
 #include "uam_sim/traffic.h"
@@ -39,9 +40,14 @@ int main(int argc, char** argv) {
     for (const auto& a : traffic) ++per_class[uam_sim::aircraftClassName(a.vehicle_class)];
     if (!output.empty()) uam_sim::writeTrafficCsv(output, traffic);
     else uam_sim::writeTrafficCsv("/dev/stdout", traffic);
-    std::cout << "{\"scenario\":\"" << s.name << "\",\"seed\":" << s.seed << ",\"arrivals\":" << traffic.size()
-              << ",\"winged\":" << per_class["winged"] << ",\"wingless\":" << per_class["wingless"]
-              << ",\"last_entry_s\":" << (traffic.empty() ? 0.0 : traffic.back().entry_time_s) << "}" << std::endl;
+    uam_vehicle_models::json::Object summary;
+    summary["scenario"] = s.name;
+    summary["seed"] = s.seed;
+    summary["arrivals"] = traffic.size();
+    summary["winged"] = per_class["winged"];
+    summary["wingless"] = per_class["wingless"];
+    summary["last_entry_s"] = uam_vehicle_models::json::number(traffic.empty() ? 0.0 : traffic.back().entry_time_s, 6);
+    std::cout << uam_vehicle_models::json::line(summary) << std::endl;
   } catch (const std::exception& e) {
     return cli::reportError("uam_traffic", e.what());
   }

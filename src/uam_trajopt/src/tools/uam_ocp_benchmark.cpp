@@ -5,10 +5,12 @@
 #include <uam_trajopt/standard_problems.h>
 
 #include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/json_util.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <string>
 
 int main(int argc, char** argv)
@@ -48,12 +50,20 @@ int main(int argc, char** argv)
   const double reint = sol.reintegration_error.size() ? sol.reintegration_error.lpNorm<Eigen::Infinity>() : 0.0;
   std::printf("problem %s: %s = %.8f (%s, %d iterations, %.3f s)\n", name.c_str(), sp.value_name.c_str(), value,
               uam_trajopt::toString(sol.status), sol.iterations, sol.solve_time_s);
-  std::printf(
-      "{\"problem\": \"%s\", \"nodes\": %d, \"hessian\": \"%s\", \"objective\": %.10g, \"value_name\": \"%s\", "
-      "\"value\": %.10g, \"solve_time_s\": %.6f, \"iterations\": %d, \"status\": \"%s\", \"ipopt_status\": \"%s\", "
-      "\"max_defect\": %.3g, \"reintegration_error\": %.3g}\n",
-      name.c_str(), intervals, options.hessian == uam_trajopt::HessianMode::Exact ? "exact" : "limited-memory",
-      sol.objective, sp.value_name.c_str(), value, sol.solve_time_s, sol.iterations,
-      uam_trajopt::toString(sol.status), sol.message.c_str(), sol.max_defect, reint);
+  namespace json = uam_vehicle_models::json;
+  json::Object summary;
+  summary["problem"] = name;
+  summary["nodes"] = intervals;
+  summary["hessian"] = options.hessian == uam_trajopt::HessianMode::Exact ? "exact" : "limited-memory";
+  summary["objective"] = json::number(sol.objective);
+  summary["value_name"] = sp.value_name;
+  summary["value"] = json::number(value);
+  summary["solve_time_s"] = json::number(sol.solve_time_s);
+  summary["iterations"] = sol.iterations;
+  summary["status"] = uam_trajopt::toString(sol.status);
+  summary["ipopt_status"] = sol.message;
+  summary["max_defect"] = json::number(sol.max_defect, 3);
+  summary["reintegration_error"] = json::number(reint, 3);
+  std::cout << json::line(summary) << std::endl;
   return sol.ok() ? 0 : 1;
 }

@@ -10,6 +10,7 @@
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/cli_util.h>
+#include <uam_vehicle_models/json_util.h>
 
 #include <cmath>
 #include <cstdio>
@@ -28,32 +29,6 @@ constexpr double kMaxDistance_m = 500000.0;
 constexpr double kMaxAltitude_m = 20000.0;
 constexpr double kMaxSpeed_mps = 200.0;
 
-std::string jsonNumber(double v)
-{
-  if (!std::isfinite(v))
-    return "null";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-std::string jsonEscape(const std::string& s)
-{
-  std::string o;
-  for (char c : s)
-  {
-    if (c == '"' || c == '\\')
-      o += '\\';
-    if (c == '\n')
-    {
-      o += "\\n";
-      continue;
-    }
-    o += c;
-  }
-  return o;
-}
 /// Plans, prints the phases, writes OUT.csv and the JSON line; 0 if optimal, 1 if not, 2 if OUT.csv fails.
 int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& options, const std::string& output,
         bool mesh_check, bool optimize_speed, double warm_resolve_dt)
@@ -103,32 +78,43 @@ int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& o
       csv << p.t << ',' << p.x << ',' << p.h << ',' << p.vx << ',' << p.vh << ',' << p.pitch << ',' << p.thrust << ','
           << p.power << ',' << uam_trajopt::phaseName(p.phase) << '\n';
   }
-  std::ostringstream js;
-  js << "{\"status\": \"" << uam_trajopt::toString(res.status) << "\", \"message\": \"" << jsonEscape(res.message)
-     << "\", \"vehicle\": \"" << jsonEscape(req.vehicle_type) << "\", \"conop\": " << req.conop
-     << ", \"fixed_pitch\": " << (req.fixed_pitch ? "true" : "false")
-     << ", \"time_to_arrival_s\": " << jsonNumber(req.time_to_arrival_s)
-     << ", \"energy_J\": " << jsonNumber(res.energy_J) << ", \"energy_kWh\": " << jsonNumber(res.energy_J / 3.6e6)
-     << ", \"solve_time_s\": " << jsonNumber(res.solve_time_s)
-     << ", \"rta_solve_time_s\": " << jsonNumber(res.rta_solve_time_s) << ", \"mesh_refinements\": " << res.mesh_refinements << ", \"iterations\": " << res.iterations
-     << ", \"tod_x\": " << jsonNumber(res.tod_x_m) << ", \"tod_time_s\": " << jsonNumber(res.tod_time_s)
-     << ", \"earliest_feasible_arrival_s\": " << jsonNumber(res.earliest_feasible_arrival_s)
-     << ", \"latest_feasible_arrival_s\": " << jsonNumber(res.latest_feasible_arrival_s)
-     << ", \"max_defect\": " << jsonNumber(res.max_defect)
-     << ", \"reintegration_error_distance_m\": " << jsonNumber(res.reintegration_error_distance_m)
-     << ", \"reintegration_error_altitude_m\": " << jsonNumber(res.reintegration_error_altitude_m)
-     << ", \"reintegrated_energy_J\": " << jsonNumber(res.reintegrated_energy_J)
-     << ", \"distance_m\": " << jsonNumber(res.distance_m) << ", \"cruise_speed_mps\": " << jsonNumber(res.cruise_speed_mps)
-     << ", \"range_m\": " << jsonNumber(res.profile.empty() ? 0.0 : res.profile.back().x)
-     << ", \"mesh_energy_change\": " << jsonNumber(mesh_change) << ", \"warm_resolve_status\": \"" << warm_status
-     << "\", \"warm_resolve_energy_J\": " << jsonNumber(warm_energy) << ", \"warm_resolve_time_s\": " << jsonNumber(warm_time)
-     << ", \"warm_resolve_iterations\": " << jsonNumber(warm_iterations) << ", \"phases\": [";
-  for (size_t i = 0; i < res.phases.size(); ++i)
-    js << (i ? ", " : "") << "{\"name\": \"" << uam_trajopt::phaseName(res.phases[i].phase)
-       << "\", \"duration_s\": " << jsonNumber(res.phases[i].duration_s)
-       << ", \"energy_J\": " << jsonNumber(res.phases[i].energy_J) << "}";
-  js << "]}";
-  std::cout << js.str() << std::endl;
+  namespace json = uam_vehicle_models::json;
+  json::Object summary;
+  summary["status"] = uam_trajopt::toString(res.status);
+  summary["message"] = res.message;
+  summary["vehicle"] = req.vehicle_type;
+  summary["conop"] = req.conop;
+  summary["fixed_pitch"] = req.fixed_pitch;
+  summary["time_to_arrival_s"] = json::number(req.time_to_arrival_s);
+  summary["energy_J"] = json::number(res.energy_J);
+  summary["energy_kWh"] = json::number(res.energy_J / 3.6e6);
+  summary["solve_time_s"] = json::number(res.solve_time_s);
+  summary["rta_solve_time_s"] = json::number(res.rta_solve_time_s);
+  summary["mesh_refinements"] = res.mesh_refinements;
+  summary["iterations"] = res.iterations;
+  summary["tod_x"] = json::number(res.tod_x_m);
+  summary["tod_time_s"] = json::number(res.tod_time_s);
+  summary["earliest_feasible_arrival_s"] = json::number(res.earliest_feasible_arrival_s);
+  summary["latest_feasible_arrival_s"] = json::number(res.latest_feasible_arrival_s);
+  summary["max_defect"] = json::number(res.max_defect);
+  summary["reintegration_error_distance_m"] = json::number(res.reintegration_error_distance_m);
+  summary["reintegration_error_altitude_m"] = json::number(res.reintegration_error_altitude_m);
+  summary["reintegrated_energy_J"] = json::number(res.reintegrated_energy_J);
+  summary["distance_m"] = json::number(res.distance_m);
+  summary["cruise_speed_mps"] = json::number(res.cruise_speed_mps);
+  summary["range_m"] = json::number(res.profile.empty() ? 0.0 : res.profile.back().x);
+  summary["mesh_energy_change"] = json::number(mesh_change);
+  summary["warm_resolve_status"] = warm_status;
+  summary["warm_resolve_energy_J"] = json::number(warm_energy);
+  summary["warm_resolve_time_s"] = json::number(warm_time);
+  summary["warm_resolve_iterations"] = json::number(warm_iterations);
+  json::Object phases = json::Object::array();
+  for (const auto& p : res.phases)
+    phases.push_back(json::Object{ { "name", uam_trajopt::phaseName(p.phase) },
+                                   { "duration_s", json::number(p.duration_s) },
+                                   { "energy_J", json::number(p.energy_J) } });
+  summary["phases"] = std::move(phases);
+  std::cout << json::line(summary) << std::endl;
   return res.status == uam_trajopt::PlanStatus::Optimal ? 0 : 1;
 }
 }  // namespace
