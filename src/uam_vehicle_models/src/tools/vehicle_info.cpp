@@ -3,13 +3,9 @@
 // Human-readable lines, then (last stdout line) one JSON object. Bad input: one line on stderr, exit 2.
 // Limits: speed in [0, 200] m/s, altitude in [0, 20000] m.
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/json_util.h>
