@@ -71,6 +71,8 @@ if(CATKIN_ENABLE_TESTING)
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
     UAM_SCHEDULE_EXE="$<TARGET_FILE:uam_schedule>")
   add_dependencies(test_uam_scheduler_core uam_schedule)
+  # run_command.h: the command-line test helper of uam_vehicle_models (sibling package in src/)
+  target_include_directories(test_uam_scheduler_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../uam_vehicle_models/test)
   catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp)
   target_link_libraries(test_scheduler_node_conversions uam_scheduler_ros)
   find_package(rostest REQUIRED)

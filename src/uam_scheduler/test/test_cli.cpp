@@ -9,42 +9,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run_command.h"  // uam_vehicle_models/test
+
 #include <sys/wait.h>
 
 namespace
 {
-struct RunResult
-{
-  int exit_code;
-  std::string out, err;
-};
+using uam_test::lastLine;
+using uam_test::RunResult;
 
 RunResult runSchedule(const std::string& args)
 {
-  const std::string err_file = ::testing::TempDir() + "/uam_schedule_err.txt";
-  const std::string command = std::string(UAM_SCHEDULE_EXE) + " " + args + " 2>" + err_file;
-  RunResult result{ -1, "", "" };
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe)
-    return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe))
-    result.out += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  std::stringstream ss;
-  ss << err.rdbuf();
-  result.err = ss.str();
-  return result;
-}
-
-std::string lastLine(std::string text)
-{
-  while (!text.empty() && text.back() == '\n')
-    text.pop_back();
-  const size_t pos = text.rfind('\n');
-  return pos == std::string::npos ? text : text.substr(pos + 1);
+  return uam_test::runCommand(UAM_SCHEDULE_EXE, args, ::testing::TempDir() + "/uam_schedule_err.txt");
 }
 
 const std::string kEmergent = std::string(UAM_TEST_DATA_DIR) + "/emergent_12.csv";

@@ -34,6 +34,23 @@ def wait_for_connections(pub, sub, timeout_s=5.0):
         rospy.sleep(0.05)
 
 
+def rta_link(aircraft_id):
+    """A /uam/rta publisher and a /uam/trajectories subscriber keeping the trajectories of one aircraft:
+    (received list, event set on each one, subscriber, publisher), connected."""
+    received = []
+    got = threading.Event()
+
+    def on_trajectory(msg):
+        if msg.aircraft_id == aircraft_id:
+            received.append(msg)
+            got.set()
+
+    sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
+    pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
+    wait_for_connections(pub, sub)
+    return received, got, sub, pub
+
+
 class TrajoptServiceTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -117,17 +134,7 @@ class TrajoptServiceTest(unittest.TestCase):
     def test_rta_with_nan_bearing_publishes_no_trajectory(self):
         """An RTA whose state has a NaN bearing is answered by no trajectory (the node logs it); the
         next good RTA of the same aircraft is planned."""
-        received = []
-        got = threading.Event()
-
-        def on_trajectory(msg):
-            if msg.aircraft_id == "RTA4":
-                received.append(msg)
-                got.set()
-
-        sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
-        pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
-        wait_for_connections(pub, sub)
+        received, got, sub, pub = rta_link("RTA4")
         base = rospy.Time.now()
         pub.publish(rta_assignment("RTA4", base, base + rospy.Duration(1200.0), bearing_rad=float("nan")))
         pub.publish(rta_assignment("RTA4", base, base + rospy.Duration(1250.0), bearing_rad=float("inf")))
@@ -199,17 +206,7 @@ class TrajoptServiceTest(unittest.TestCase):
     def test_unchanged_arrival_is_not_planned_again(self):
         """The scheduler answers every ETA update, mostly with the same RTA: an RTA whose arrival time
         equals the one already planned (within 0.5 s) gives no new trajectory; a changed one does."""
-        received = []
-        got = threading.Event()
-
-        def on_trajectory(msg):
-            if msg.aircraft_id == "RTA3":
-                received.append(msg)
-                got.set()
-
-        sub = rospy.Subscriber("/uam/trajectories", Trajectory4D, on_trajectory)
-        pub = rospy.Publisher("/uam/rta", RtaAssignment, queue_size=10)
-        wait_for_connections(pub, sub)
+        received, got, sub, pub = rta_link("RTA3")
         base = rospy.Time.now()
         pub.publish(rta_assignment("RTA3", base, base + rospy.Duration(1200.0)))
         self.assertTrue(got.wait(120.0), "no Trajectory4D for the first RTA")

@@ -16,6 +16,7 @@
 #include <uam_vehicle_models/vehicle.h>
 
 #include "test_helpers.h"
+#include "run_command.h"
 
 namespace uvm = uam_vehicle_models;
 
@@ -195,33 +196,11 @@ TEST(VehicleConfig, ClassNames) {
 // ---- CLI ----
 
 namespace {
-struct RunResult {
-  int exit_code;
-  std::string out, err;
-};
+using uam_test::lastLine;
+using uam_test::RunResult;
 
 RunResult runCli(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/uvm_cli_err.txt";
-  const std::string command = std::string(UAM_VEHICLE_INFO_EXE) + " " + args + " 2>" + err_file;
-  RunResult result{-1, "", ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) result.out += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  std::stringstream ss;
-  ss << err.rdbuf();
-  result.err = ss.str();
-  return result;
-}
-
-std::string lastLine(const std::string& text) {
-  std::string trimmed = text;
-  while (!trimmed.empty() && trimmed.back() == '\n') trimmed.pop_back();
-  const size_t pos = trimmed.rfind('\n');
-  return pos == std::string::npos ? trimmed : trimmed.substr(pos + 1);
+  return uam_test::runCommand(UAM_VEHICLE_INFO_EXE, args, ::testing::TempDir() + "/uvm_cli_err.txt");
 }
 
 /// Numeric value of "key" in a JSON object; NaN if null, throws if absent or if the text is not JSON.
