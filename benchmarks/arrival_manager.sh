@@ -7,14 +7,8 @@
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 here="$(cd "$(dirname "$0")" && pwd)"
-root="$(dirname "$here")"
-bin="${ARRIVAL_MANAGER_BENCH_BIN:-}"
-if [[ -z "$bin" ]]; then
-  for d in "$root"/devel/lib/uam_scheduler "$root"/devel_*/lib/uam_scheduler; do
-    [[ -x "$d/arrival_manager_bench" ]] && bin="$d/arrival_manager_bench" && break
-  done
-fi
-[[ -n "$bin" ]] || { echo "arrival_manager_bench not built (catkin_make first)" >&2; exit 1; }
+source "$here/find_binary.sh"
+bin="$(find_binary uam_scheduler arrival_manager_bench "${ARRIVAL_MANAGER_BENCH_BIN:-}")" || exit 1
 # Targets: an answer within two batch periods of the node (0.1 s) in the median, within 0.5 s at the 99th
 # percentile; peak memory under 512 MiB.
 TARGET_MEDIAN_S=0.1

@@ -8,17 +8,11 @@
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 here="$(cd "$(dirname "$0")" && pwd)"
-root="$(dirname "$here")"
 [[ $# -gt 0 ]] || { echo "usage: benchmarks/orlib_airland.sh DIR [orlib_bench options] (DIR: the OR-Library airland1..13 files)" >&2; exit 2; }
 dir="$1"
 shift
-bin="${ORLIB_BENCH_BIN:-}"
-if [[ -z "$bin" ]]; then
-  for d in "$root"/devel/lib/uam_scheduler "$root"/devel_*/lib/uam_scheduler; do
-    [[ -x "$d/orlib_bench" ]] && bin="$d/orlib_bench" && break
-  done
-fi
-[[ -n "$bin" ]] || { echo "orlib_bench not built (catkin_make first)" >&2; exit 1; }
+source "$here/find_binary.sh"
+bin="$(find_binary uam_scheduler orlib_bench "${ORLIB_BENCH_BIN:-}")" || exit 1
 mkdir -p "$here/results"
 "$bin" "$dir" --published "$here/orlib_airland_published.csv" --out "$here/results/orlib_airland.md" \
   --time-limit-small 60 --time-limit-large 10 "$@"

@@ -6,14 +6,8 @@
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 here="$(cd "$(dirname "$0")" && pwd)"
-root="$(dirname "$here")"
-bin="${SCHEDULER_BENCH_BIN:-}"
-if [[ -z "$bin" ]]; then
-  for d in "$root"/devel/lib/uam_scheduler "$root"/devel_*/lib/uam_scheduler; do
-    [[ -x "$d/scheduler_bench" ]] && bin="$d/scheduler_bench" && break
-  done
-fi
-[[ -n "$bin" ]] || { echo "scheduler_bench not built (catkin_make first)" >&2; exit 1; }
+source "$here/find_binary.sh"
+bin="$(find_binary uam_scheduler scheduler_bench "${SCHEDULER_BENCH_BIN:-}")" || exit 1
 out="$here/results"
 mkdir -p "$out"
 "$bin" "$out" "$@"
