@@ -28,9 +28,22 @@ catkin_package(
 add_library(uam_trajopt_core
   src/ocp.cpp
   src/standard_problems.cpp
+  src/flight_types.cpp
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
+  src/planner_pipeline.cpp
+  src/arrival/arrival_registry.cpp
+  src/arrival/multirotor_arrival.cpp
+  src/arrival/multirotor_mission.cpp
+  src/arrival/tiltwing_arrival.cpp
+  src/conops/conop_registry.cpp
+  src/conops/conop0_free.cpp
+  src/conops/conop1_descent_absorbs.cpp
+  src/conops/conop2_fixed_tod.cpp
+  src/conops/conop3_cruise_absorbs.cpp
+  src/conops/conop4_hover_absorbs.cpp
+  src/conops/conop5_split.cpp
   src/multifrontal_ldl.cpp
   src/ipopt_linear_solver.cpp
   src/worker_pool.cpp

@@ -1,4 +1,4 @@
-// Multirotor phases (docs/vehicle_models.md) and the delay-absorption CONOPs 0-5 of docs/conops.md.
+// Multirotor phases (docs/vehicle_models.md) and the kit the CONOP builders (src/conops/) assemble with.
 #include <uam_trajopt/multirotor_ocp.h>
 
 #include <uam_vehicle_models/atmosphere.h>
@@ -42,48 +42,15 @@ void putRow(double* row, const um::MultirotorScalar& s)
   row[8] = s.d_induced_velocity;
 }
 
-/// What a multirotor phase of a CONOP allows (its model: reducedShape()).
-enum class PhaseShape
-{
-  Free,          ///< every state free within the vehicle bounds
-  LevelFixed,    ///< constant altitude, constant speed (Steady)
-  LevelFree,     ///< constant altitude, free speed (Level)
-  Hover,         ///< stationary (Steady at speed 0)
-  Vertical       ///< vertical descent above the pad (Vertical)
-};
-
-struct PhaseBuild
-{
-  FlightPhase kind;
-  PhaseShape shape;
-  int intervals;
-  double speed_mps = 0.0;        ///< LevelFixed speed
-  double altitude_m = 0.0;       ///< level / hover altitude
-  double x_m = 0.0;              ///< Hover / Vertical position
-  double speed_max_mps = 0.0;    ///< V_x bound [m/s]; 0 = the vehicle's max ground speed
-  double duration_lower = 1.0, duration_upper = 1e4;
-  double guess_duration = 100.0;
-  Eigen::Vector4d guess_start = Eigen::Vector4d::Zero(), guess_end = Eigen::Vector4d::Zero();
-};
-
-PhaseBuild phaseBuild(FlightPhase kind, PhaseShape shape, int intervals)
-{
-  PhaseBuild b;
-  b.kind = kind;
-  b.shape = shape;
-  b.intervals = intervals;
-  return b;
-}
-
-MultirotorPhaseShape reducedShape(PhaseShape shape)
+MultirotorPhaseShape reducedShape(MultirotorSegment shape)
 {
   switch (shape)
   {
-    case PhaseShape::Free: return MultirotorPhaseShape::Free;
-    case PhaseShape::LevelFixed:
-    case PhaseShape::Hover: return MultirotorPhaseShape::Steady;
-    case PhaseShape::LevelFree: return MultirotorPhaseShape::Level;
-    case PhaseShape::Vertical: return MultirotorPhaseShape::Vertical;
+    case MultirotorSegment::Free: return MultirotorPhaseShape::Free;
+    case MultirotorSegment::LevelFixed:
+    case MultirotorSegment::Hover: return MultirotorPhaseShape::Steady;
+    case MultirotorSegment::LevelFree: return MultirotorPhaseShape::Level;
+    case MultirotorSegment::Vertical: return MultirotorPhaseShape::Vertical;
   }
   return MultirotorPhaseShape::Free;
 }
@@ -186,10 +153,17 @@ void guessPoint(const um::MultirotorModel& m, const Eigen::Vector4d& s0, const E
   z << m.inducedVelocity(c(1), y(kVx), y(kVh), c(0), std::max(0.0, y(kH))).value;
 }
 
+/// A phase and its (reduced) dynamics, which also map its points to the output quantities.
+struct MultirotorPhase
+{
+  PhaseSpec spec;
+  std::shared_ptr<const ReducedMultirotorDynamics> dynamics;
+};
+
 /// Bounds, scales and guess of a phase, written for the full docs/vehicle_models.md point and then
 /// restricted to the phase's shape.
-PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const PhaseBuild& b, int intervals,
-                    double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
+MultirotorPhase makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const MultirotorPhaseBuild& b,
+                          int intervals, double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
 {
   const um::MultirotorParams& p = model->params();
   const double weight = model->weight_N();
@@ -266,7 +240,7 @@ PhaseSpec makePhase(const std::shared_ptr<const um::MultirotorModel>& model, con
     u = pick(uf, us, 6);
     z = pick(zf, zs, 8);
   };
-  return ph;
+  return {ph, reduced};
 }
 
 /// Fastest steady VRS-safe glide that loses `drop_m` over `distance_m` [m/s], at most `v_max`:
@@ -307,18 +281,18 @@ void fixQuantity(PhaseSpec& ph, End end, int q, double value)
 
 /// Chain phases (x, h, V_x, V_h continuous: linked where both phases carry them, else the
 /// carrying side fixed to the other's constant), start and end conditions, RTA or min-time.
-FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, const std::vector<PhaseBuild>& builds,
+FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, const std::vector<MultirotorPhaseBuild>& builds,
                    const Eigen::Vector4d& start, const Eigen::Vector4d& end, bool end_x_free, OcpObjective objective,
                    double time_to_arrival_s, double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
 {
   FlightOcp f;
   for (size_t i = 0; i < builds.size(); ++i)
   {
-    const bool steady = builds[i].shape == PhaseShape::Hover || builds[i].shape == PhaseShape::LevelFixed;
+    const bool steady = builds[i].shape == MultirotorSegment::Hover || builds[i].shape == MultirotorSegment::LevelFixed;
     const int intervals = steady ? (i < mesh.fixed.size() ? mesh.fixed[i] : 1)  // x linear: exact
                                  : mesh.intervalsFor(builds[i].guess_duration, i);
-    f.problem.phases.push_back(makePhase(model, builds[i], intervals, x_max_m, pitch_max_rad, mesh));
-    f.kinds.push_back(builds[i].kind);
+    const MultirotorPhase phase = makePhase(model, builds[i], intervals, x_max_m, pitch_max_rad, mesh);
+    f.addPhase(phase.spec, builds[i].kind, phase.dynamics);
     if (f.tod_phase < 0 && builds[i].kind == FlightPhase::Descent)
       f.tod_phase = static_cast<int>(i);
   }
@@ -591,161 +565,171 @@ void ReducedMultirotorDynamics::alongTrackAltitude(const Eigen::VectorXd& state,
   h_m = ih >= 0 ? state(ih) : constants_[1];
 }
 
-int MeshSizes::intervalsFor(double duration_s, size_t phase) const
-{
-  if (phase < fixed.size())
-    return fixed[phase];
-  const int n = static_cast<int>(std::ceil(duration_s / std::max(1e-3, target_interval_s)));
-  return std::max(min_intervals, std::min(max_intervals, n));
-}
-
 double MultirotorMission::fixedTodDistance() const
 {
   return (initial_altitude_m - final_altitude_m) / std::tan(tod_glide_angle_rad);
 }
 
-FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
-                               Conop conop, OcpObjective objective, double time_to_arrival_s, const MeshSizes& mesh)
+std::string MultirotorConopCheck::levelCruiseRule() const
 {
-  const double D = m.distance_m, h0 = m.initial_altitude_m, hf = m.final_altitude_m, V0 = m.initial_speed_mps;
-  const double Vn = m.nominal_speed_mps;
-  const double d3 = std::min(m.fixedTodDistance(), D);
-  const double T = objective == OcpObjective::Energy
-                       ? time_to_arrival_s
-                       : D / std::max(1.0, Vn) + m.vertical_descent_s + m.transition_s + 60.0;
-  const double Tmax = objective == OcpObjective::Energy ? time_to_arrival_s : 1e5;
-  const Eigen::Vector4d start(0.0, h0, V0, 0.0), end(D, hf, 0.0, 0.0);
-  std::vector<PhaseBuild> b;
-  auto cruise = [&](PhaseShape shape, double x_end, double v_end, double duration) {
-    PhaseBuild c = phaseBuild(FlightPhase::Cruise, shape, 0);
-    c.speed_mps = V0;
-    c.altitude_m = h0;
-    c.duration_upper = Tmax;
-    c.guess_duration = duration;
-    c.guess_start = start;
-    c.guess_end = Eigen::Vector4d(x_end, h0, v_end, 0.0);
-    return c;
-  };
-  auto freeDescent = [&](double x_tod, double v_tod, double duration) {
-    PhaseBuild d = phaseBuild(FlightPhase::Descent, PhaseShape::Free, 0);
-    d.duration_upper = Tmax;
-    d.guess_duration = duration;
-    d.guess_start = Eigen::Vector4d(x_tod, h0, v_tod, 0.0);
-    d.guess_end = end;
-    return d;
-  };
-  auto verticalDescent = [&]() {
-    PhaseBuild d = phaseBuild(FlightPhase::Descent, PhaseShape::Vertical, 0);
-    d.x_m = D;
-    d.duration_lower = d.duration_upper = d.guess_duration = m.vertical_descent_s;
-    d.guess_start = Eigen::Vector4d(D, h0, 0.0, 0.0);
-    d.guess_end = end;
-    return d;
-  };
-  // hover above the pad at altitude_m for a free duration (>= 0)
-  auto padHover = [&](double altitude_m, double duration) {
-    PhaseBuild hv = phaseBuild(FlightPhase::Hover, PhaseShape::Hover, 0);
-    hv.altitude_m = altitude_m;
-    hv.x_m = D;
-    hv.duration_lower = 0.0;
-    hv.duration_upper = Tmax;
-    hv.guess_duration = std::max(0.0, duration);
-    hv.guess_start = hv.guess_end = Eigen::Vector4d(D, altitude_m, 0.0, 0.0);
-    return hv;
-  };
+  if (fixed_pitch && mission.initial_speed_mps > model.maxLevelSpeed(mission.pitch_max_rad, mission.initial_altitude_m))
+    return "initial_speed above the maximum level speed with the fixed-pitch bound";
+  return "";
+}
+
+std::string MultirotorConopCheck::fixedTodRules() const
+{
+  const std::string level = levelCruiseRule();
+  if (!level.empty())
+    return level;
+  if (mission.distance_m <= mission.fixedTodDistance())
+    return "distance_to_go shorter than the 3 deg TOD distance " + std::to_string(mission.fixedTodDistance()) + " m";
+  return "";
+}
+
+MultirotorConopKit::MultirotorConopKit(std::shared_ptr<const um::MultirotorModel> model,
+                                       const MultirotorMission& mission, OcpObjective objective,
+                                       double time_to_arrival_s, const MeshSizes& mesh)
+  : model_(std::move(model)), mission_(mission), objective_(objective), time_to_arrival_s_(time_to_arrival_s),
+    mesh_(mesh)
+{
+  const MultirotorMission& m = mission_;
+  total_s_ = objective == OcpObjective::Energy ? time_to_arrival_s
+                                               : m.distance_m / std::max(1.0, m.nominal_speed_mps) +
+                                                     m.vertical_descent_s + m.transition_s + 60.0;
+  duration_max_s_ = objective == OcpObjective::Energy ? time_to_arrival_s : 1e5;
+}
+
+double MultirotorConopKit::fixedTodDistance_m() const
+{
+  return std::min(mission_.fixedTodDistance(), mission_.distance_m);
+}
+
+double MultirotorConopKit::cruiseToFixedTodTime_s() const
+{
+  return (mission_.distance_m - fixedTodDistance_m()) / std::max(1.0, mission_.initial_speed_mps);
+}
+
+void MultirotorConopKit::addCruise(MultirotorSegment shape, double x_end_m, double v_end_mps, double duration_s)
+{
+  const double h0 = mission_.initial_altitude_m, V0 = mission_.initial_speed_mps;
+  MultirotorPhaseBuild c;
+  c.kind = FlightPhase::Cruise;
+  c.shape = shape;
+  c.speed_mps = V0;
+  c.altitude_m = h0;
+  c.duration_upper = duration_max_s_;
+  c.guess_duration = duration_s;
+  c.guess_start = Eigen::Vector4d(0.0, h0, V0, 0.0);
+  c.guess_end = Eigen::Vector4d(x_end_m, h0, v_end_mps, 0.0);
+  add(c);
+}
+
+void MultirotorConopKit::addFreeDescent(double x_tod_m, double v_tod_mps, double duration_s)
+{
+  MultirotorPhaseBuild d;
+  d.kind = FlightPhase::Descent;
+  d.shape = MultirotorSegment::Free;
+  d.duration_upper = duration_max_s_;
+  d.guess_duration = duration_s;
+  d.guess_start = Eigen::Vector4d(x_tod_m, mission_.initial_altitude_m, v_tod_mps, 0.0);
+  d.guess_end = Eigen::Vector4d(mission_.distance_m, mission_.final_altitude_m, 0.0, 0.0);
+  add(d);
+}
+
+void MultirotorConopKit::addVerticalDescent()
+{
+  const double D = mission_.distance_m;
+  MultirotorPhaseBuild d;
+  d.kind = FlightPhase::Descent;
+  d.shape = MultirotorSegment::Vertical;
+  d.x_m = D;
+  d.duration_lower = d.duration_upper = d.guess_duration = mission_.vertical_descent_s;
+  d.guess_start = Eigen::Vector4d(D, mission_.initial_altitude_m, 0.0, 0.0);
+  d.guess_end = Eigen::Vector4d(D, mission_.final_altitude_m, 0.0, 0.0);
+  add(d);
+}
+
+void MultirotorConopKit::addPadHover(double altitude_m, double duration_s)
+{
+  const double D = mission_.distance_m;
+  MultirotorPhaseBuild hv;
+  hv.kind = FlightPhase::Hover;
+  hv.shape = MultirotorSegment::Hover;
+  hv.altitude_m = altitude_m;
+  hv.x_m = D;
+  hv.duration_lower = 0.0;
+  hv.duration_upper = duration_max_s_;
+  hv.guess_duration = std::max(0.0, duration_s);
+  hv.guess_start = hv.guess_end = Eigen::Vector4d(D, altitude_m, 0.0, 0.0);
+  add(hv);
+}
+
+void MultirotorConopKit::addCruiseThenFreeDescent(MultirotorSegment shape)
+{
+  const double x_tod = mission_.distance_m - fixedTodDistance_m(), t_cruise = cruiseToFixedTodTime_s();
+  addCruise(shape, x_tod, mission_.initial_speed_mps, t_cruise);
+  addFreeDescent(x_tod, mission_.initial_speed_mps, std::max(60.0, total_s_ - t_cruise));
+}
+
+void MultirotorConopKit::addFixedTodDescent(double available_s)
+{
   // A descent from a fixed TOD cannot climb (V sin(alpha) <= 0), and the fastest steady glide over
   // the fixed distance (glideSpeed: about 10 m/s for the EHang) absorbs only so much time; the rest
   // is spent stopped or sinking slowly. So the descent may arrive early and hold over the fix until
   // the RTA, a hover phase of free duration >= 0: the delay the glide does not absorb is then a phase
   // duration, not a stop that Ipopt has to move across the descent's mesh (CONOP 2 at 25-30 min:
   // 200-300 RTA-solve iterations without it, about 20 with). Guess: that glide, then the hover for
-  // the rest of the `available` seconds (RTA solves only).
-  auto fixedTodDescent = [&](double available) {
-    const double glide = std::min(available, std::max(60.0, d3 / glideSpeed(*model, h0 - hf, d3, V0)));
-    b.push_back(freeDescent(D - d3, V0, glide));
-    if (objective == OcpObjective::Energy)
-      b.push_back(padHover(hf, available - glide));
-  };
-  const double t_cruise_tod = (D - d3) / std::max(1.0, V0);
-  // CONOP 5: nominal cruise and descent times at V_nom, from which the delay is split equally
-  const double t_nc = (D - d3) / std::max(1.0, Vn), t_nd = d3 / std::max(1.0, Vn);
-  switch (conop)
-  {
-    case Conop::Free:
-    case Conop::DescentAbsorbs:
-    {
-      const PhaseShape shape = conop == Conop::Free ? PhaseShape::Free : PhaseShape::LevelFixed;
-      b.push_back(cruise(shape, D - d3, V0, t_cruise_tod));
-      b.push_back(freeDescent(D - d3, V0, std::max(60.0, T - t_cruise_tod)));
-      break;
-    }
-    case Conop::FixedTod:
-    {
-      b.push_back(cruise(PhaseShape::LevelFixed, D - d3, V0, t_cruise_tod));
-      fixedTodDescent(std::max(60.0, T - t_cruise_tod));
-      break;
-    }
-    case Conop::CruiseAbsorbs:
-    {
-      b.push_back(cruise(PhaseShape::LevelFree, D, 0.0, std::max(60.0, T - m.vertical_descent_s)));
-      b.push_back(verticalDescent());
-      break;
-    }
-    case Conop::HoverAbsorbs:
-    {
-      const double x_dec = std::max(0.0, D - 0.5 * V0 * m.transition_s);
-      b.push_back(cruise(PhaseShape::LevelFixed, x_dec, V0, x_dec / std::max(1.0, V0)));
-      PhaseBuild tr = phaseBuild(FlightPhase::Transition, PhaseShape::LevelFree, 0);
-      tr.altitude_m = h0;
-      tr.duration_lower = tr.duration_upper = tr.guess_duration = m.transition_s;
-      tr.guess_start = Eigen::Vector4d(x_dec, h0, V0, 0.0);
-      tr.guess_end = Eigen::Vector4d(D, h0, 0.0, 0.0);
-      b.push_back(tr);
-      b.push_back(padHover(h0, T - b[0].guess_duration - m.transition_s - m.vertical_descent_s));
-      b.push_back(verticalDescent());
-      break;
-    }
-    case Conop::Split:
-    {
-      const double delay_half = 0.5 * (T - t_nc - t_nd);
-      b.push_back(cruise(PhaseShape::LevelFree, D - d3, V0, std::max(10.0, t_nc + delay_half)));
-      fixedTodDescent(std::max(60.0, t_nd + delay_half));
-      break;
-    }
-  }
-  // CONOPs with a fixed TOD: the cruise ends there
+  // the rest of the available seconds (RTA solves only).
+  const MultirotorMission& m = mission_;
+  const double d3 = fixedTodDistance_m();
+  const double glide = std::min(
+      available_s,
+      std::max(60.0, d3 / glideSpeed(*model_, m.initial_altitude_m - m.final_altitude_m, d3, m.initial_speed_mps)));
+  addFreeDescent(m.distance_m - d3, m.initial_speed_mps, glide);
+  if (objective_ == OcpObjective::Energy)
+    addPadHover(m.final_altitude_m, available_s - glide);
+}
+
+FlightOcp MultirotorConopKit::assemble() const
+{
+  const MultirotorMission& m = mission_;
   // an aircraft already flying faster than the model's max ground speed (up to VMO) may keep that speed
-  const um::MultirotorParams& p = model->params();
-  for (auto& phase : b)
-    phase.speed_max_mps = std::max(std::min(p.ground_speed_max_mps, p.vmo_mps), V0);
-  FlightOcp f = assemble(model, b, start, end, false, objective, time_to_arrival_s, D, m.pitch_max_rad, mesh);
-  if (conop == Conop::FixedTod || conop == Conop::Split)
-    fixQuantity(f.problem.phases[0], End::Final, kX, D - d3);
-  if (conop == Conop::CruiseAbsorbs || conop == Conop::HoverAbsorbs)
-  {
-    // cruise (CONOP 3) / transition (CONOP 4) ends stopped above the vertiport
-    PhaseSpec& c = f.problem.phases[conop == Conop::CruiseAbsorbs ? 0 : 1];
-    fixQuantity(c, End::Final, kX, D);
-    fixQuantity(c, End::Final, kVx, 0.0);
-  }
-  if (conop == Conop::Split)
-  {
-    // equal split of the delay: (T_c - t_nc) - (T_d + T_hover - t_nd) = 0
-    LinearEventConstraint split;
-    split.terms = {{0, EndpointKind::Duration, 0, 1.0}};
-    for (size_t i = 1; i < f.problem.phases.size(); ++i)
-      split.terms.push_back({static_cast<int>(i), EndpointKind::Duration, 0, -1.0});
-    split.lower = split.upper = t_nc - t_nd;
-    split.scale = std::max(1.0, T);
-    f.problem.events.push_back(split);
-  }
-  return f;
+  const um::MultirotorParams& p = model_->params();
+  std::vector<MultirotorPhaseBuild> builds = phases_;
+  for (auto& phase : builds)
+    phase.speed_max_mps = std::max(std::min(p.ground_speed_max_mps, p.vmo_mps), m.initial_speed_mps);
+  const Eigen::Vector4d start(0.0, m.initial_altitude_m, m.initial_speed_mps, 0.0),
+      end(m.distance_m, m.final_altitude_m, 0.0, 0.0);
+  return uam_trajopt::assemble(model_, builds, start, end, false, objective_, time_to_arrival_s_, m.distance_m,
+                               m.pitch_max_rad, mesh_);
+}
+
+void MultirotorConopKit::fixFinal(FlightOcp& ocp, int phase, MultirotorKinematic q, double value)
+{
+  fixQuantity(ocp.problem.phases.at(phase), End::Final, static_cast<int>(q), value);
+}
+
+void MultirotorConopKit::stopAboveVertiport(FlightOcp& ocp, int phase, const MultirotorMission& mission)
+{
+  fixFinal(ocp, phase, MultirotorKinematic::AlongTrack, mission.distance_m);
+  fixFinal(ocp, phase, MultirotorKinematic::GroundSpeed, 0.0);
+}
+
+FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
+                               const ConopBuilder& conop, OcpObjective objective, double time_to_arrival_s,
+                               const MeshSizes& mesh)
+{
+  MultirotorConopKit kit(std::move(model), m, objective, time_to_arrival_s, mesh);
+  return conop.build(kit);
 }
 
 FlightOcp buildVerticalDescent(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
                                OcpObjective objective, double duration_s, const MeshSizes& mesh)
 {
-  PhaseBuild d = phaseBuild(FlightPhase::Descent, PhaseShape::Vertical, 0);
+  MultirotorPhaseBuild d;
+  d.kind = FlightPhase::Descent;
+  d.shape = MultirotorSegment::Vertical;
   d.x_m = 0.0;
   const double t_guess = duration_s > 0 ? duration_s
                                         : 1.2 * (m.initial_altitude_m - m.final_altitude_m) /
@@ -772,17 +756,17 @@ FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> m
   const double x1 = 0.5 * cruise_speed_mps * accel_guess;
   const double t_cruise = std::max(1.0, duration_s - 2.0 * accel_guess);
   const double x2 = x1 + cruise_speed_mps * t_cruise;
-  std::vector<PhaseBuild> b(3);
-  b[0] = phaseBuild(FlightPhase::Cruise, PhaseShape::LevelFree, 0);
+  std::vector<MultirotorPhaseBuild> b(3);
+  b[0].shape = MultirotorSegment::LevelFree;
   b[0].guess_start = start;
   b[0].guess_end = Eigen::Vector4d(x1, altitude_m, cruise_speed_mps, 0.0);
   b[0].guess_duration = accel_guess;
-  b[1] = phaseBuild(FlightPhase::Cruise, PhaseShape::LevelFixed, 0);
+  b[1].shape = MultirotorSegment::LevelFixed;
   b[1].speed_mps = cruise_speed_mps;
   b[1].guess_start = b[0].guess_end;
   b[1].guess_end = Eigen::Vector4d(x2, altitude_m, cruise_speed_mps, 0.0);
   b[1].guess_duration = t_cruise;
-  b[2] = phaseBuild(FlightPhase::Cruise, PhaseShape::LevelFree, 0);
+  b[2].shape = MultirotorSegment::LevelFree;
   b[2].guess_start = b[1].guess_end;
   b[2].guess_end = Eigen::Vector4d(x2 + x1, altitude_m, end_speed_mps, 0.0);
   b[2].guess_duration = accel_guess;

@@ -258,14 +258,13 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   // braking above hf, whose velocity error an open-loop hover integrates for the rest of the delay
   const double t_desc_guess = std::max(t_desc, t_total - t_cruise - t_tr);
   FlightOcp f;
-  f.kinds = {FlightPhase::Cruise, FlightPhase::Transition, FlightPhase::Hover, FlightPhase::Descent};
   f.tod_phase = 3;
   const double hover_power = model->hoverPower(h0);
 
   // 1. cruise
   PhaseSpec c;
-  c.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Cruise, h0, D), "cruise",
-               mesh.intervalsFor(t_cruise, 0));
+  const auto cruise = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Cruise, h0, D);
+  c.initialize(cruise, "cruise", mesh.intervalsFor(t_cruise, 0));
   c.state_lower << 0.0, p.cruise_speed_min_mps;
   c.state_upper << D, std::min(p.cruise_speed_max_mps, p.vmo_mps);
   c.initial_state_lower << 0.0, V0;
@@ -285,12 +284,12 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   c.control_scale << 0.1, std::max(1.0, trim.thrust_N);
   c.path_scale << W, hover_power, 1.0, 1.0;
   c.duration_scale = t_cruise;
-  f.problem.phases.push_back(c);
+  f.addPhase(c, FlightPhase::Cruise, cruise);
 
   // 2. transition (the drag-only deceleration is fast at first: a finer mesh)
   PhaseSpec t;
-  t.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Transition, h0, D), "transition",
-               std::max(40, mesh.intervalsFor(t_tr, 1)));
+  const auto transition = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Transition, h0, D);
+  t.initialize(transition, "transition", std::max(40, mesh.intervalsFor(t_tr, 1)));
   t.state_lower << 0.0, 0.0;
   t.state_upper << D, p.vmo_mps;
   t.final_state_lower << D, p.transition_end_speed_mps;
@@ -311,12 +310,12 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   t.guess_duration = t_tr;
   t.state_scale << std::max(1000.0, D), 50.0;
   t.duration_scale = std::max(1.0, t_tr);
-  f.problem.phases.push_back(t);
+  f.addPhase(t, FlightPhase::Transition, transition);
 
   // 3. hover above the vertiport
   PhaseSpec hv;
-  hv.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Hover, h0, D), "hover",
-                mesh.fixed.size() > 2 ? mesh.fixed[2] : 3);
+  const auto hover = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Hover, h0, D);
+  hv.initialize(hover, "hover", mesh.fixed.size() > 2 ? mesh.fixed[2] : 3);
   hv.guess_initial_state << D;
   hv.guess_final_state << D;
   hv.duration_lower = 0.0;
@@ -324,14 +323,15 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   hv.guess_duration = std::max(0.0, t_total - t_cruise - t_tr - t_desc_guess);
   hv.state_scale << std::max(1000.0, D);
   hv.duration_scale = std::max(10.0, hv.guess_duration);
-  f.problem.phases.push_back(hv);
+  f.addPhase(hv, FlightPhase::Hover, hover);
 
   // 4. vertical descent h0 -> hf, hover to hover; thrust is a state driven by its rate, whose
   // regularization makes a rate of 1 % of the weight per second cost 1 % of hover power
   const double thrust_rate_weight = 0.01 * hover_power / std::pow(0.01 * W, 2);
   PhaseSpec d;
-  d.initialize(std::make_shared<TiltWingPhaseDynamics>(model, FlightPhase::Descent, h0, D, thrust_rate_weight),
-               "descent", mesh.intervalsFor(t_desc_guess, 3));
+  const auto descent =
+      std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Descent, h0, D, thrust_rate_weight);
+  d.initialize(descent, "descent", mesh.intervalsFor(t_desc_guess, 3));
   d.state_lower << std::min(p.altitude_min_m, hf), -p.descent_rate_max_mps, 0.05 * W;
   d.state_upper << p.altitude_max_m, p.climb_rate_max_mps, p.thrust_max_N;
   d.initial_state_lower << h0, 0.0, 0.05 * W;
@@ -356,7 +356,7 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   d.control_scale << 0.01 * W;
   d.path_scale << 0.3, hover_power;
   d.duration_scale = t_desc_guess;
-  f.problem.phases.push_back(d);
+  f.addPhase(d, FlightPhase::Descent, descent);
 
   f.problem.linkages = {{0, {0, 1}, {}}, {1, {0}, {}}};
   LinearEventConstraint total;

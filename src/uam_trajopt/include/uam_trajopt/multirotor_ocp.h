@@ -1,12 +1,18 @@
 /// @file multirotor_ocp.h
-/// @brief Multirotor (EHang 184, DJI Phantom 4) phases and the CONOP 0-5 problems of docs/conops.md.
+/// @brief Multirotor (EHang 184, DJI Phantom 4) phases and the kit the CONOP builders of docs/conops.md
+/// (conop.h, src/conops/) assemble their problems with.
 #pragma once
 
+#include <uam_trajopt/conop.h>
+#include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
-#include <uam_trajopt/trajectory_planner.h>
 #include <uam_vehicle_models/multirotor.h>
 
+#include <Eigen/Dense>
+
+#include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace uam_trajopt
@@ -132,37 +138,115 @@ struct MultirotorMission
   double fixedTodDistance() const;
 };
 
-enum class OcpObjective
+/// What a multirotor phase of a CONOP allows (each maps to a MultirotorPhaseShape).
+enum class MultirotorSegment
 {
-  Energy,       ///< minimum energy, sum of durations = time_to_arrival
-  MinimumTime   ///< earliest arrival (sum of durations minimized)
+  Free,        ///< every state free within the vehicle bounds (Free)
+  LevelFixed,  ///< constant altitude, constant speed (Steady)
+  LevelFree,   ///< constant altitude, free speed (Level)
+  Hover,       ///< stationary (Steady at speed 0)
+  Vertical     ///< vertical descent above the pad (Vertical)
 };
 
-/// A multiphase problem plus what each phase is.
-struct FlightOcp
+/// Kinematic quantities of the multirotor state, by their index in [x, h, V_x, V_h].
+enum class MultirotorKinematic : int
 {
-  OcpProblem problem;
-  std::vector<FlightPhase> kinds;  ///< per phase
-  int tod_phase = -1;              ///< index of the phase starting at the top of descent
+  AlongTrack = 0,
+  Altitude = 1,
+  GroundSpeed = 2,
+  VerticalSpeed = 3
 };
 
-/// Mesh of a flight problem: each phase gets about duration / target_interval_s intervals.
-struct MeshSizes
+/// One phase of a multirotor CONOP before assembly: kind, segment, held values, bounds and the end
+/// points of its initial guess (a smooth kinematic plan flown by inverse dynamics).
+struct MultirotorPhaseBuild
 {
-  double target_interval_s = 15.0;  ///< aimed-at interval length [s]
-  int min_intervals = 6;
-  int max_intervals = 150;
-  std::vector<int> fixed;  ///< if sized like the phases: intervals per phase (warm starts)
-  /// Rate regularization weights [W/(rad/s)^2] and [W/(N/s)^2] (0 = derive from hover power:
-  /// a rate of 0.02 rad/s, or 1 % of the weight per second, costs 2 % of hover power).
-  double pitch_rate_weight = 0.0;
-  double thrust_rate_weight = 0.0;
-  int intervalsFor(double duration_s, size_t phase) const;
+  FlightPhase kind = FlightPhase::Cruise;
+  MultirotorSegment shape = MultirotorSegment::Free;
+  double speed_mps = 0.0;        ///< LevelFixed speed [m/s]
+  double altitude_m = 0.0;       ///< level / hover altitude [m]
+  double x_m = 0.0;              ///< Hover / Vertical along-track position [m]
+  double speed_max_mps = 0.0;    ///< V_x bound [m/s]; 0 = the vehicle's max ground speed
+  double duration_lower = 1.0, duration_upper = 1e4;  ///< [s]
+  double guess_duration = 100.0;                      ///< [s]
+  /// Guessed [x, h, V_x, V_h] at the start and the end of the phase [m, m, m/s, m/s].
+  Eigen::Vector4d guess_start = Eigen::Vector4d::Zero(), guess_end = Eigen::Vector4d::Zero();
 };
 
-/// CONOP problem of docs/conops.md (phases, bounds, linkages, RTA event, initial guess from trim).
+/// What a ConopBuilder's BAD_REQUEST rules see: the vehicle and the resolved mission.
+struct MultirotorConopCheck
+{
+  const uam_vehicle_models::MultirotorModel& model;
+  const MultirotorMission& mission;
+  bool fixed_pitch;  ///< the fixed-pitch (+-pitch_max_fixed_deg) variant
+  /// A CONOP starting in level cruise at the initial speed: with fixed pitch that speed must not
+  /// exceed the maximum level speed at the pitch bound. Empty if it does not.
+  std::string levelCruiseRule() const;
+  /// A CONOP cruising level to the fixed top of descent: levelCruiseRule(), then the distance to go
+  /// must exceed the glide distance MultirotorMission::fixedTodDistance(). Empty if both hold.
+  std::string fixedTodRules() const;
+};
+
+/// Assembles one multirotor CONOP problem (docs/conops.md): the builder adds its phases in flight
+/// order, assemble() chains them (x, h, V_x, V_h continuous), fixes the start and the fix, and adds
+/// the RTA event (Energy) or the minimum-time objective; the builder then adds its own constraints.
+class MultirotorConopKit
+{
+public:
+  /// @param time_to_arrival_s the RTA [s] (Energy; ignored for MinimumTime)
+  MultirotorConopKit(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model, const MultirotorMission& mission,
+                     OcpObjective objective, double time_to_arrival_s, const MeshSizes& mesh);
+  const MultirotorMission& mission() const { return mission_; }
+  const uam_vehicle_models::MultirotorModel& model() const { return *model_; }
+  OcpObjective objective() const { return objective_; }
+  /// Total flight time to guess with [s]: the RTA (Energy), else a guess of the earliest arrival.
+  double totalTime_s() const { return total_s_; }
+  /// Upper bound of every free phase duration [s].
+  double durationMax_s() const { return duration_max_s_; }
+  /// Along-track distance of the fixed top of descent before the fix, at most the distance [m].
+  double fixedTodDistance_m() const;
+  /// Time of a cruise at the initial speed to the fixed top of descent [s].
+  double cruiseToFixedTodTime_s() const;
+
+  /// Append a phase.
+  void add(const MultirotorPhaseBuild& phase) { phases_.push_back(phase); }
+  /// Cruise at the initial altitude from the start to (x_end, v_end), guessed to last duration_s.
+  void addCruise(MultirotorSegment shape, double x_end_m, double v_end_mps, double duration_s);
+  /// Free descent from (x_tod, h0, v_tod) to the fix, guessed to last duration_s.
+  void addFreeDescent(double x_tod_m, double v_tod_mps, double duration_s);
+  /// Vertical descent above the pad, lasting MultirotorMission::vertical_descent_s.
+  void addVerticalDescent();
+  /// Hover above the pad at altitude_m for a free duration (>= 0), guessed duration_s.
+  void addPadHover(double altitude_m, double duration_s);
+  /// Cruise in `shape` to the fixed top of descent's guessed position, then a free descent
+  /// (CONOPs 0 and 1).
+  void addCruiseThenFreeDescent(MultirotorSegment shape);
+  /// Descent from the fixed top of descent (its along-track position fixed by the builder), then, for
+  /// RTA solves, a hover over the fix of free duration absorbing what the glide does not; `available_s`
+  /// is the time for both.
+  void addFixedTodDescent(double available_s);
+  const std::vector<MultirotorPhaseBuild>& phases() const { return phases_; }
+  /// The problem of the phases added so far.
+  FlightOcp assemble() const;
+
+  /// Fix quantity q at the end of phase `phase` of an assembled problem (if the phase carries it).
+  static void fixFinal(FlightOcp& ocp, int phase, MultirotorKinematic q, double value);
+  /// Phase `phase` ends stopped above the vertiport (x = distance, V_x = 0).
+  static void stopAboveVertiport(FlightOcp& ocp, int phase, const MultirotorMission& mission);
+
+private:
+  std::shared_ptr<const uam_vehicle_models::MultirotorModel> model_;
+  MultirotorMission mission_;
+  OcpObjective objective_;
+  double time_to_arrival_s_, total_s_, duration_max_s_;
+  MeshSizes mesh_;
+  std::vector<MultirotorPhaseBuild> phases_;
+};
+
+/// CONOP problem of docs/conops.md (phases, bounds, linkages, RTA event, initial guess from trim):
+/// `conop` built on a MultirotorConopKit.
 FlightOcp buildMultirotorConop(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
-                               const MultirotorMission& mission, Conop conop, OcpObjective objective,
+                               const MultirotorMission& mission, const ConopBuilder& conop, OcpObjective objective,
                                double time_to_arrival_s, const MeshSizes& mesh);
 
 /// Vertical descent h0 -> hf from hover to hover above the pad; fixed duration (Energy) or

@@ -4,9 +4,8 @@
 /// vertical descent; the RTA is on the end of the descent.
 #pragma once
 
-#include <uam_trajopt/multirotor_ocp.h>
+#include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
-#include <uam_trajopt/trajectory_planner.h>
 #include <uam_vehicle_models/tiltwing.h>
 
 #include <memory>

@@ -1,9 +1,12 @@
 /// @file trajectory_planner.h
 /// @brief Energy-optimal arrival with an RTA (docs/conops.md): request/result types and the planner
-/// that builds the multiphase OCP of a vehicle and CONOP, solves it and post-processes it.
+/// that builds the multiphase OCP of a vehicle and CONOP, solves it and post-processes it. The vehicle
+/// types (arrival_model.h) and the CONOPs (conop.h) are registries in PlannerOptions.
 /// ROS-free; the node and the CLI are thin wrappers around TrajectoryPlanner::plan().
 #pragma once
 
+#include <uam_trajopt/conop.h>
+#include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
 
 #include <cstdint>
@@ -28,29 +31,6 @@ enum class PlanStatus : std::uint8_t
 };
 const char* toString(PlanStatus status);
 
-/// Flight phase kind; values equal uam_msgs/Trajectory4DPoint PHASE_*.
-enum class FlightPhase : std::uint8_t
-{
-  Cruise = 1,
-  Transition = 2,
-  Hover = 3,
-  Descent = 4
-};
-/// "cruise", "transition", "hover", "descent".
-const char* phaseName(FlightPhase phase);
-
-/// Delay-absorption concepts of docs/conops.md (multirotor).
-enum class Conop : int
-{
-  Free = 0,            ///< cruise and descent free (relaxation of all others)
-  DescentAbsorbs = 1,  ///< nominal level cruise, free TOD, delay in the descent
-  FixedTod = 2,        ///< nominal level cruise to the 3 deg TOD, free descent
-  CruiseAbsorbs = 3,   ///< free-speed level cruise to the vertiport, min-energy vertical descent
-  HoverAbsorbs = 4,    ///< nominal cruise, hover at the TOD, min-energy vertical descent
-  Split = 5            ///< 3 deg TOD, delay split equally between cruise and descent
-};
-constexpr int kNumConops = 6;
-
 /// Tilt-wing cruise modes (OptimizeTrajectory CRUISE_*).
 enum class CruiseMode : int
 {
@@ -62,7 +42,7 @@ enum class CruiseMode : int
 struct TrajectoryRequest
 {
   std::string vehicle_type = "ehang184";
-  int conop = 0;
+  int conop = 0;  ///< CONOP number (PlannerOptions::conops); multirotor arrivals only
   double distance_m = 0.0;          ///< along-track distance to the vertiport [m]; 0 = default
   double initial_altitude_m = 0.0;  ///< [m]; 0 = default cruise altitude
   double initial_speed_mps = 0.0;   ///< start ground speed [m/s]; 0 = nominal cruise speed
@@ -93,8 +73,16 @@ inline SolverOptions exactHessian()
   return o;
 }
 
+class ArrivalModelRegistry;
+/// A registry holding the built-in arrival models (multirotor, tiltwing; arrival_model.h), shared, immutable.
+std::shared_ptr<const ArrivalModelRegistry> builtinArrivalModels();
+
 struct PlannerOptions
 {
+  /// CONOPs by number (conop.h): requests naming another CONOP are BAD_REQUEST.
+  std::shared_ptr<const ConopRegistry> conops = builtinConops();
+  /// Arrival models by vehicle type (arrival_model.h): a vehicle of another type is UNKNOWN_VEHICLE.
+  std::shared_ptr<const ArrivalModelRegistry> arrival_models = builtinArrivalModels();
   std::string config_dir;  ///< directory with vehicles/; empty = uam_vehicle_models::defaultConfigDir()
   /// Mesh: each phase gets about duration / (target_interval_s / mesh_factor) Hermite-Simpson
   /// intervals, clamped to [min_intervals, max_intervals] * mesh_factor.
@@ -132,26 +120,6 @@ struct PlannerOptions
   double refine_split_fraction = 0.1;
 };
 
-/// One output sample (SI; t from the start, x along-track from the start).
-struct ProfilePoint
-{
-  double t = 0.0, x = 0.0, h = 0.0, vx = 0.0, vh = 0.0;
-  double pitch = 0.0;   ///< rotor pitch / wing tilt control [rad]
-  double thrust = 0.0;  ///< [N]
-  double power = 0.0;   ///< [W]
-  double energy = 0.0;  ///< since the start [J]
-  FlightPhase phase = FlightPhase::Cruise;
-  bool collocation = false;  ///< a collocation point (else a fixed-step sample)
-};
-
-struct PhaseSummary
-{
-  FlightPhase phase = FlightPhase::Cruise;
-  double start_time_s = 0.0;
-  double duration_s = 0.0;
-  double energy_J = 0.0;
-};
-
 struct TrajectoryResult
 {
   PlanStatus status = PlanStatus::SolverFailed;
@@ -184,24 +152,6 @@ struct TrajectoryResult
   double phaseDuration(FlightPhase phase) const;
 };
 
-/// Implemented by phase dynamics whose state vector is not [x, h, V_x, V_h, ...] (tilt-wing):
-/// maps a collocation point to the common output quantities.
-class ProfileMapper
-{
-public:
-  virtual ~ProfileMapper() = default;
-  /// Fill pt.x, h, vx, vh, pitch, thrust, power from point w = [x; u; z] and outputs out = [f; g; L].
-  virtual void toProfile(const double* w, const double* out, ProfilePoint& pt) const = 0;
-  /// Along-track position of collocation point `point` of a phase solution [m].
-  virtual double alongTrack(const PhaseSolution& phase, int point) const = 0;
-  /// Along-track position and altitude of a (re-integrated) state of this phase [m].
-  virtual void alongTrackAltitude(const Eigen::VectorXd& state, double& x_m, double& h_m) const = 0;
-  /// False if the phase's states do not include the along-track position (it is a constant).
-  virtual bool carriesAlongTrack() const { return true; }
-  /// False if the phase's states do not include the altitude (it is a constant).
-  virtual bool carriesAltitude() const { return true; }
-};
-
 /// Builds and solves the arrival OCPs. Thread-safe: plan() may run concurrently.
 class TrajectoryPlanner
 {
@@ -227,8 +177,8 @@ private:
 
 /// Nonsense check of a request at the boundary (shared by the node, the service and the CLI):
 /// NaN/Inf in any float field, negative distance/altitude/speed/time, distance_to_go outside
-/// [options.min_distance_to_go_m, options.max_distance_to_go_m] (0 = vehicle default), unknown
-/// CONOP or cruise mode, start_time_s + time_to_arrival_s outside [0, kMaxClockTime_s].
+/// [options.min_distance_to_go_m, options.max_distance_to_go_m] (0 = vehicle default), a CONOP
+/// not in options.conops (the message lists the registered ones), unknown cruise mode, start_time_s + time_to_arrival_s outside [0, kMaxClockTime_s].
 /// Empty when fine, else a message naming the field (and the limit).
 std::string validateRequest(const TrajectoryRequest& request, const PlannerOptions& options = PlannerOptions());
 

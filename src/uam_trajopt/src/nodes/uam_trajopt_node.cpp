@@ -69,8 +69,10 @@ public:
     nh_private_.param("default_conop", default_conop_, kDefaultConop);
     nh_private_.param("fixed_pitch", fixed_pitch_, false);
     nh_private_.param("frame_id", frame_id_, std::string("vertiport"));
-    if (default_conop_ < 0 || default_conop_ >= kNumConops)
-      throw std::invalid_argument("~default_conop must be one of 0..5, got " + std::to_string(default_conop_));
+    const ConopRegistry& conops = *planner_->options().conops;
+    if (!conops.find(default_conop_))
+      throw std::invalid_argument("~default_conop must be one of the registered CONOPs (" + conops.listing() +
+                                  "), got " + std::to_string(default_conop_));
     const int rta_queue =
         checkedParam(nh_private_, "rta_queue_size", 1000, [](int v) { return v >= 1; }, "must be >= 1");
 
@@ -543,7 +545,7 @@ private:
   /// CONOP 1 (nominal level cruise, delay absorbed by the descent): the conventional arrival
   /// profile. CONOP 0, the free relaxation, climbs far above the cruise altitude at late RTAs
   /// (README "Vehicle problems").
-  static constexpr int kDefaultConop = static_cast<int>(Conop::DescentAbsorbs);
+  static constexpr int kDefaultConop = 1;
   int default_conop_ = kDefaultConop;
   bool fixed_pitch_ = false;
   std::string frame_id_;

@@ -6,7 +6,8 @@
 //   [--mission] [--optimize-speed] [--max-refinements N] [--refine-split F]
 // OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object. Exit 0 optimal,
 // 1 not optimal, 2 bad input (one line on stderr). Limits: times in [0, 86400] s, distance in
-// [0, 500000] m, altitudes in [0, 20000] m, speeds in [0, 200] m/s, --conop 0..5.
+// [0, 500000] m, altitudes in [0, 20000] m, speeds in [0, 200] m/s, --conop a registered CONOP
+// (uam_trajopt::builtinConops(): 0..5).
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/cli_util.h>
@@ -124,7 +125,7 @@ int main(int argc, char** argv)
   uam_trajopt::TrajectoryRequest req;
   req.vehicle_type.clear();
   uam_trajopt::PlannerOptions options;
-  std::string output, cruise_mode, hessian, derivative_test;
+  std::string output, cruise_mode, hessian, derivative_test, coarser_mesh_start;
   std::vector<std::string> ipopt_options;
   bool mesh_check = false, optimize_speed = false, verbose = false;
   double warm_resolve_dt = 0.0;
@@ -133,9 +134,11 @@ int main(int argc, char** argv)
                "The last stdout line is one JSON object; exit 0 if optimal, 1 if not, 2 on bad input.",
                "uam_trajopt_cli");
   app.add_option("--vehicle", req.vehicle_type, "vehicle name (config/vehicles/NAME.yaml)")->required();
-  app.add_option("--conop", req.conop, "concept of operations 1..5 (multirotor), 0 (vahana, phantom4)")
+  const std::shared_ptr<const uam_trajopt::ConopRegistry> conops = uam_trajopt::builtinConops();
+  app.add_option("--conop", req.conop,
+                 "concept of operations (multirotor; vahana and phantom4 ignore it): " + conops->listing())
       ->required()
-      ->check(cli::integerRange(0, 5));
+      ->check(CLI::IsMember(conops->numbers()));
   app.add_option("--time-to-arrival", req.time_to_arrival_s, "RTA minus start time [s]; phantom4: mission duration")
       ->required()
       ->check(cli::finiteRange(0.0, kMaxTime_s, "s"));
@@ -178,6 +181,9 @@ int main(int argc, char** argv)
   app.add_option("--coarse-factor", options.coarse_mesh_factor, "coarse first-solve mesh multiplier [-]")
       ->check(cli::finiteRange(0.01, 100.0))
       ->capture_default_str();
+  app.add_option("--coarser-mesh-start", coarser_mesh_start,
+                 "start of a solve on a refined mesh: primal-dual (multipliers carried) | primal")
+      ->check(CLI::IsMember({ "primal-dual", "primal" }));
   app.add_flag("--verbose", verbose, "Ipopt print level 5");
   app.add_flag("--mission", req.fixed_duration_mission, "fixed-duration mission (phantom4)");
   app.add_flag("--optimize-speed", optimize_speed, "NLopt search of the best cruise speed (with --mission)");
@@ -196,6 +202,10 @@ int main(int argc, char** argv)
     options.solver.hessian = uam_trajopt::HessianMode::Exact;
   else if (hessian == "limited-memory")
     options.solver.hessian = uam_trajopt::HessianMode::LimitedMemory;
+  if (coarser_mesh_start == "primal")
+    options.solver.coarser_mesh_start = uam_trajopt::CoarserMeshStart::Primal;
+  else if (coarser_mesh_start == "primal-dual")
+    options.solver.coarser_mesh_start = uam_trajopt::CoarserMeshStart::PrimalDual;
   if (!derivative_test.empty())
   {
     options.solver.derivative_test = derivative_test;

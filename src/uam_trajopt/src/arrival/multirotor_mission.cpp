@@ -1,0 +1,64 @@
+// Fixed-duration multirotor mission (docs/vehicle_models.md): a mission, not an arrival: no RTA, so no
+// feasibility window, warm start or mesh refinement; the planner solves it once.
+#include "multirotor_mission.h"
+
+#include <uam_trajopt/multirotor_ocp.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace uam_trajopt
+{
+namespace um = uam_vehicle_models;
+namespace
+{
+/// Speed at both ends of the mission [m/s].
+constexpr double kMissionEndSpeed_mps = 0.1;
+
+class MultirotorMissionProblem : public ArrivalProblem
+{
+public:
+  MultirotorMissionProblem(const um::VehicleConfig& cfg, const TrajectoryRequest& r)
+    : params_(cfg.multirotor()), model_(std::make_shared<um::MultirotorModel>(params_)),
+      altitude_m_(r.initial_altitude_m > 0 ? r.initial_altitude_m : params_.default_cruise_altitude_m),
+      speed_mps_(r.cruise_speed_mps > 0 ? r.cruise_speed_mps : params_.cruise_speed_mps)
+  {
+  }
+
+  void describe(TrajectoryResult& res) const override
+  {
+    res.initial_altitude_m = res.final_altitude_m = altitude_m_;
+    res.cruise_speed_mps = speed_mps_;
+  }
+  std::string badRequest() const override
+  {
+    const double vmax = std::min(params_.ground_speed_max_mps, params_.vmo_mps);
+    if (speed_mps_ <= kMissionEndSpeed_mps || speed_mps_ > vmax)
+      return "cruise_speed " + std::to_string(speed_mps_) + " m/s outside (0.1, " + std::to_string(vmax) + "]";
+    if (altitude_m_ > params_.altitude_max_m)
+      return "initial_altitude above the vehicle's altitude bound";
+    return "";
+  }
+  std::string cacheKey() const override { return ""; }
+  bool hasArrivalTime() const override { return false; }
+  double arrivalLowerBound_s() const override { return 0.0; }
+  FlightOcp build(OcpObjective, double duration_s, const MeshSizes& mesh) const override
+  {
+    return buildConstantSpeedMission(model_, altitude_m_, kMissionEndSpeed_mps, speed_mps_, duration_s, mesh);
+  }
+  double fixAlongTrack_m() const override { return std::numeric_limits<double>::quiet_NaN(); }
+  double fixAltitude_m() const override { return altitude_m_; }
+
+private:
+  um::MultirotorParams params_;
+  std::shared_ptr<const um::MultirotorModel> model_;
+  double altitude_m_, speed_mps_;
+};
+}  // namespace
+
+std::unique_ptr<ArrivalProblem> resolveMultirotorMission(const um::VehicleConfig& vehicle,
+                                                         const TrajectoryRequest& request)
+{
+  return std::make_unique<MultirotorMissionProblem>(vehicle, request);
+}
+}  // namespace uam_trajopt

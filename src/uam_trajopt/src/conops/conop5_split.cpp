@@ -1,0 +1,44 @@
+// CONOP 5 of docs/conops.md: 3 deg top of descent, the delay split equally between cruise and descent.
+#include <uam_trajopt/conop.h>
+#include <uam_trajopt/multirotor_ocp.h>
+
+#include <algorithm>
+
+namespace uam_trajopt
+{
+namespace
+{
+class SplitConop : public ConopBuilder
+{
+public:
+  int number() const override { return 5; }
+  std::string name() const override { return "split"; }
+  std::string summary() const override { return "3 deg TOD, delay split equally between cruise and descent"; }
+  std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
+  bool earliestArrivalFirst() const override { return true; }
+  FlightOcp build(MultirotorConopKit& kit) const override
+  {
+    const MultirotorMission& m = kit.mission();
+    const double d3 = kit.fixedTodDistance_m(), T = kit.totalTime_s(), x_tod = m.distance_m - d3;
+    // nominal cruise and descent times at V_nom, from which the delay is split equally
+    const double t_nc = x_tod / std::max(1.0, m.nominal_speed_mps), t_nd = d3 / std::max(1.0, m.nominal_speed_mps);
+    const double delay_half = 0.5 * (T - t_nc - t_nd);
+    kit.addCruise(MultirotorSegment::LevelFree, x_tod, m.initial_speed_mps, std::max(10.0, t_nc + delay_half));
+    kit.addFixedTodDescent(std::max(60.0, t_nd + delay_half));
+    FlightOcp f = kit.assemble();
+    MultirotorConopKit::fixFinal(f, 0, MultirotorKinematic::AlongTrack, x_tod);
+    // equal split of the delay: (T_c - t_nc) - (T_d + T_hover - t_nd) = 0
+    LinearEventConstraint split;
+    split.terms = {{0, EndpointKind::Duration, 0, 1.0}};
+    for (size_t i = 1; i < f.problem.phases.size(); ++i)
+      split.terms.push_back({static_cast<int>(i), EndpointKind::Duration, 0, -1.0});
+    split.lower = split.upper = t_nc - t_nd;
+    split.scale = std::max(1.0, T);
+    f.problem.events.push_back(split);
+    return f;
+  }
+};
+}  // namespace
+
+std::shared_ptr<const ConopBuilder> splitConop() { return std::make_shared<SplitConop>(); }
+}  // namespace uam_trajopt
