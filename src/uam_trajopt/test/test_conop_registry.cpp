@@ -1,6 +1,8 @@
-// CONOPs by registration (conop.h): the built-in table, unknown numbers, and a toy CONOP registered
-// here through the public registry and planned by TrajectoryPlanner like a built-in one.
+// CONOPs and vehicle types by registration (conop.h, arrival_model.h): the built-in tables, unknown
+// numbers and types, and a toy CONOP registered here through the public registry and planned by
+// TrajectoryPlanner like a built-in one.
 #include <gtest/gtest.h>
+#include <uam_trajopt/arrival_model.h>
 #include <uam_trajopt/conop.h>
 #include <uam_trajopt/multirotor_ocp.h>
 #include <uam_trajopt/trajectory_planner.h>
@@ -141,5 +143,21 @@ TEST(ConopRegistry, ToyConopPlansThroughThePlanner)
   EXPECT_GE(toy.energy_J, free.energy_J * (1.0 - 1e-3));
   EXPECT_LE(toy.energy_J, cruise_absorbs.energy_J * (1.0 + 1e-3));
   EXPECT_NEAR(toy.phases[2].duration_s, cruise_absorbs.phases[1].duration_s, 1e-6);
+}
+
+TEST(ArrivalModelRegistry, BuiltinTypesAndAVehicleTypeWithoutModelIsUnknownVehicle)
+{
+  const std::shared_ptr<const ArrivalModelRegistry> models = builtinArrivalModels();
+  EXPECT_EQ(models->listing(), "multirotor, tiltwing");
+  ASSERT_NE(models->find("multirotor"), nullptr);
+  EXPECT_EQ(models->find("multirotor")->type(), "multirotor");
+  EXPECT_EQ(models->find("no_such_type"), nullptr);
+
+  PlannerOptions options;
+  options.arrival_models = std::make_shared<ArrivalModelRegistry>();  // no model at all
+  const TrajectoryResult res = TrajectoryPlanner(options).plan(ehang(1, 1500));
+  EXPECT_EQ(res.status, PlanStatus::UnknownVehicle);
+  EXPECT_NE(res.message.find("'multirotor'"), std::string::npos) << res.message;
+  EXPECT_EQ(res.iterations, 0);
 }
 }  // namespace
