@@ -2,7 +2,7 @@
 #   make deps    install every Debian package the project needs (root; apt-get update only if one is missing)
 #   make build   catkin_make with Debian's /usr/bin/python3
 #   make test    deps + build + every gtest and rostest; last line "N passed, N failed"
-#   make run     deps + build + the default scenario (SCENARIO=emergent|expanded)
+#   make run     deps + build + one scenario (SCENARIO=emergent by default; any config/scenarios/<name>.yaml)
 SHELL := /bin/bash
 # catkin and every ROS tool need Debian's python3 (a pyenv python3 may shadow it).
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs one scenario end to end (called by `make run`). Usage: run_scenario.sh SCENARIO [roslaunch args...]
-#   SCENARIO: emergent (default) | expanded  (launch/<SCENARIO>.launch)
+#   SCENARIO: emergent (default), expanded or any other config/scenarios/<SCENARIO>.yaml (launch/scenario.launch)
 # Records runs/<SCENARIO>-<UTC time>.bag (runs/latest.bag points at it), analyses it with
 # `rosrun uam_sim analyze_bag` and prints the summary and where the bag, CSV, JSON and plots are.
 # Extra arguments go to roslaunch, e.g. use_trajopt:=false time_factor:=100 traffic_file:=runs/x_traffic.csv
@@ -14,8 +14,8 @@ export PATH=/usr/bin:$PATH
 set +u
 source "${UAM_DEVEL_DIR:-devel}/setup.bash"  # UAM_DEVEL_DIR: a private devel space
 set -u
-if [ ! -f "launch/${scenario}.launch" ]; then
-  echo "[run] unknown scenario '${scenario}': available: $(ls launch/*.launch | xargs -n1 basename | sed 's/\.launch$//' | grep -v single_trajectory | tr '\n' ' ')" >&2
+if [ ! -f "config/scenarios/${scenario}.yaml" ]; then
+  echo "[run] unknown scenario '${scenario}': available: $(ls config/scenarios/*.yaml | xargs -n1 basename | sed 's/\.yaml$//' | tr '\n' ' ')" >&2
   exit 2
 fi
 mkdir -p runs
@@ -27,12 +27,12 @@ summary="$repo/runs/${scenario}-${stamp}_sim_summary.json"
 # A private master on a free port, so a running roscore (or another run) is not disturbed.
 port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI=http://localhost:${port}
-echo "[run] scenario ${scenario}: roslaunch launch/${scenario}.launch (master port ${port}) $*"
+echo "[run] scenario ${scenario}: roslaunch launch/scenario.launch scenario:=${scenario} (master port ${port}) $*"
 start=$(date +%s)
 echo "[run] the sim is the launch's required node: when every aircraft has landed it ends, and roslaunch"
 echo "[run] prints 'REQUIRED process [uam_sim-N] has died ... finished cleanly' and stops the rest (expected)"
 launch_log="${bag%.bag}_launch.log"
-roslaunch -p "${port}" "launch/${scenario}.launch" bag:="${bag}" summary_file:="${summary}" "$@" 2>&1 | tee "${launch_log}"
+roslaunch -p "${port}" launch/scenario.launch scenario:="${scenario}" bag:="${bag}" summary_file:="${summary}" "$@" 2>&1 | tee "${launch_log}"
 echo "[run] launch finished after $(( $(date +%s) - start )) s wall"
 # rosbag record closes the bag on SIGINT from roslaunch; wait for the .active file to be renamed.
 for _ in $(seq 1 60); do
@@ -51,7 +51,7 @@ echo
 echo "[run] bag:       ${bag}   (runs/latest.bag -> $(basename "${bag}"))"
 echo "[run] aircraft:  ${prefix}_aircraft.csv"
 echo "[run] summary:   ${prefix}_summary.json   (sim's own: ${summary})"
-echo "[run] traffic:   ${prefix}_traffic.csv   (re-run: make run SCENARIO=${scenario} ... or roslaunch launch/${scenario}.launch traffic_file:=${prefix}_traffic.csv)"
+echo "[run] traffic:   ${prefix}_traffic.csv   (re-run: make run SCENARIO=${scenario} ... or roslaunch launch/scenario.launch scenario:=${scenario} traffic_file:=${prefix}_traffic.csv)"
 echo "[run] plots:     ${prefix}_altitude_speed.png ${prefix}_landing_timeline.png ${prefix}_energy.png"
 echo "[run] log:       ${launch_log}"
 # A node that crashed (not the sim, whose end stops the launch) makes the run a failure, although

@@ -4,8 +4,8 @@
 # (exactly n arrivals uniform in the window) or `rate_per_hour` (Poisson process in the window).
 name: emergent
 seed: 42
-operations: emergent        # emergent | expanded (docs/scheduling.md)
-vertiport: single_pad       # config/vertiports/<name>.yaml
+scheduler_profile: emergent   # config/scheduler/<name>.yaml: operations, method, separations (docs/scheduling.md)
+vertiport: single_pad          # config/vertiports/<name>.yaml: pads (the pad count), metering gates
 start_time_s: 1000.0        # ROS time of the scenario start (the sim's /clock begins here) [s]
 time_factor: 50.0           # simulated seconds per wall second (launch arg time_factor overrides)
 max_duration_s: 7200.0      # hard stop [s]

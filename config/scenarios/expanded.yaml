@@ -3,7 +3,7 @@
 # count; use rate_per_hour: 50 instead for a Poisson count with mean 50).
 name: expanded
 seed: 7
-operations: expanded
+scheduler_profile: expanded
 vertiport: four_pads
 start_time_s: 1000.0
 time_factor: 150.0

@@ -3,7 +3,7 @@
 # time (ETA + 900..1200 s): the scheduler must report them LATE and the run must still end.
 name: test_overload
 seed: 11
-operations: emergent
+scheduler_profile: emergent
 vertiport: single_pad
 start_time_s: 1000.0
 time_factor: 200.0

@@ -2,7 +2,7 @@
 # 5 minutes, single pad, 8 km from the vertiport so the whole run is about 20 simulated minutes.
 name: test_short
 seed: 3
-operations: emergent
+scheduler_profile: emergent
 vertiport: single_pad
 start_time_s: 1000.0
 time_factor: 100.0

@@ -1,7 +1,7 @@
 # uam_scheduler node parameters: emergent operations (dissertation 5.2.1).
-# Loaded into the node's private namespace (rosparam load ... /uam_scheduler); keys = parameter names.
+# Named by a scenario (config/scenarios/*.yaml: scheduler_profile); the node loads it into its private namespace
+# (keys = parameter names). The pad count is the scenario's vertiport's (config/vertiports/*.yaml: num_pads).
 operations: emergent        # emergent | expanded | matrix
-num_pads: 1                 # landing pads (parallel resources)
 method: ils-ta              # fcfs | ils-ta | ils-milp | exact
 window_k: 3                 # ILS window size (k! orders per window)
 objective: makespan         # makespan | total-delay | weighted-deviation

@@ -29,12 +29,12 @@ add_library(uam_scheduler_core
   src/milp.cpp
   src/solve.cpp
   src/io.cpp
-  src/traffic.cpp
+  src/scenario_config.cpp
   src/rta_stability.cpp
   src/arrival_manager.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
-target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models nlohmann_json::nlohmann_json)
+target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models nlohmann_json::nlohmann_json yaml-cpp)
 
 # ROS node (thin layer over the core).
 add_library(uam_scheduler_ros src/nodes/scheduler_node.cpp)
@@ -62,13 +62,14 @@ if(CATKIN_ENABLE_TESTING)
     test/test_algorithms.cpp
     test/test_io.cpp
     test/test_rta_stability.cpp
-    test/test_traffic.cpp
+    test/test_scenario_config.cpp
     test/test_arrival_manager.cpp
     test/test_cli.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core nlohmann_json::nlohmann_json)
   target_compile_definitions(test_uam_scheduler_core PRIVATE
     UAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+    UAM_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config"
     UAM_SCHEDULE_EXE="$<TARGET_FILE:uam_schedule>")
   add_dependencies(test_uam_scheduler_core uam_schedule)
   # run_command.h: the command-line test helper of uam_vehicle_models (sibling package in src/)

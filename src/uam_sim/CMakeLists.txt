@@ -3,8 +3,7 @@ project(uam_sim)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-# uam_scheduler: its traffic.h holds the one Poisson arrival process (header only, nothing linked).
-find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs
+find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs
   rosgraph_msgs visualization_msgs tf2 tf2_ros diagnostic_updater diagnostic_msgs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -12,7 +11,7 @@ find_package(nlohmann_json REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_sim_core uam_sim_vehicles
-  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models uam_scheduler std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
+  CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
     diagnostic_updater diagnostic_msgs
 )
 
@@ -23,7 +22,7 @@ add_library(uam_sim_core
   src/profile.cpp
   src/simulator.cpp
 )
-target_include_directories(uam_sim_core PUBLIC include ${uam_scheduler_INCLUDE_DIRS})
+target_include_directories(uam_sim_core PUBLIC include)
 target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 target_compile_options(uam_sim_core PRIVATE -Wall -Wextra)
 

@@ -9,8 +9,6 @@
   <depend>roscpp</depend>
   <depend>uam_msgs</depend>
   <depend>uam_vehicle_models</depend>
-  <!-- the Poisson arrival process (uam_scheduler/traffic.h); the pipeline launch also runs its node -->
-  <depend>uam_scheduler</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>rosgraph_msgs</depend>
@@ -22,6 +20,9 @@
   <depend>diagnostic_msgs</depend>
   <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>rosbag</exec_depend>
+  <!-- nodes that launch/pipeline.launch runs (no code of theirs is built or linked here) -->
+  <exec_depend>uam_scheduler</exec_depend>
+  <exec_depend>uam_trajopt</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rosunit</test_depend>

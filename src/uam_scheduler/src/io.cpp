@@ -85,6 +85,51 @@ std::vector<Arrival> readArrivalsCsvFile(const std::string& path)
   return readArrivalsCsv(in, path);
 }
 
+std::vector<Arrival> readTrafficCsv(std::istream& in, const std::string& source)
+{
+  try
+  {
+    const auto csv = std::make_unique<uam_vehicle_models::CsvReader>(in, source, uam_vehicle_models::CsvOptions());
+    csv->requireColumns({ "id", "class", "entry_time_s" });
+    std::vector<Arrival> arrivals;
+    while (csv->next())
+    {
+      if (arrivals.size() >= static_cast<size_t>(kMaxArrivals))
+        throw InputError(csv->where() + ": more than " + std::to_string(kMaxArrivals) +
+                         " arrivals (the limit of one problem)");
+      Arrival a;
+      a.id = csv->cell("id");
+      if (a.id.empty())
+        throw InputError(csv->where() + ": empty id");
+      try
+      {
+        a.vehicle_class = parseVehicleClass(csv->cell("class"));
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw InputError(csv->where() + " (id '" + a.id + "'): " + e.what());
+      }
+      a.eta_s = csv->number("entry_time_s", true);
+      a.earliest_s = std::numeric_limits<double>::quiet_NaN();
+      a.latest_s = std::numeric_limits<double>::quiet_NaN();
+      arrivals.push_back(std::move(a));
+    }
+    return arrivals;
+  }
+  catch (const uam_vehicle_models::TextInputError& e)
+  {
+    throw InputError(e.what());
+  }
+}
+
+std::vector<Arrival> readTrafficCsvFile(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw InputError("cannot open '" + path + "'");
+  return readTrafficCsv(in, path);
+}
+
 Problem readOrlib(std::istream& in, int num_pads, const std::string& source)
 {
   std::vector<double> v;

@@ -8,8 +8,8 @@
 
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/io.h"
+#include "test_util.h"
 #include "uam_scheduler/time_advance.h"
-#include "uam_scheduler/traffic.h"
 
 using namespace uam_scheduler;
 
@@ -127,10 +127,6 @@ namespace
 {
 Problem randomProblem(uint32_t seed, int count, double window_s, OperationsMode mode, int pads)
 {
-  TrafficSettings t;
-  t.count = count;
-  t.window_s = window_s;
-  t.seed = seed;
   SeparationRules r;
   r.mode = mode;
   r.num_pads = pads;
@@ -141,7 +137,7 @@ Problem randomProblem(uint32_t seed, int count, double window_s, OperationsMode 
     r.matrix_s[1][0] = 60;
     r.matrix_s[1][1] = 120;
   }
-  return buildProblem(generatePoissonTraffic(t), r);
+  return buildProblem(test::poissonInstance(count, window_s, seed), r);
 }
 
 Cost lexCost(const Schedule& s)

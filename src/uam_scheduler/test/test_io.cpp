@@ -155,3 +155,32 @@ TEST(Io, OrlibReaderRejectsNonFiniteNumbers)
         << e.what();
   }
 }
+
+// A uam_sim traffic CSV is a scheduling instance: ETA = entry_time_s bit for bit, class from `class`,
+// the other columns ignored, earliest / latest left to be computed.
+TEST(Io, TrafficCsvGivesEtaFromEntryTime)
+{
+  std::istringstream in("id,class,entry_time_s,distance_m,bearing_deg,altitude_m,vehicle_type,initial_soc\n"
+                        "UAM001,wingless,12.345678901234567,20000,0,500,ehang184,0.9\n"
+                        "UAM002,winged,1799.0000000000002,20000,90,500,vahana,0.8\n");
+  const std::vector<Arrival> a = readTrafficCsv(in, "t.csv");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].id, "UAM001");
+  EXPECT_EQ(a[0].vehicle_class, VehicleClass::Wingless);
+  EXPECT_EQ(a[0].eta_s, 12.345678901234567);
+  EXPECT_EQ(a[1].vehicle_class, VehicleClass::Winged);
+  EXPECT_EQ(a[1].eta_s, 1799.0000000000002);
+  EXPECT_TRUE(std::isnan(a[0].earliest_s));
+  EXPECT_TRUE(std::isnan(a[1].latest_s));
+  std::istringstream bad("id,class,entry_time_s\nX,flying,3\n");
+  try
+  {
+    readTrafficCsv(bad, "bad.csv");
+    FAIL() << "no error";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flying"), std::string::npos) << e.what();
+  }
+}

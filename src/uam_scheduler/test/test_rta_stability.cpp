@@ -9,7 +9,6 @@
 
 #include "test_util.h"
 #include "uam_scheduler/rta_stability.h"
-#include "uam_scheduler/traffic.h"
 
 using namespace uam_scheduler;
 
@@ -35,11 +34,7 @@ SeparationRules fourPads()
 /// Seeded Poisson traffic (ETAs uniform in [0, window]), windows per docs/scheduling.md.
 std::vector<Arrival> poisson(int count, double window_s, uint32_t seed)
 {
-  TrafficSettings t;
-  t.count = count;
-  t.window_s = window_s;
-  t.seed = seed;
-  return generatePoissonTraffic(t);
+  return test::poissonInstance(count, window_s, seed);
 }
 
 SolverOptions ilsTa()

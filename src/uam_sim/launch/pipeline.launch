@@ -1,17 +1,16 @@
 <?xml version="1.0"?>
-<!-- The whole arrival-management pipeline on simulated time (included by the scenario launch files):
+<!-- The whole arrival-management pipeline on simulated time (included by launch/scenario.launch and the rostests):
      uam_sim (traffic, /clock, replay) -> uam_scheduler -> uam_trajopt worker(s) -> uam_sim, plus rosbag record.
      Every node runs on /clock published by uam_sim (use_sim_time). The scheduler respawns after a crash
      (the sim re-announces every flying aircraft to the new scheduler epoch); the trajectory workers
      respawn unless respawn_trajopt is false (docs/reliability.md). -->
 <launch>
-  <!-- scenario name: config/scenarios/<scenario>.yaml -->
+  <!-- scenario name: config/scenarios/<scenario>.yaml; it names the scheduler profile (scheduler_profile:
+       config/scheduler/<name>.yaml) and the vertiport (vertiport: config/vertiports/<name>.yaml), which the
+       sim and the scheduler node read themselves (src/uam_sim/README.md "Scenario files") -->
   <arg name="scenario" default="emergent"/>
   <!-- the repository's config/ directory -->
   <arg name="config_dir" default="$(find uam_sim)/../../config"/>
-  <!-- scheduler settings: config/scheduler/<ops>.yaml (emergent | expanded) -->
-  <arg name="ops" default="emergent"/>
-  <arg name="scheduler_config" default="$(arg config_dir)/scheduler/$(arg ops).yaml"/>
   <arg name="trajopt_config" default="$(arg config_dir)/solver/trajopt.yaml"/>
   <!-- false: run without the scheduler / optimizer (the sim then holds or flies its kinematic fallback) -->
   <arg name="use_scheduler" default="true"/>
@@ -42,10 +41,12 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <!-- respawned after a crash; a new instance publishes a new epoch on /uam/scheduler_epoch -->
+  <!-- respawned after a crash; a new instance publishes a new epoch on /uam/scheduler_epoch. It loads the
+       scenario's scheduler profile and takes the pad count from the scenario's vertiport. -->
   <node if="$(arg use_scheduler)" pkg="uam_scheduler" type="uam_scheduler_node" name="uam_scheduler" output="screen"
         respawn="true" respawn_delay="1">
-    <rosparam command="load" file="$(arg scheduler_config)"/>
+    <param name="scenario_file" value="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+    <param name="config_dir" value="$(arg config_dir)"/>
   </node>
 
   <!-- nice: the solver is background work; the sim's clock and the bag recorder (whose subscriber queue holds

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <type_traits>
 
@@ -59,6 +60,28 @@ YAML::Node loadYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ScenarioError(path + ": YAML syntax error: " + e.what());
   }
+}
+
+/// "a, b": the NAME of every NAME.yaml in dir.
+std::string availableNames(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error))
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+/// <dir>/<name>.yaml named by the scenario's @p key; an unknown name is an error naming both.
+std::string namedFile(const std::string& scenario_path, const std::string& key, const std::string& name,
+                      const std::string& dir) {
+  const std::string path = dir + "/" + name + ".yaml";
+  if (!std::filesystem::is_regular_file(path))
+    throw ScenarioError(scenario_path + ": " + key + " '" + name + "': no file '" + path +
+                        "' (available: " + availableNames(dir) + ")");
+  return path;
 }
 
 }  // namespace
@@ -148,8 +171,13 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
   ScenarioConfig s;
   s.name = get<std::string>(y, "name", s.name, path);
   s.seed = get<std::uint32_t>(y, "seed", s.seed, path);
-  s.operations = parseOperations(get<std::string>(y, "operations", "emergent", path), path + ": operations");
+  for (const char* misplaced : {"operations", "num_pads"})
+    check(!y[misplaced], path,
+          std::string("key '") + misplaced + "' does not belong in a scenario: it lives in " +
+              (std::string(misplaced) == "operations" ? "the scheduler profile (config/scheduler/<scheduler_profile>.yaml)"
+                                                       : "the vertiport (config/vertiports/<vertiport>.yaml)"));
   s.vertiport_name = require<std::string>(y, "vertiport", path);
+  s.scheduler_profile = require<std::string>(y, "scheduler_profile", path);
   s.id_prefix = get<std::string>(y, "id_prefix", s.id_prefix, path);
   s.start_time_s = get<double>(y, "start_time_s", s.start_time_s, path);
   s.time_factor = get<double>(y, "time_factor", s.time_factor, path);
@@ -157,7 +185,11 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
   check(s.start_time_s > 0.0, path, "start_time_s must be > 0 (zero times mean 'unset' in the messages)");
   check(s.time_factor > 0.0, path, "time_factor must be > 0");
   check(s.max_duration_s > 0.0, path, "max_duration_s must be > 0");
-  s.vertiport = loadVertiportFile(config_dir + "/vertiports/" + s.vertiport_name + ".yaml");
+  s.vertiport = loadVertiportFile(namedFile(path, "vertiport", s.vertiport_name, config_dir + "/vertiports"));
+  const std::string profile_path =
+      namedFile(path, "scheduler_profile", s.scheduler_profile, config_dir + "/scheduler");
+  s.operations = parseOperations(require<std::string>(loadYaml(profile_path), "operations", profile_path),
+                                 profile_path + ": operations");
 
   const YAML::Node airways = y["airways"];
   check(airways && airways.IsSequence() && airways.size() > 0, path, "'airways' must be a non-empty list");

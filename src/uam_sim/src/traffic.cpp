@@ -21,8 +21,8 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 }  // namespace
 
-uam_scheduler::PoissonProcess arrivalProcess(const AirwayConfig& airway) {
-  uam_scheduler::PoissonProcess p;
+PoissonProcess arrivalProcess(const AirwayConfig& airway) {
+  PoissonProcess p;
   p.start_s = airway.window_start_s;
   p.end_s = airway.window_end_s;
   p.count = airway.count;
@@ -36,7 +36,7 @@ std::vector<Arrival> generateTraffic(const ScenarioConfig& scenario) {
     const AirwayConfig& w = scenario.airways[i];
     std::seed_seq seq{scenario.seed, static_cast<std::uint32_t>(i)};
     std::mt19937_64 rng(seq);
-    const std::vector<double> times = uam_scheduler::poissonArrivalTimes(arrivalProcess(w), rng);
+    const std::vector<double> times = poissonArrivalTimes(arrivalProcess(w), rng);
     std::uniform_real_distribution<double> unit(0.0, 1.0);  // then bearing and state of charge per arrival
     for (double t : times) {
       Arrival a;

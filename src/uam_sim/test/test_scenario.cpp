@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -18,7 +19,7 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-const char* kMinimalScenario = R"(
+const char* kMinimalScenario = R"(scheduler_profile: emergent
 name: t
 vertiport: single_pad
 airways:
@@ -40,6 +41,53 @@ TEST(Scenario, LoadsShippedScenarios) {
   EXPECT_EQ(x.operations, Operations::Expanded);
   EXPECT_EQ(x.vertiport.num_pads, 4);
   EXPECT_EQ(x.airways[0].count + x.airways[1].count, 100);
+}
+
+// Every shipped scenario loads: its scheduler profile and vertiport exist, its airways are valid.
+TEST(Scenario, EveryShippedScenarioLoads) {
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kConfig + "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const ScenarioConfig s = loadScenarioFile(entry.path().string(), kConfig);
+    EXPECT_FALSE(s.airways.empty()) << entry.path();
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 4);
+  const ScenarioConfig x = loadScenarioFile(kConfig + "/scenarios/expanded.yaml", kConfig);
+  EXPECT_EQ(x.scheduler_profile, "expanded");
+  EXPECT_EQ(x.vertiport_name, "four_pads");
+}
+
+// operations comes from the named profile; an unknown name or a key that lives elsewhere is an error
+// naming the scenario file and the key.
+TEST(Scenario, ProfileAndVertiportAreNamedOnce) {
+  std::string expanded = kMinimalScenario;
+  expanded.replace(expanded.find("scheduler_profile: emergent"), 27, "scheduler_profile: expanded");
+  EXPECT_EQ(loadScenarioFile(writeTemp("x.yaml", expanded), kConfig).operations, Operations::Expanded);
+  auto errorOf = [](const std::string& name, const std::string& text) -> std::string {
+    const std::string path = writeTemp(name, text);
+    try {
+      loadScenarioFile(path, kConfig);
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+      return e.what();
+    }
+    ADD_FAILURE() << name << " loaded";
+    return "";
+  };
+  std::string unknown = kMinimalScenario;
+  unknown.replace(unknown.find("scheduler_profile: emergent"), 27, "scheduler_profile: fastest");
+  const std::string e = errorOf("unknown_profile.yaml", unknown);
+  EXPECT_NE(e.find("scheduler_profile 'fastest': no file"), std::string::npos) << e;
+  EXPECT_NE(e.find("scheduler/fastest.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("available: emergent, expanded"), std::string::npos) << e;
+  EXPECT_NE(errorOf("ops.yaml", std::string(kMinimalScenario) + "operations: emergent\n").find("'operations' does not belong"),
+            std::string::npos);
+  EXPECT_NE(errorOf("pads.yaml", std::string(kMinimalScenario) + "num_pads: 1\n").find("'num_pads' does not belong"),
+            std::string::npos);
+  std::string no_profile = kMinimalScenario;
+  no_profile.erase(no_profile.find("scheduler_profile: emergent"), 27);
+  EXPECT_NE(errorOf("no_profile.yaml", no_profile).find("'scheduler_profile' is missing"), std::string::npos);
 }
 
 TEST(Scenario, DefaultsForOptionalFields) {

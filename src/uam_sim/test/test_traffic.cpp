@@ -65,8 +65,8 @@ TEST(Traffic, SameSeedSameTrafficOtherSeedDifferent) {
   EXPECT_TRUE(c.size() != a.size() || c[0].entry_time_s != a[0].entry_time_s);
 }
 
-// The entry times of each airway are the one Poisson process (uam_scheduler::poissonArrivalTimes,
-// whose statistics its own gtests check) drawn from std::mt19937_64 seeded with {seed, airway index},
+// The entry times of each airway are the one Poisson process (poissonArrivalTimes, whose statistics
+// the PoissonProcess tests check) drawn from std::mt19937_64 seeded with {seed, airway index},
 // bit for bit, in rate and in count mode.
 TEST(Traffic, EntryTimesAreThePoissonProcessOfEachAirway) {
   for (const bool count_mode : {false, true}) {
@@ -76,12 +76,12 @@ TEST(Traffic, EntryTimesAreThePoissonProcessOfEachAirway) {
       const AirwayConfig& w = s.airways[i];
       std::seed_seq seq{s.seed, i};
       std::mt19937_64 rng(seq);
-      const uam_scheduler::PoissonProcess p = arrivalProcess(w);
+      const PoissonProcess p = arrivalProcess(w);
       EXPECT_EQ(p.count, count_mode ? 7 : 0);
       EXPECT_DOUBLE_EQ(p.rate_per_hour, count_mode ? 0.0 : 30.0);
       EXPECT_DOUBLE_EQ(p.start_s, 100.0);
       EXPECT_DOUBLE_EQ(p.end_s, 3700.0);
-      const std::vector<double> expected = uam_scheduler::poissonArrivalTimes(p, rng);
+      const std::vector<double> expected = poissonArrivalTimes(p, rng);
       std::vector<double> got;
       for (const Arrival& a : t)
         if (a.vehicle_class == w.vehicle_class) got.push_back(a.entry_time_s);
@@ -168,4 +168,67 @@ TEST(Traffic, CsvNumbersAreStrictAndErrorsNameTheColumn) {
             path + " row 2: field 'entry_time_s' is not a finite number ('inf', field 3)");
   EXPECT_EQ(errorOf("a,winged,1,20000,,500\n"), path + " row 2: missing field 'bearing_deg'");
   EXPECT_NE(errorOf("a,winged,2e6,20000,0,500\n").find("row 2: field 'entry_time_s' must be <= "), std::string::npos);
+}
+
+namespace {
+PoissonProcess window(double start_s, double end_s, int count, double rate_per_hour) {
+  PoissonProcess p;
+  p.start_s = start_s;
+  p.end_s = end_s;
+  p.count = count;
+  p.rate_per_hour = rate_per_hour;
+  return p;
+}
+}  // namespace
+
+// Count mode: exactly `count` times, sorted, inside [start, end); same generator state, same times.
+TEST(PoissonProcess, CountModeGivesExactCountSortedInWindow) {
+  std::mt19937_64 rng(5), again(5);
+  const std::vector<double> t = poissonArrivalTimes(window(100.0, 3700.0, 7, 0.0), rng);
+  ASSERT_EQ(t.size(), 7u);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_GE(t[i], 100.0);
+    EXPECT_LT(t[i], 3700.0);
+    if (i) EXPECT_LE(t[i - 1], t[i]);
+  }
+  EXPECT_EQ(poissonArrivalTimes(window(100.0, 3700.0, 7, 0.0), again), t);
+}
+
+// Rate mode over 200 seeds x 2 airways x 1 h at 30/h (the generators generateTraffic() seeds per airway:
+// std::mt19937_64 with {seed, airway index}): mean count per airway-hour 30, standard error of the
+// mean sqrt(30/400) = 0.27, tolerance 1.0 (about 3.7 standard errors); exponential gaps on the second
+// airway: coefficient of variation 1 (tolerance 0.1), mean 3600/30 s, slightly below as the window
+// truncates the gaps (tolerance 8 s).
+TEST(PoissonProcess, RateModeMatchesOnAverageWithExponentialGaps) {
+  double total = 0.0, gap_sum = 0.0, gap_sq = 0.0;
+  int gaps = 0;
+  for (std::uint32_t seed = 1; seed <= 200; ++seed)
+    for (std::uint32_t airway = 0; airway < 2; ++airway) {
+      std::seed_seq seq{seed, airway};
+      std::mt19937_64 rng(seq);
+      const std::vector<double> t = poissonArrivalTimes(window(100.0, 3700.0, 0, 30.0), rng);
+      total += t.size();
+      for (std::size_t i = 1; airway == 1 && i < t.size(); ++i) {
+        gap_sum += t[i] - t[i - 1];
+        gap_sq += std::pow(t[i] - t[i - 1], 2);
+        ++gaps;
+      }
+      for (double x : t) {
+        EXPECT_GE(x, 100.0);
+        EXPECT_LT(x, 3700.0);
+      }
+    }
+  EXPECT_NEAR(total / 400.0, 30.0, 1.0);
+  const double mean = gap_sum / gaps, var = gap_sq / gaps - mean * mean;
+  EXPECT_NEAR(std::sqrt(var) / mean, 1.0, 0.1);
+  EXPECT_NEAR(mean, 120.0, 8.0);
+}
+
+// Bad processes are errors, not empty traffic; neither count nor rate gives no arrivals.
+TEST(PoissonProcess, BadInputIsAnError) {
+  std::mt19937_64 rng(1);
+  EXPECT_THROW(poissonArrivalTimes(window(0.0, 100.0, -1, 0.0), rng), ScenarioError);
+  EXPECT_THROW(poissonArrivalTimes(window(0.0, 100.0, 0, -3.0), rng), ScenarioError);
+  EXPECT_THROW(poissonArrivalTimes(window(50.0, 50.0, 3, 0.0), rng), ScenarioError);
+  EXPECT_TRUE(poissonArrivalTimes(window(0.0, 100.0, 0, 0.0), rng).empty());
 }

@@ -24,6 +24,14 @@ std::vector<Arrival> readArrivalsCsv(std::istream& in, const std::string& source
 std::vector<Arrival> readArrivalsCsvFile(const std::string& path);
 
 /**
+ * Read a traffic CSV as written by `rosrun uam_sim uam_traffic` (columns id, class, entry_time_s; the
+ * others are ignored) as a scheduling instance: ETA = entry_time_s, class = class, earliest / latest
+ * NaN (to be computed, computeMissingTimeWindows()). Throws InputError naming the file, line and column.
+ */
+std::vector<Arrival> readTrafficCsv(std::istream& in, const std::string& source_name = "traffic");
+std::vector<Arrival> readTrafficCsvFile(const std::string& path);
+
+/**
  * Read an OR-Library airland file (Beasley et al. 2000, "Scheduling aircraft landings -
  * the static case", Transportation Science 34(2); format as published with the OR-Library):
  * same-pad separations S_ij from the file, zero separation between different pads (runways).

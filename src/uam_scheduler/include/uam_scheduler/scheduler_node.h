@@ -43,7 +43,14 @@ struct SchedulerNodeParams
   int rta_queue_size = 20000;       ///< [rta_queue_size] publisher queue of /uam/rta
 };
 
-/// Fill params from the private node handle; throws std::runtime_error naming a bad parameter.
+/**
+ * Fill params from the private node handle; throws std::runtime_error naming a bad parameter.
+ * Configuration sources (docs/scheduling.md "Configuration"): with [scenario_file] (and [config_dir],
+ * default: the scenario file's directory's parent) every key of the scenario's scheduler profile not set
+ * yet is set on the node handle, and the pad count is the scenario's vertiport's; with [vertiport_file]
+ * the pad count is that vertiport's; otherwise [num_pads] (default 1). A [num_pads] other than the
+ * vertiport's, or a pad count unsuited to [operations] (checkPadCount()), is an error.
+ */
 SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh_private);
 
 /// `t_s` as a ros::Time; false (and `out` untouched) if not finite or outside [0, 4294967295] s. Never throws.

@@ -8,6 +8,10 @@
 
 #include <uam_msgs/SchedulerEpoch.h>
 #include <uam_vehicle_models/vehicle.h>
+#include <uam_vehicle_models/yaml_util.h>
+#include <yaml-cpp/yaml.h>
+
+#include "uam_scheduler/scenario_config.h"
 
 namespace uam_scheduler
 {
@@ -45,6 +49,75 @@ ros::Time safeRosTime(double t_s)
 {
   ros::Time t;
   return toRosTime(t_s, &t) ? t : ros::Time(0);
+}
+
+/// A YAML scalar as the rosparam type YAML gives it (bool, int, double, else string), as `rosparam load` does.
+XmlRpc::XmlRpcValue toXmlRpc(const YAML::Node& node, const std::string& where)
+{
+  if (node.IsSequence())
+  {
+    XmlRpc::XmlRpcValue list;
+    list.setSize(static_cast<int>(node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i)
+      list[static_cast<int>(i)] = toXmlRpc(node[i], where);
+    return list;
+  }
+  if (!node.IsScalar())
+    throw std::runtime_error(where + ": only scalars and lists are scheduler parameters");
+  const std::string& text = node.Scalar();
+  if (node.Tag() != "!")  // unquoted: typed like rosparam
+  {
+    bool b;
+    int i;
+    double d;
+    if (YAML::convert<bool>::decode(node, b))
+      return XmlRpc::XmlRpcValue(b);
+    if (YAML::convert<int>::decode(node, i))
+      return XmlRpc::XmlRpcValue(i);
+    if (YAML::convert<double>::decode(node, d))
+      return XmlRpc::XmlRpcValue(d);
+  }
+  return XmlRpc::XmlRpcValue(text);
+}
+
+/// Sets every key of the profile file on `nh` that is not set yet (launch-file overrides win).
+void loadProfileIntoParams(const ros::NodeHandle& nh, const std::string& profile_path)
+{
+  const YAML::Node profile = uam_vehicle_models::loadYamlFileStrict(profile_path);
+  if (!profile.IsMap())
+    throw std::runtime_error(profile_path + ": a scheduler profile is a mapping of parameter names");
+  for (const auto& entry : profile)
+  {
+    const std::string key = entry.first.as<std::string>();
+    if (!nh.hasParam(key))
+      nh.setParam(key, toXmlRpc(entry.second, profile_path + ": " + key));
+  }
+}
+
+/// Pad count from ~scenario_file (its vertiport; its profile is loaded first) or ~vertiport_file;
+/// 0 when neither is set. `source` names the vertiport file.
+int padsFromScenarioOrVertiport(const ros::NodeHandle& nh, std::string* source)
+{
+  std::string scenario_file, vertiport_file, config_dir;
+  nh.getParam("scenario_file", scenario_file);
+  nh.getParam("vertiport_file", vertiport_file);
+  if (!scenario_file.empty() && !vertiport_file.empty())
+    throw std::runtime_error("parameters ~scenario_file and ~vertiport_file: set one (the scenario names its vertiport)");
+  if (!scenario_file.empty())
+  {
+    if (!nh.getParam("config_dir", config_dir) || config_dir.empty())
+      config_dir = scenario_file.substr(0, scenario_file.find_last_of('/')) + "/..";
+    const ScenarioSchedulerConfig c = loadScenarioSchedulerConfig(scenario_file, config_dir);
+    loadProfileIntoParams(nh, c.profile_path);
+    *source = c.vertiport_path;
+    return c.num_pads;
+  }
+  if (!vertiport_file.empty())
+  {
+    *source = vertiport_file;
+    return readVertiportPadCount(vertiport_file);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -161,6 +234,16 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
 {
   SchedulerNodeParams node;
   ArrivalManagerParams& p = node.manager;
+  std::string pads_source;
+  int vertiport_pads = 0;
+  try
+  {
+    vertiport_pads = padsFromScenarioOrVertiport(nh, &pads_source);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error(std::string("configuration: ") + e.what());
+  }
   try
   {
     p.rules.mode = parseOperationsMode(param<std::string>(nh, "operations", "emergent"));
@@ -171,7 +254,21 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   {
     throw std::runtime_error(std::string("parameter: ") + e.what());
   }
-  p.rules.num_pads = intInRange(nh, "num_pads", 1, 1, 64);
+  p.rules.num_pads = intInRange(nh, "num_pads", vertiport_pads > 0 ? vertiport_pads : 1, 1, 64);
+  if (vertiport_pads > 0 && p.rules.num_pads != vertiport_pads)
+    throw std::runtime_error("parameter ~num_pads (" + std::to_string(p.rules.num_pads) + ") disagrees with " +
+                             pads_source + " (" + std::to_string(vertiport_pads) +
+                             " pads): the pad count belongs in the vertiport file only");
+  try
+  {
+    checkPadCount(p.rules.mode, p.rules.num_pads,
+                  "parameters ~operations / pad count" + (pads_source.empty() ? std::string(" (~num_pads)") :
+                                                                                " (" + pads_source + ")"));
+  }
+  catch (const InputError& e)
+  {
+    throw std::runtime_error(e.what());
+  }
   p.solver.window_k = intInRange(nh, "window_k", 3, 1, 10);
   p.solver.exact_time_limit_s = positiveOrZero(nh, "exact_time_limit_s", 2.0);
   p.rules.descent_time_s[static_cast<int>(VehicleClass::Wingless)] = positiveOrZero(nh, "descent_time_wingless_s", 173.0);

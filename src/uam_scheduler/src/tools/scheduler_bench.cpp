@@ -1,6 +1,8 @@
 // scheduler_bench: makespan and solve time of every method on seeded Poisson traffic, and the
-// landing-pad study. Prints markdown tables and writes them to OUT_DIR.
-//   scheduler_bench [OUT_DIR] [--quick] [--pads-only]
+// landing-pad study. Prints markdown tables and writes them to OUT_DIR. The instances are traffic CSVs
+// written by `rosrun uam_sim uam_traffic` (benchmarks/scheduler_bench.sh writes them first):
+// INSTANCE_DIR/<case>_s<seed>.csv, ETA = entry time, earliest / latest per docs/scheduling.md.
+//   scheduler_bench [OUT_DIR] --instances INSTANCE_DIR [--quick] [--pads-only]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,7 +15,7 @@
 #include <vector>
 
 #include "uam_scheduler/algorithms.h"
-#include "uam_scheduler/traffic.h"
+#include "uam_scheduler/io.h"
 
 #include <uam_vehicle_models/cli_util.h>
 
@@ -24,10 +26,20 @@ namespace
 struct Scenario
 {
   std::string name;
-  TrafficSettings traffic;
+  std::string instance;  ///< INSTANCE_DIR/<instance>_s<seed>.csv
   SeparationRules rules;
   std::vector<uint32_t> seeds;
 };
+
+/// The traffic CSV of one case and seed as a problem; windows seeded with the instance's seed.
+Problem loadInstance(const std::string& dir, const std::string& instance, uint32_t seed, const SeparationRules& rules)
+{
+  std::vector<Arrival> arrivals = readTrafficCsvFile(dir + "/" + instance + "_s" + std::to_string(seed) + ".csv");
+  TimeWindowSettings windows;
+  windows.seed = seed;
+  computeMissingTimeWindows(arrivals, windows);
+  return buildProblem(arrivals, rules);
+}
 
 struct Row
 {
@@ -47,16 +59,14 @@ std::string fmt(double v, int precision = 2)
   return b;
 }
 
-Row run(const Scenario& sc, const SolverOptions& opt)
+Row run(const std::string& dir, const Scenario& sc, const SolverOptions& opt)
 {
   Row r;
   r.method = toString(opt.method);
   r.k = opt.method == Method::IlsTa || opt.method == Method::IlsMilp ? opt.window_k : 0;
   for (uint32_t seed : sc.seeds)
   {
-    TrafficSettings t = sc.traffic;
-    t.seed = seed;
-    const Problem p = buildProblem(generatePoissonTraffic(t), sc.rules);
+    const Problem p = loadInstance(dir, sc.instance, seed, sc.rules);
     const auto t0 = std::chrono::steady_clock::now();
     const Schedule s = solve(p, opt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -101,12 +111,15 @@ std::string table(const Scenario& sc, const std::vector<Row>& rows)
 int main(int argc, char** argv)
 {
   namespace cli = uam_vehicle_models::cli;
-  std::string out_dir = ".";
+  std::string out_dir = ".", instance_dir;
   bool quick = false, pads_only = false;
   CLI::App app("Makespan and solve time of every method on seeded Poisson traffic, and the landing-pad study; "
                "prints Markdown tables and writes them to OUT_DIR.",
                "scheduler_bench");
   app.add_option("out_dir", out_dir, "output directory")->capture_default_str();
+  app.add_option("--instances", instance_dir,
+                 "directory of traffic CSVs <case>_s<seed>.csv (rosrun uam_sim uam_traffic; benchmarks/scheduler_bench.sh)")
+      ->required();
   app.add_flag("--quick", quick, "5 seeds instead of 20, fewer cases");
   app.add_flag("--pads-only", pads_only, "only the landing-pad study");
   const int parsed = cli::parse(app, argc, argv);
@@ -115,26 +128,23 @@ int main(int argc, char** argv)
   std::vector<Scenario> scenarios;
   {
     Scenario s;  // emergent: 10 arrivals in 30 min, one pad, t_v 173 / 151 s
-    s.name = "Emergent ops, 10 arrivals in 30 min, 1 pad (20 seeds, mean / max)";
-    s.traffic.count = 10;
-    s.traffic.window_s = 1800.0;
+    s.name = "Emergent ops, 10 arrivals in 30 min (5 + 5), 1 pad (20 seeds, mean / max)";
+    s.instance = "emergent_10";
     for (uint32_t seed = 1; seed <= (quick ? 5u : 20u); ++seed)
       s.seeds.push_back(seed);
     scenarios.push_back(s);
   }
   {
     Scenario s;  // emergent, 100 arrivals near the single pad's capacity (t_v 151/173 s: ~22 per hour)
-    s.name = "Emergent ops, 100 arrivals in 5 h (50/50 mix), 1 pad (seed 1)";
-    s.traffic.count = 100;
-    s.traffic.window_s = 5 * 3600.0;
+    s.name = "Emergent ops, 100 arrivals in 5 h (50 + 50), 1 pad (seed 1)";
+    s.instance = "emergent_100";
     s.seeds = { 1 };
     scenarios.push_back(s);
   }
   {
     Scenario s;  // early expanded: 100 per hour, 50/50 mix, 4 pads
-    s.name = "Early expanded ops, 100 arrivals in 1 h (50/50 mix), 4 pads, min sep 45 s (seed 1)";
-    s.traffic.count = 100;
-    s.traffic.window_s = 3600.0;
+    s.name = "Early expanded ops, 100 arrivals in 1 h (50 + 50), 4 pads, min sep 45 s (seed 1)";
+    s.instance = "expanded_100";
     s.rules.mode = OperationsMode::EarlyExpanded;
     s.rules.num_pads = 4;
     s.seeds = { 1 };
@@ -142,9 +152,8 @@ int main(int argc, char** argv)
   }
   {
     Scenario s;
-    s.name = "Early expanded ops, 1000 arrivals in 13.3 h (75/h, 50/50 mix), 4 pads, min sep 45 s (seed 1)";
-    s.traffic.count = 1000;
-    s.traffic.window_s = 1000.0 / 75.0 * 3600.0;
+    s.name = "Early expanded ops, 1000 arrivals in 13.3 h (75/h, 500 + 500), 4 pads, min sep 45 s (seed 1)";
+    s.instance = "expanded_1000";
     s.rules.mode = OperationsMode::EarlyExpanded;
     s.rules.num_pads = 4;
     s.seeds = { 1 };
@@ -157,21 +166,21 @@ int main(int argc, char** argv)
     std::vector<Row> rows;
     SolverOptions o;
     o.method = Method::Fcfs;
-    rows.push_back(run(sc, o));
+    rows.push_back(run(instance_dir, sc, o));
     for (int k = 2; k <= 8; ++k)
     {
-      if (sc.traffic.count >= 1000 && k > 6)
+      if (sc.instance == "expanded_1000" && k > 6)
         continue;  // 1000 arrivals: target is k = 5
       o.method = Method::IlsTa;
       o.window_k = k;
-      rows.push_back(run(sc, o));
+      rows.push_back(run(instance_dir, sc, o));
     }
     o.method = Method::IlsMilp;
     o.window_k = 3;
-    rows.push_back(run(sc, o));
+    rows.push_back(run(instance_dir, sc, o));
     o.method = Method::Exact;
     o.exact_time_limit_s = quick ? 10.0 : 60.0;
-    rows.push_back(run(sc, o));
+    rows.push_back(run(instance_dir, sc, o));
     const std::string t = table(sc, rows);
     std::cout << t << std::flush;
     md += t;
@@ -179,21 +188,17 @@ int main(int argc, char** argv)
 
   // Landing-pad study: 80 arrivals in an hour, N = 1..6 pads, min separation 45 s.
   std::ostringstream pads_md, pads_csv;
-  pads_md << "### Landing-pad study: 80 arrivals in 1 h (50/50 mix), early expanded ops, min sep 45 s (seed 1)\n\n";
+  pads_md << "### Landing-pad study: 80 arrivals in 1 h (40 + 40), early expanded ops, min sep 45 s (seed 1)\n\n";
   pads_md << "| pads N | FCFS makespan [s] | ILS-TA k=5 makespan [s] | exact makespan [s] | exact bound [s] | gap | "
              "LATE (FCFS / ILS / exact) | exact time [s] |\n|---|---|---|---|---|---|---|---|\n";
   pads_csv << "pads,fcfs_makespan_s,ils_makespan_s,exact_makespan_s,exact_bound_s,fcfs_late,ils_late,exact_late\n";
   for (int n_pads = 1; n_pads <= 6; ++n_pads)
   {
-    TrafficSettings t;
-    t.count = 80;
-    t.window_s = 3600.0;
-    t.seed = 1;
     SeparationRules r;
     r.mode = OperationsMode::EarlyExpanded;
     r.num_pads = n_pads;
     r.min_separation_s = 45.0;
-    const Problem p = buildProblem(generatePoissonTraffic(t), r);
+    const Problem p = loadInstance(instance_dir, "pads_80", 1, r);
     SolverOptions o;
     o.method = Method::Fcfs;
     const Schedule f = solve(p, o);

@@ -25,7 +25,7 @@ AircraftClass parseAircraftClass(const std::string& text, const std::string& con
 /// Lower-case name of the class ("wingless" / "winged").
 std::string aircraftClassName(AircraftClass cls);
 
-/// Operations concept of the vertiport (docs/scheduling.md).
+/// Operations concept of the vertiport (docs/scheduling.md); the scheduler profile's `operations` key.
 enum class Operations { Emergent, Expanded };
 Operations parseOperations(const std::string& text, const std::string& context);
 std::string operationsName(Operations ops);
@@ -65,7 +65,8 @@ struct VertiportConfig {
 struct ScenarioConfig {
   std::string name = "scenario";
   std::uint32_t seed = 1;
-  Operations operations = Operations::Emergent;
+  std::string scheduler_profile = "emergent";  ///< config/scheduler/<name>.yaml (the scheduler's parameters)
+  Operations operations = Operations::Emergent;  ///< the scheduler profile's `operations`
   std::string vertiport_name = "single_pad";  ///< config/vertiports/<name>.yaml
   VertiportConfig vertiport;
   std::vector<AirwayConfig> airways;
@@ -83,8 +84,12 @@ void layoutPads(VertiportConfig* vertiport);
 /// Reads config/vertiports/<name>.yaml (keys = VertiportConfig field names, pad_positions as [[x, y], ...]).
 VertiportConfig loadVertiportFile(const std::string& path);
 
-/// Reads a scenario file. The vertiport is read from <config_dir>/vertiports/<vertiport>.yaml.
-/// Angles in the file are in degrees (bearing_deg, bearing_spread_deg).
+/// Reads a scenario file (keys: src/uam_sim/README.md "Scenario files"). The scenario names its scheduler
+/// profile once (`scheduler_profile`: <config_dir>/scheduler/<name>.yaml, whose `operations` it takes) and
+/// its vertiport once (`vertiport`: <config_dir>/vertiports/<name>.yaml). Angles in the file are in
+/// degrees (bearing_deg, bearing_spread_deg). Throws ScenarioError naming the file and key for an
+/// unknown profile or vertiport name (listing the available ones) and for `operations` or `num_pads`
+/// in the scenario (they live in the profile and the vertiport).
 ScenarioConfig loadScenarioFile(const std::string& path, const std::string& config_dir);
 
 }  // namespace uam_sim

@@ -1,10 +1,14 @@
 <?xml version="1.0"?>
-<!-- Early expanded operations: 4 pads, 100 arrivals in one hour (50 winged + 50 wingless)
-     (config/scenarios/expanded.yaml). `SCENARIO=expanded make run` runs this one.
-     Args (all optional): time_factor (0 = scenario's 150), use_trajopt, use_scheduler, traffic_file
-     (replay a traffic CSV), record, bag (output path), divert_late, rviz, num_trajopt_workers (1),
-     respawn_trajopt (true). See src/uam_sim/launch/pipeline.launch. -->
+<!-- One scenario end to end: config/scenarios/<scenario>.yaml (traffic, seed, time factor) names its scheduler
+     profile (config/scheduler/) and its vertiport (config/vertiports/); the sim and the scheduler read them.
+       roslaunch launch/scenario.launch                      (emergent: 1 pad, 10 arrivals in 30 min)
+       roslaunch launch/scenario.launch scenario:=expanded   (4 pads, 100 arrivals in one hour)
+     `make run SCENARIO=<name>` runs this file with scenario:=<name>. A new scenario is one new YAML file.
+     Args (all optional): scenario (emergent), time_factor (0 = the scenario's), use_trajopt, use_scheduler,
+     traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, rviz,
+     num_trajopt_workers (1), respawn_trajopt (true). See src/uam_sim/launch/pipeline.launch. -->
 <launch>
+  <arg name="scenario" default="emergent" doc="config/scenarios/NAME.yaml"/>
   <arg name="time_factor" default="0"/>
   <arg name="use_trajopt" default="true"/>
   <arg name="use_scheduler" default="true"/>
@@ -17,8 +21,7 @@
   <arg name="num_trajopt_workers" default="1"/>
   <arg name="respawn_trajopt" default="true"/>
   <include file="$(find uam_sim)/launch/pipeline.launch">
-    <arg name="scenario" value="expanded"/>
-    <arg name="ops" value="expanded"/>
+    <arg name="scenario" value="$(arg scenario)"/>
     <arg name="time_factor" value="$(arg time_factor)"/>
     <arg name="use_trajopt" value="$(arg use_trajopt)"/>
     <arg name="use_scheduler" value="$(arg use_scheduler)"/>
