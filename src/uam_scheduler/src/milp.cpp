@@ -318,7 +318,7 @@ private:
 /// One CBC run of the exact MILP (windows tightened by the incumbent's cost); see exactMilp().
 /// With `stop_on_improvement` the run ends early once it finds a clearly cheaper schedule.
 Schedule exactMilpRun(const TimeAdvance& ta, const std::vector<Placement>& incumbent, const SolverOptions& options,
-                      double makespan_lower_bound, bool stop_on_improvement, bool preprocess)
+                      double makespan_lower_bound, bool stop_on_improvement)
 {
   const Problem& p = ta.problem();
   const Objective objective = ta.objective();
@@ -636,13 +636,11 @@ Schedule exactMilpRun(const TimeAdvance& ta, const std::vector<Placement>& incum
   }
   std::vector<const char*> args{ "uam_scheduler", "-log", options.verbose ? "1" : "0", "-timeMode", "elapsed", "-sec", seconds.c_str(),
                                  "-ratio", "1e-9", "-allow", "1e-6" };
-  // CglPreProcess::postProcess crashed (CBC 2.10, Debian 12) in restarted runs on airland10 with 2 pads:
-  // restarts run without preprocessing.
-  if (!preprocess)
-  {
-    args.push_back("-preprocess");
-    args.push_back("off");
-  }
+  // CglPreProcess::postProcess crashes (CBC 2.10, Debian 12) when a run ends on its time limit or is
+  // stopped early: restarted runs on airland10 with 2 pads, the 80-arrival pad-study instance on 3 pads
+  // with a 2-10 s limit. Every run goes without preprocessing.
+  args.push_back("-preprocess");
+  args.push_back("off");
   for (const std::string& f : extra)
     args.push_back(f.c_str());
   args.push_back("-solve");
@@ -730,7 +728,7 @@ Schedule exactMilp(const TimeAdvance& ta, const std::vector<Placement>& incumben
     SolverOptions o = options;
     o.exact_time_limit_s = std::max(0.1, remaining);
     const bool last = run >= kMaxRestarts;
-    Schedule s = exactMilpRun(ta, warm, o, makespan_lower_bound, !last, run == 0);
+    Schedule s = exactMilpRun(ta, warm, o, makespan_lower_bound, !last);
     const bool improved = lexLess(key(s), warm_key);
     if (std::getenv("UAM_EXACT_DEBUG"))
       std::fprintf(stderr, "exact run %d: warm %.3f -> %.3f bound %.3f proven %d at %.2f s\n", run, warm_key.objective,

@@ -197,6 +197,26 @@ TEST(Properties, DpAndMilpAgree)
   EXPECT_GE(compared, 3);
 }
 
+// The exact MILP on its time limit (80 arrivals in an hour on 3 pads, expanded ops, 2 s: CBC stops
+// before it proves optimality) returns a feasible schedule no worse than FCFS (tolerance 1e-6 s)
+// instead of crashing in CBC's preprocessing.
+TEST(Properties, ExactMilpOnItsTimeLimitReturnsASchedule)
+{
+  std::vector<Arrival> arrivals = readArrivalsCsvFile(std::string(UAM_TEST_DATA_DIR) + "/pads_80.csv");
+  computeMissingTimeWindows(arrivals, TimeWindowSettings());
+  SeparationRules rules;
+  rules.mode = OperationsMode::EarlyExpanded;
+  rules.num_pads = 3;
+  const Problem p = buildProblem(arrivals, rules);
+  SolverOptions exact = options(Method::Exact);
+  exact.exact_time_limit_s = 2.0;
+  const Schedule s = solve(p, exact);
+  const Schedule fcfs = solve(p, options(Method::Fcfs));
+  ASSERT_EQ(s.assignments.size(), arrivals.size());
+  EXPECT_LE(maxViolation(p, s), 1e-6);
+  EXPECT_FALSE(lexLess(lexCost(fcfs), lexCost(s)));
+}
+
 // N pads as parallel resources: every pair meets its MF1 and same-pad separation; more pads never hurt.
 TEST(Properties, PadsAreParallelResources)
 {
