@@ -8,8 +8,8 @@
 
 #include "uam_scheduler/algorithms.h"
 #include "uam_scheduler/io.h"
+#include "test_util.h"
 #include "uam_scheduler/time_advance.h"
-#include "uam_scheduler/traffic.h"
 
 using namespace uam_scheduler;
 
@@ -127,10 +127,6 @@ namespace
 {
 Problem randomProblem(uint32_t seed, int count, double window_s, OperationsMode mode, int pads)
 {
-  TrafficSettings t;
-  t.count = count;
-  t.window_s = window_s;
-  t.seed = seed;
   SeparationRules r;
   r.mode = mode;
   r.num_pads = pads;
@@ -141,7 +137,7 @@ Problem randomProblem(uint32_t seed, int count, double window_s, OperationsMode 
     r.matrix_s[1][0] = 60;
     r.matrix_s[1][1] = 120;
   }
-  return buildProblem(generatePoissonTraffic(t), r);
+  return buildProblem(test::poissonInstance(count, window_s, seed), r);
 }
 
 Cost lexCost(const Schedule& s)
@@ -199,6 +195,26 @@ TEST(Properties, DpAndMilpAgree)
     ++compared;
   }
   EXPECT_GE(compared, 3);
+}
+
+// The exact MILP on its time limit (80 arrivals in an hour on 3 pads, expanded ops, 2 s: CBC stops
+// before it proves optimality) returns a feasible schedule no worse than FCFS (tolerance 1e-6 s)
+// instead of crashing in CBC's preprocessing.
+TEST(Properties, ExactMilpOnItsTimeLimitReturnsASchedule)
+{
+  std::vector<Arrival> arrivals = readArrivalsCsvFile(std::string(UAM_TEST_DATA_DIR) + "/pads_80.csv");
+  computeMissingTimeWindows(arrivals, TimeWindowSettings());
+  SeparationRules rules;
+  rules.mode = OperationsMode::EarlyExpanded;
+  rules.num_pads = 3;
+  const Problem p = buildProblem(arrivals, rules);
+  SolverOptions exact = options(Method::Exact);
+  exact.exact_time_limit_s = 2.0;
+  const Schedule s = solve(p, exact);
+  const Schedule fcfs = solve(p, options(Method::Fcfs));
+  ASSERT_EQ(s.assignments.size(), arrivals.size());
+  EXPECT_LE(maxViolation(p, s), 1e-6);
+  EXPECT_FALSE(lexLess(lexCost(fcfs), lexCost(s)));
 }
 
 // N pads as parallel resources: every pair meets its MF1 and same-pad separation; more pads never hurt.
