@@ -46,3 +46,19 @@ battery_initial_soc_std: 0.02
 battery_capacity_std_fraction: 0.03
 battery_resistance_std_fraction: 0.1
 battery_monte_carlo_samples: 1000
+# Cell-model pack (docs/battery.md): Daigle & Kulkarni 18650 cells (7600 C, 3.7 V nominal: 7.81 Wh each);
+# 97s19p = 14.40 kWh nominal. Layout, drivetrain efficiency and uncertainties are assumed.
+pack_cell_model: electrochem
+pack_series_cells: 97               # assumed
+pack_parallel_cells: 19             # assumed
+pack_cell_capacity_scale: 1.0
+pack_nominal_cell_voltage_V: 3.7
+pack_drivetrain_efficiency: 0.9     # assumed (motor + controller)
+pack_reserve_soc: 0.2               # assumed eVTOL reserve (Taye & Wei's drone study used 0.5)
+pack_required_probability: 0.95     # Taye & Wei
+pack_initial_charge_mean: 0.95      # assumed
+pack_initial_charge_std: 0.02       # assumed
+pack_capacity_std_fraction: 0.03    # assumed
+pack_resistance_std_fraction: 0.1   # assumed
+pack_power_error_std: 0.05          # assumed
+pack_monte_carlo_samples: 500       # Taye & Wei

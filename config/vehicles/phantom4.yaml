@@ -47,3 +47,19 @@ battery_initial_soc_std: 0.02
 battery_capacity_std_fraction: 0.03
 battery_resistance_std_fraction: 0.1
 battery_monte_carlo_samples: 1000
+# Cell-model pack (docs/battery.md): DJI's public figures, 4S LiPo, 5350 mAh, 15.2 V (81.3 Wh); each cell is
+# the Daigle & Kulkarni cell scaled to 5350 mAh (19260 C / 7600 C = 2.5342). Efficiency and uncertainties assumed.
+pack_cell_model: electrochem
+pack_series_cells: 4
+pack_parallel_cells: 1
+pack_cell_capacity_scale: 2.5342
+pack_nominal_cell_voltage_V: 3.8    # 15.2 V / 4
+pack_drivetrain_efficiency: 0.8     # assumed (small motors and controllers)
+pack_reserve_soc: 0.5               # Taye & Wei
+pack_required_probability: 0.95     # Taye & Wei
+pack_initial_charge_mean: 0.95      # assumed
+pack_initial_charge_std: 0.02       # assumed
+pack_capacity_std_fraction: 0.03    # assumed
+pack_resistance_std_fraction: 0.1   # assumed
+pack_power_error_std: 0.05          # assumed
+pack_monte_carlo_samples: 500       # Taye & Wei

@@ -54,3 +54,19 @@ battery_initial_soc_std: 0.02
 battery_capacity_std_fraction: 0.03
 battery_resistance_std_fraction: 0.1
 battery_monte_carlo_samples: 1000
+# Cell-model pack (docs/battery.md): all values assumed (no public pack figure): Daigle & Kulkarni 18650 cells,
+# 200s38p = 59.4 kWh nominal (the 60 kWh of the battery_ block).
+pack_cell_model: electrochem
+pack_series_cells: 200              # assumed
+pack_parallel_cells: 38             # assumed
+pack_cell_capacity_scale: 1.0
+pack_nominal_cell_voltage_V: 3.7
+pack_drivetrain_efficiency: 0.9     # assumed (motor + controller; the profile already divides by eta_prop)
+pack_reserve_soc: 0.2               # assumed eVTOL reserve
+pack_required_probability: 0.95     # Taye & Wei
+pack_initial_charge_mean: 0.95      # assumed
+pack_initial_charge_std: 0.02       # assumed
+pack_capacity_std_fraction: 0.03    # assumed
+pack_resistance_std_fraction: 0.1   # assumed
+pack_power_error_std: 0.05          # assumed
+pack_monte_carlo_samples: 500       # Taye & Wei

@@ -25,6 +25,9 @@ add_library(uam_vehicle_models
   src/tiltwing.cpp
   src/vehicle.cpp
   src/battery.cpp
+  src/cell_model.cpp
+  src/battery_pack.cpp
+  src/feasibility.cpp
   src/text_input.cpp
   src/yaml_util.cpp
 )
@@ -45,6 +48,16 @@ add_executable(uam_vehicle_info src/tools/vehicle_info.cpp)
 target_link_libraries(uam_vehicle_info uam_vehicle_models nlohmann_json::nlohmann_json)
 target_compile_options(uam_vehicle_info PRIVATE -Wall -Wextra)
 
+# ---- CLI: rosrun uam_vehicle_models uam_battery (cell / pack simulation, Monte Carlo feasibility) ----
+add_executable(uam_battery src/tools/battery_cli.cpp)
+target_link_libraries(uam_battery uam_vehicle_models nlohmann_json::nlohmann_json)
+target_compile_options(uam_battery PRIVATE -Wall -Wextra)
+
+# ---- battery benchmark: rosrun uam_vehicle_models uam_battery_bench (benchmarks/battery_bench.sh) ----
+add_executable(uam_battery_bench src/tools/battery_bench.cpp)
+target_link_libraries(uam_battery_bench uam_vehicle_models)
+target_compile_options(uam_battery_bench PRIVATE -Wall -Wextra)
+
 # ---- benchmark table: rosrun uam_vehicle_models uam_vehicle_models_bench ----
 add_executable(uam_vehicle_models_bench src/tools/vehicle_models_bench.cpp)
 target_link_libraries(uam_vehicle_models_bench uam_vehicle_models)
@@ -58,6 +71,9 @@ if(CATKIN_ENABLE_TESTING)
     test/test_vehicle_config.cpp
     test/test_ros_loader.cpp
     test/test_battery.cpp
+    test/test_cell_model.cpp
+    test/test_feasibility.cpp
+    test/test_battery_cli.cpp
     test/test_yaml_util.cpp
     test/test_text_input.cpp
     test/test_cli_util.cpp
@@ -67,8 +83,10 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${PROJECT_NAME}_test uam_vehicle_models uam_vehicle_models_ros yaml-cpp nlohmann_json::nlohmann_json)
     target_compile_definitions(${PROJECT_NAME}_test PRIVATE
       UAM_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config"
-      UAM_VEHICLE_INFO_EXE="$<TARGET_FILE:uam_vehicle_info>")
+      UAM_VEHICLE_INFO_EXE="$<TARGET_FILE:uam_vehicle_info>"
+      UAM_BATTERY_EXE="$<TARGET_FILE:uam_battery>")
     add_dependencies(${PROJECT_NAME}_test uam_vehicle_info)
+    add_dependencies(${PROJECT_NAME}_test uam_battery)
   endif()
 
   # rosparam loader against a real parameter server (rostest starts its own master).

@@ -127,6 +127,36 @@ const std::vector<FieldSpec<BatteryParams>>& batteryFields() {
   return fields;
 }
 
+// Optional pack block (docs/battery.md): pack_cell_model plus these keys, all required as soon as one pack_ key is present.
+const char* const kPackCellModelKey = "pack_cell_model";
+
+const std::vector<FieldSpec<PackParams>>& packFields() {
+  using P = PackParams;
+  static const std::vector<FieldSpec<P>> fields = {
+      {"pack_series_cells", &P::series_cells, true},
+      {"pack_parallel_cells", &P::parallel_cells, true},
+      {"pack_cell_capacity_scale", &P::cell_capacity_scale, true},
+      {"pack_nominal_cell_voltage_V", &P::nominal_cell_voltage_V, true},
+      {"pack_drivetrain_efficiency", &P::drivetrain_efficiency, true},
+  };
+  return fields;
+}
+
+const std::vector<FieldSpec<FeasibilityParams>>& packFeasibilityFields() {
+  using P = FeasibilityParams;
+  static const std::vector<FieldSpec<P>> fields = {
+      {"pack_reserve_soc", &P::reserve_soc, true},
+      {"pack_required_probability", &P::required_probability, true},
+      {"pack_initial_charge_mean", &P::initial_charge_mean, true},
+      {"pack_initial_charge_std", &P::initial_charge_std, true},
+      {"pack_capacity_std_fraction", &P::capacity_std_fraction, true},
+      {"pack_resistance_std_fraction", &P::resistance_std_fraction, true},
+      {"pack_power_error_std", &P::power_error_std, true},
+      {"pack_monte_carlo_samples", &P::monte_carlo_samples, true},
+  };
+  return fields;
+}
+
 // Keys every vehicle file has besides the parameters; "description" is free text.
 const std::set<std::string> kHeaderKeys = {"name", "type", "vehicle_class", "description"};
 
@@ -189,6 +219,9 @@ Params parseTypeParams(const YAML::Node& node, const VehicleConfig& config, Vehi
   }
   std::set<std::string> known(kHeaderKeys);
   addKeys(known, batteryFields());
+  addKeys(known, packFields());
+  addKeys(known, packFeasibilityFields());
+  known.insert(kPackCellModelKey);
   addKeys(known, fields);
   rejectUnknownKeys(node, known, config.source, config.type);
   const Params params = parseParams(node, fields, config.source);
@@ -267,6 +300,16 @@ VehicleConfig vehicleConfigFromYaml(const YAML::Node& node, const std::string& s
       const BatteryParams battery = parseParams(node, batteryFields(), source);
       validateBatteryParams(battery);
       config.battery = battery;
+    }
+    bool has_pack = static_cast<bool>(node[kPackCellModelKey]);
+    for (const auto& field : packFields()) has_pack = has_pack || node[field.key];
+    for (const auto& field : packFeasibilityFields()) has_pack = has_pack || node[field.key];
+    if (has_pack) {
+      PackParams pack = parseParams(node, packFields(), source);
+      pack.cell_model = requiredString(node, kPackCellModelKey, source);
+      pack.feasibility = parseParams(node, packFeasibilityFields(), source);
+      validatePackParams(pack);
+      config.pack = pack;
     }
   } catch (const std::invalid_argument& e) {
     fail(source, std::string("non-physical parameter: ") + e.what());

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include <uam_vehicle_models/battery.h>
+#include <uam_vehicle_models/battery_pack.h>
 #include <uam_vehicle_models/multirotor.h>
 #include <uam_vehicle_models/tiltwing.h>
 
@@ -40,6 +41,8 @@ struct VehicleConfig {
   std::variant<MultirotorParams, TiltWingParams> params;  ///< MultirotorParams iff type == "multirotor"
   /// Battery pack (docs/vehicle_models.md "Battery") if the file has the battery_* keys (all of them, or none).
   std::optional<BatteryParams> battery;
+  /// Cell-model battery pack (docs/battery.md) if the file has the pack_* keys (all of them, or none).
+  std::optional<PackParams> pack;
   std::string source;                ///< file path or rosparam namespace it was loaded from
 
   bool isMultirotor() const { return std::holds_alternative<MultirotorParams>(params); }
@@ -56,7 +59,8 @@ std::string defaultConfigDir();
 
 /// Builds a config from a YAML map with flat keys (name, type, vehicle_class and the parameter keys,
 /// named exactly like the struct fields; battery keys are battery_<BatteryParams field>). Every key is
-/// required except abs_smoothing_mps (documented default) and the battery block (all battery_* keys or
+/// required except abs_smoothing_mps (documented default), the battery block (all battery_* keys or
+/// none) and the pack block (pack_cell_model and pack_<PackParams / FeasibilityParams field>: all or
 /// none); unknown keys are rejected (typo protection).
 /// @param source used in error messages (file path or rosparam namespace).
 /// @throws VehicleConfigError naming @p source and the missing / mistyped / non-physical field.
