@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include <uam_vehicle_models/battery.h>
 
@@ -20,34 +22,55 @@ using Eigen::ArrayXd;
 
 namespace {
 
-// ---- elementwise math for double and ArrayXd ----
+// ---- elementwise math for double and Eigen arrays (dynamic, or fixed-size chunks) ----
+template <class D>
+using Plain = typename D::PlainObject;
+
 inline double sqrtOf(double x) { return std::sqrt(x); }
-inline ArrayXd sqrtOf(const ArrayXd& x) { return x.sqrt(); }
+template <class D>
+Plain<D> sqrtOf(const Eigen::ArrayBase<D>& x) { return x.sqrt(); }
 inline double logOf(double x) { return std::log(x); }
-inline ArrayXd logOf(const ArrayXd& x) { return x.log(); }
+template <class D>
+Plain<D> logOf(const Eigen::ArrayBase<D>& x) { return x.log(); }
 // asinh(x) = sign(x) ln(|x| + sqrt(x^2 + 1)), the same formula for scalars and arrays (Eigen's array asinh
 // is not vectorized).
 inline double asinhOf(double x) { return std::copysign(std::log(std::fabs(x) + std::sqrt(x * x + 1.0)), x); }
-inline ArrayXd asinhOf(const ArrayXd& x) {
-  const ArrayXd magnitude = (x.abs() + (x * x + 1.0).sqrt()).log();
+template <class D>
+Plain<D> asinhOf(const Eigen::ArrayBase<D>& x) {
+  const Plain<D> magnitude = (x.abs() + (x.square() + 1.0).sqrt()).log();
   return (x < 0.0).select(-magnitude, magnitude);
 }
 inline double powOf(double x, double e) { return e == 0.5 ? std::sqrt(x) : std::pow(x, e); }
-inline ArrayXd powOf(const ArrayXd& x, double e) { return e == 0.5 ? ArrayXd(x.sqrt()) : ArrayXd(x.pow(e)); }
+template <class D>
+Plain<D> powOf(const Eigen::ArrayBase<D>& x, double e) { return e == 0.5 ? Plain<D>(x.sqrt()) : Plain<D>(x.pow(e)); }
 inline double absOf(double x) { return std::fabs(x); }
-inline ArrayXd absOf(const ArrayXd& x) { return x.abs(); }
+template <class D>
+Plain<D> absOf(const Eigen::ArrayBase<D>& x) { return x.abs(); }
 inline void clampNonNegative(double& x) { x = std::max(x, 0.0); }
-inline void clampNonNegative(ArrayXd& x) { x = x.max(0.0); }
+template <class D>
+void clampNonNegative(Eigen::ArrayBase<D>& x) { x.derived() = x.max(0.0); }
 inline double minOf(double a, double b) { return std::min(a, b); }
-inline ArrayXd minOf(const ArrayXd& a, const ArrayXd& b) { return a.min(b); }
+template <class D>
+Plain<D> minOf(const Eigen::ArrayBase<D>& a, const Eigen::ArrayBase<D>& b) { return a.min(b); }
 inline double clip01(double x) { return std::clamp(x, 0.0, 1.0); }
-inline ArrayXd clip01(const ArrayXd& x) { return x.max(0.0).min(1.0); }
+template <class D>
+Plain<D> clip01(const Eigen::ArrayBase<D>& x) { return x.max(0.0).min(1.0); }
 inline double openCircuitOf(double charge_fraction) { return cellOpenCircuitVoltage(charge_fraction); }
-inline ArrayXd openCircuitOf(const ArrayXd& charge_fraction) {
+template <class D>
+Plain<D> openCircuitOf(const Eigen::ArrayBase<D>& charge_fraction) {
   return charge_fraction.unaryExpr([](double c) { return cellOpenCircuitVoltage(c); });
 }
 inline double filled(double value, const double&) { return value; }
-inline ArrayXd filled(double value, const ArrayXd& like) { return ArrayXd::Constant(like.size(), value); }
+template <class D>
+Plain<D> filled(double value, const Eigen::ArrayBase<D>& like) { return Plain<D>::Constant(like.size(), value); }
+
+/// Element type of a state container (std::vector or std::array of double or arrays).
+template <class State>
+using ElementOf = std::decay_t<decltype(std::declval<State&>()[0])>;
+
+/// Cells per chunk of a batch step: fixed-size arrays without heap temporaries.
+constexpr int kChunk = 16;
+using Chunk = Eigen::Array<double, kChunk, 1>;
 
 constexpr double kGasConstant = 8.3144621;  // R [J/(mol K)]
 constexpr double kFaraday = 96487.0;        // F [C/mol]
@@ -58,12 +81,13 @@ class ElectrochemDynamics {
   enum Index { qnB, qnS, qpB, qpS, Vo, Vsn, Vsp, tb, qMobile, tDiffusion, Ro, kCount };
   static constexpr const char* kKind = "electrochem";
 
-  explicit ElectrochemDynamics(const ElectrochemCellParams& p) : p_(p) {
+  explicit ElectrochemDynamics(const ElectrochemCellParams& p)
+      : p_(p), rk_p_(redlichKisterPolynomial(p.A_p)), rk_n_(redlichKisterPolynomial(p.A_n)) {
     validateElectrochemCellParams(p_);
-    for (int k = 1; k < 13; ++k) {
-      rk_p_[k] = p_.A_p[k] / kFaraday;
-      rk_n_[k] = p_.A_n[k] / kFaraday;
-    }
+    const double vol_s = p_.VolS_fraction * p_.Vol_m3;
+    inv_vol_s_ = 1.0 / vol_s;
+    inv_vol_b_ = 1.0 / (p_.Vol_m3 - vol_s);
+    surface_share_ = p_.VolS_fraction / (p_.x_nMax - p_.x_nMin);
   }
 
   static std::vector<std::string> names() {
@@ -93,15 +117,15 @@ class ElectrochemDynamics {
     s[Ro] = p_.R_o_ohm * resistance_scale;
   }
 
-  template <class T>
-  T voltage(const std::vector<T>& s) const {
-    const T q_surface_max = s[qMobile] * (p_.VolS_fraction / (p_.x_nMax - p_.x_nMin));
-    const T x_n = s[qnS] / q_surface_max;
-    const T x_p = s[qpS] / q_surface_max;
+  template <class State, class T = ElementOf<State>>
+  T voltage(const State& s) const {
+    const T inv_q_surface_max = 1.0 / (s[qMobile] * surface_share_);
+    const T x_n = s[qnS] * inv_q_surface_max;
+    const T x_p = s[qpS] * inv_q_surface_max;
     const T thermal = s[tb] * (kGasConstant / kFaraday);
     // V_ep - V_en with the two Nernst terms in one logarithm: ln((1 - x_p) x_n / (x_p (1 - x_n))).
     const T nernst = thermal * logOf(T(((1.0 - x_p) * x_n) / (x_p * (1.0 - x_n))));
-    return (p_.U0_p_V - p_.U0_n_V) + nernst + redlichKister(p_.A_p, rk_p_, x_p) - redlichKister(p_.A_n, rk_n_, x_n) -
+    return (p_.U0_p_V - p_.U0_n_V) + nernst + horner(rk_p_, T(2.0 * x_p - 1.0)) - horner(rk_n_, T(2.0 * x_n - 1.0)) -
            s[Vo] - s[Vsn] - s[Vsp];
   }
 
@@ -116,21 +140,21 @@ class ElectrochemDynamics {
     return clip01(T((s[qMobile] - p_.q_Mobile_EOL_C) / (p_.q_Mobile_C - p_.q_Mobile_EOL_C)));
   }
 
-  template <class T>
-  void step(std::vector<T>& s, const T& i, double dt) const {
-    const double vol_s = p_.VolS_fraction * p_.Vol_m3, vol_b = p_.Vol_m3 - vol_s;
-    const T q_surface_max = s[qMobile] * (p_.VolS_fraction / (p_.x_nMax - p_.x_nMin));
-    const T qdot_n = (s[qnB] / vol_b - s[qnS] / vol_s) / s[tDiffusion];
-    const T qdot_p = (s[qpB] / vol_b - s[qpS] / vol_s) / s[tDiffusion];
-    const T x_n = s[qnS] / q_surface_max;
-    const T x_p = s[qpS] / q_surface_max;
+  template <class State, class T = ElementOf<State>>
+  void step(State& s, const T& i, double dt) const {
+    const T inv_t_diffusion = 1.0 / s[tDiffusion];
+    const T qdot_n = (s[qnB] * inv_vol_b_ - s[qnS] * inv_vol_s_) * inv_t_diffusion;
+    const T qdot_p = (s[qpB] * inv_vol_b_ - s[qpS] * inv_vol_s_) * inv_t_diffusion;
+    const T inv_q_surface_max = 1.0 / (s[qMobile] * surface_share_);
+    const T x_n = s[qnS] * inv_q_surface_max;
+    const T x_p = s[qpS] * inv_q_surface_max;
     const T v_part = s[tb] * (kGasConstant / (kFaraday * p_.alpha));
     const T j_n0 = p_.k_n * powOf(T((1.0 - x_n) * x_n), p_.alpha);
     const T j_p0 = p_.k_p * powOf(T((1.0 - x_p) * x_p), p_.alpha);
-    const T d_vsn = (v_part * asinhOf(T(i / (2.0 * p_.S_n_m2 * j_n0))) - s[Vsn]) / p_.t_sn_s;
-    const T d_vsp = (v_part * asinhOf(T(i / (2.0 * p_.S_p_m2 * j_p0))) - s[Vsp]) / p_.t_sp_s;
-    const T d_vo = (i * s[Ro] - s[Vo]) / p_.t_o_s;
-    const T d_tb = (s[Vo] + s[Vsn] + s[Vsp]) * i / p_.m_C + (p_.t_b0_K - s[tb]) / p_.tau_s;
+    const T d_vsn = (v_part * asinhOf(T(i / ((2.0 * p_.S_n_m2) * j_n0))) - s[Vsn]) * (1.0 / p_.t_sn_s);
+    const T d_vsp = (v_part * asinhOf(T(i / ((2.0 * p_.S_p_m2) * j_p0))) - s[Vsp]) * (1.0 / p_.t_sp_s);
+    const T d_vo = (i * s[Ro] - s[Vo]) * (1.0 / p_.t_o_s);
+    const T d_tb = (s[Vo] + s[Vsn] + s[Vsp]) * i * (1.0 / p_.m_C) + (p_.t_b0_K - s[tb]) * (1.0 / p_.tau_s);
 
     s[qnB] -= dt * qdot_n;
     s[qnS] += dt * (qdot_n - i);
@@ -151,26 +175,32 @@ class ElectrochemDynamics {
   }
 
  private:
-  /// RK(A, x) = sum_k (A_k / F) [(2x - 1)^(k+1) - 2 x k (1 - x) (2x - 1)^(k-1)], as
-  /// (A_0 / F) y + y^2 P(y) - 2 x (1 - x) P'(y) with y = 2x - 1, P(y) = sum_{k>=1} c_k y^(k-1),
-  /// P'(y) = sum_{k>=1} k c_k y^(k-1) (Horner).
-  template <class T>
-  static T redlichKister(const std::array<double, 13>& a, const std::array<double, 13>& c, const T& x) {
-    const T y = 2.0 * x - 1.0;
-    int top = 12;
-    while (top >= 1 && c[top] == 0.0) --top;
-    T sum = (a[0] / kFaraday) * y;
-    if (top < 1) return sum;
-    T poly = filled(c[top], x), weighted = filled(top * c[top], x);
-    for (int k = top - 1; k >= 1; --k) {
-      poly = poly * y + c[k];
-      weighted = weighted * y + k * c[k];
+  /// Coefficients b_m (m = 0..13, of y^m, y = 2x - 1) of the Redlich-Kister expansion
+  /// RK(A, x) = sum_k (A_k / F) [(2x - 1)^(k+1) - 2 x k (1 - x) (2x - 1)^(k-1)]: with x (1 - x) = (1 - y^2) / 4,
+  /// term k is c_k [(1 + k/2) y^(k+1) - (k/2) y^(k-1)], c_k = A_k / F (term 0: c_0 y).
+  static std::array<double, 14> redlichKisterPolynomial(const std::array<double, 13>& a) {
+    std::array<double, 14> b{};
+    b[1] = a[0] / kFaraday;
+    for (int k = 1; k < 13; ++k) {
+      const double c = a[k] / kFaraday;
+      b[k + 1] += c * (1.0 + 0.5 * k);
+      b[k - 1] -= c * 0.5 * k;
     }
-    return sum + y * y * poly - 2.0 * x * (1.0 - x) * weighted;
+    return b;
+  }
+  /// sum_m b_m y^m (Horner, from the highest non-zero coefficient).
+  template <class T>
+  static T horner(const std::array<double, 14>& b, const T& y) {
+    int top = 13;
+    while (top > 0 && b[top] == 0.0) --top;
+    T sum = filled(b[top], y);
+    for (int m = top - 1; m >= 0; --m) sum = sum * y + b[m];
+    return sum;
   }
 
   ElectrochemCellParams p_;
-  std::array<double, 13> rk_p_{}, rk_n_{};  // A_k / F
+  std::array<double, 14> rk_p_, rk_n_;          // Redlich-Kister polynomials in y = 2x - 1
+  double inv_vol_s_, inv_vol_b_, surface_share_;  // 1 / Vol_S, 1 / Vol_B, VolS_fraction / (x_nMax - x_nMin)
 };
 
 /// Resistance cell: v = OCV(charge fraction) - i R, the drop i R held from the last step.
@@ -194,8 +224,8 @@ class ResistanceDynamics {
     s[capacity] = (p_.capacity_Ah * 3600.0) * capacity_scale;
     s[resistance] = p_.resistance_ohm * resistance_scale;
   }
-  template <class T>
-  T voltage(const std::vector<T>& s) const {
+  template <class State, class T = ElementOf<State>>
+  T voltage(const State& s) const {
     return openCircuitOf(s[charge]) - s[drop];
   }
   template <class T>
@@ -206,8 +236,8 @@ class ResistanceDynamics {
   T endOfLife(const std::vector<T>& s) const {
     return filled(1.0, s[charge]);
   }
-  template <class T>
-  void step(std::vector<T>& s, const T& i, double dt) const {
+  template <class State, class T = ElementOf<State>>
+  void step(State& s, const T& i, double dt) const {
     s[charge] -= dt * i / s[capacity];
     s[drop] = i * s[resistance];
     clampNonNegative(s[charge]);
@@ -256,13 +286,47 @@ class DynamicsCellModel final : public CellModel {
     d_.rest(s, charge_fraction, capacity_scale, resistance_scale);
     return s;
   }
-  ArrayXd voltages_V(const CellStateBatch& s) const override { return d_.voltage(checked(s)); }
+  ArrayXd voltages_V(const CellStateBatch& s) const override {
+    checked(s);
+    const Eigen::Index n = s[0].size();
+    ArrayXd v(n);
+    std::array<Chunk, Dynamics::kCount> chunk;
+    Eigen::Index c = 0;
+    for (; c + kChunk <= n; c += kChunk) {
+      for (int j = 0; j < Dynamics::kCount; ++j) chunk[j] = s[j].template segment<kChunk>(c);
+      v.template segment<kChunk>(c) = d_.voltage(chunk);
+    }
+    if (c < n) v.segment(c, n - c) = d_.voltage(tail(s, c));
+    return v;
+  }
   ArrayXd statesOfCharge(const CellStateBatch& s, const ArrayXd& v) const override {
     return d_.stateOfCharge(checked(s), v);
   }
-  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const override { d_.step(checked(s), i, dt); }
+  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const override {
+    checked(s);
+    const Eigen::Index n = i.size();
+    if (s[0].size() != n) throw std::invalid_argument("stepBatch: as many currents as cells needed");
+    std::array<Chunk, Dynamics::kCount> chunk;
+    Eigen::Index c = 0;
+    for (; c + kChunk <= n; c += kChunk) {
+      for (int j = 0; j < Dynamics::kCount; ++j) chunk[j] = s[j].template segment<kChunk>(c);
+      d_.step(chunk, Chunk(i.template segment<kChunk>(c)), dt);
+      for (int j = 0; j < Dynamics::kCount; ++j) s[j].template segment<kChunk>(c) = chunk[j];
+    }
+    if (c < n) {
+      CellStateBatch rest = tail(s, c);
+      d_.step(rest, ArrayXd(i.segment(c, n - c)), dt);
+      for (int j = 0; j < Dynamics::kCount; ++j) s[j].segment(c, n - c) = rest[j];
+    }
+  }
 
  private:
+  /// Cells from @p first on (the part of a batch that does not fill a chunk).
+  static CellStateBatch tail(const CellStateBatch& s, Eigen::Index first) {
+    CellStateBatch out(s.size());
+    for (std::size_t j = 0; j < s.size(); ++j) out[j] = s[j].segment(first, s[j].size() - first);
+    return out;
+  }
   template <class State>
   static State& checked(State& s) {
     if (s.size() != Dynamics::kCount) {
