@@ -49,6 +49,28 @@ void validatePackParams(const PackParams& p) {
   validateFeasibilityParams(p.feasibility);
 }
 
+PackParams resistancePackParams(const BatteryParams& battery) {
+  validateBatteryParams(battery);
+  PackParams pack;
+  pack.cell_model = "resistance";
+  pack.series_cells = battery.series_cells;
+  pack.parallel_cells = 1;
+  pack.nominal_cell_voltage_V = 3.7;
+  pack.resistance.capacity_Ah = battery.capacity_Ah;
+  pack.resistance.resistance_ohm = battery.resistance_ohm / battery.series_cells;
+  pack.resistance.V_EOD_V = battery.cutoff_voltage_V / battery.series_cells;
+  pack.feasibility.reserve_soc = battery.reserve_soc;
+  pack.feasibility.required_probability = battery.required_success_probability;
+  pack.feasibility.initial_charge_mean = battery.initial_soc_mean;
+  pack.feasibility.initial_charge_std = battery.initial_soc_std;
+  pack.feasibility.capacity_std_fraction = battery.capacity_std_fraction;
+  pack.feasibility.resistance_std_fraction = battery.resistance_std_fraction;
+  pack.feasibility.power_error_std = 0.0;
+  pack.feasibility.monte_carlo_samples = battery.monte_carlo_samples;
+  validatePackParams(pack);
+  return pack;
+}
+
 // ---- load profiles ----
 
 LoadProfile LoadProfile::constant(LoadKind kind, double value, double end_s) {

@@ -324,3 +324,26 @@ TEST(LoadProfile, CsvIsPiecewiseConstantAndChecked) {
   options.dt_s = 2.0;
   EXPECT_THROW(uvm::simulateCell(*cell, cell->restState(1.0), p, options), std::invalid_argument);
 }
+
+// The battery_* pack of BatteryModel behind the CellModel interface: same nominal energy, and the same SoC
+// along a constant-power discharge within 1e-4 (RK4 on the exact current vs Euler with P / v_prev).
+TEST(BatteryPack, BatteryModelPackAsResistanceCells) {
+  const uvm::VehicleConfig ehang = uvm_test::loadTestVehicle("ehang184");
+  ASSERT_TRUE(ehang.battery.has_value());
+  const uvm::BatteryModel model(*ehang.battery);
+  const uvm::BatteryPack pack(uvm::resistancePackParams(*ehang.battery));
+  EXPECT_EQ(pack.cell().kind(), "resistance");
+  EXPECT_NEAR(pack.nominalEnergy_J(), model.nominalEnergy_J(), 1e-9 * model.nominalEnergy_J());
+  EXPECT_DOUBLE_EQ(pack.packVoltage_V(pack.cell().endOfDischargeVoltage_V()), ehang.battery->cutoff_voltage_V);
+  const double power = 36e3, duration = 600.0;
+  uvm::BatteryState state = model.nominalState();
+  const uvm::DischargeResult reference = model.discharge({{0.0, power}, {duration, power}}, state, 1.0);
+  uvm::SimulationOptions options;
+  options.end_time_s = duration;
+  const uvm::SimulationResult r =
+      uvm::simulateCell(pack.cell(), pack.cell().restState(state.initial_soc),
+                        pack.cellLoad(uvm::LoadProfile::constant(uvm::LoadKind::Power, power)), options);
+  ASSERT_TRUE(reference.feasible);
+  EXPECT_NEAR(r.final_state[0], reference.final_soc, 1e-4);
+  EXPECT_EQ(pack.params().feasibility.monte_carlo_samples, ehang.battery->monte_carlo_samples);
+}

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <uam_vehicle_models/battery.h>
 #include <uam_vehicle_models/cell_model.h>
 
 namespace uam_vehicle_models {
@@ -49,6 +50,12 @@ struct PackParams {
 
 /// Throws std::invalid_argument naming the first non-physical field ("pack_<field>", "cell_<field>").
 void validatePackParams(const PackParams& params);
+
+/// The pack of a BatteryModel (battery.h, the battery_* keys) as a resistance-cell pack behind the same
+/// interface: series_cells x 1 cells of capacity_Ah, resistance_ohm / series_cells, V_EOD = cutoff_voltage_V /
+/// series_cells, nominal 3.7 V; the Monte Carlo spreads and decision parameters carried over (no power
+/// error, which BatteryModel does not sample). @throws std::invalid_argument for invalid @p battery.
+PackParams resistancePackParams(const BatteryParams& battery);
 
 /// What a load profile prescribes.
 enum class LoadKind { Current, Power };
