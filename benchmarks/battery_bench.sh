@@ -20,7 +20,8 @@ cores="$(nproc)"
   echo "# Battery model wall times"
   echo
   echo "\`benchmarks/battery_bench.sh\` (uam_battery_bench --repeat $repeat): median and best of $repeat runs, one thread,"
-  echo "Release build; machine: $cores cores, load average $load while measuring. docs/battery.md describes the models."
+  echo "Release build; machine: $cores cores, load average $load while measuring. Wall time, and the thread's CPU"
+  echo "time (leaves out the time the thread waits for a core on a shared machine). docs/battery.md describes the models."
   echo
   echo "$table"
 } >"$out"

@@ -1,11 +1,13 @@
 // uam_battery_bench: wall times of the battery models (benchmarks/battery_bench.sh, docs/battery.md).
 //   rosrun uam_vehicle_models uam_battery_bench [--repeat N] [--samples N] [--steps N]
-// Prints one table row per case (median and best of the repeats) against the 20 ms Monte Carlo target.
+// Prints one table row per case (median and best of the repeats, wall time and the thread's CPU time, which
+// leaves out the time the thread waits for a core on a shared machine) against the 20 ms Monte Carlo target.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <time.h>
 #include <vector>
 
 #include <uam_vehicle_models/cli_util.h>
@@ -16,18 +18,33 @@ namespace uvm = uam_vehicle_models;
 namespace {
 
 struct Timing {
-  double median_ms, best_ms;
+  double median_ms, best_ms;          // wall time
+  double cpu_median_ms, cpu_best_ms;  // CPU time of this thread
 };
 
+double threadCpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 Timing timeIt(int repeat, const std::function<void()>& f) {
-  std::vector<double> ms;
+  std::vector<double> wall, cpu;
   for (int k = 0; k < repeat; ++k) {
+    const double c0 = threadCpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     f();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(threadCpu_ms() - c0);
   }
-  std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], ms.front()};
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], wall.front(), cpu[cpu.size() / 2], cpu.front()};
+}
+
+void printRow(const std::string& name, const Timing& t, const char* target, int digits = 2) {
+  std::printf("| %s | %.*f | %.*f | %.*f | %.*f | %s |\n", name.c_str(), digits, t.median_ms, digits, t.best_ms, digits,
+              t.cpu_median_ms, digits, t.cpu_best_ms, target);
 }
 
 }  // namespace
@@ -52,23 +69,26 @@ int main(int argc, char** argv) {
   no_margin.compute_margin = false;
   uvm::FeasibilityResult result;
 
-  std::printf("| case | median [ms] | best [ms] | target [ms] |\n|---|---|---|---|\n");
+  std::printf("| case | wall median [ms] | wall best [ms] | CPU median [ms] | CPU best [ms] | target [ms] |\n"
+              "|---|---|---|---|---|---|\n");
   const Timing mc = timeIt(repeat, [&] { result = assessFeasibility(pack, profile, fp, 1, no_margin); });
-  std::printf("| Monte Carlo P_success, %d samples x %d steps (vectorized) | %.2f | %.2f | 20 |\n", samples, steps,
-              mc.median_ms, mc.best_ms);
+  printRow("Monte Carlo P_success, " + std::to_string(samples) + " samples x " + std::to_string(steps) +
+               " steps (vectorized)",
+           mc, "20");
   const Timing mc_margin = timeIt(repeat, [&] { result = assessFeasibility(pack, profile, fp, 1); });
-  std::printf("| same + margin (hover until every sample fails, margin %.0f s) | %.2f | %.2f | - |\n", result.margin_s,
-              mc_margin.median_ms, mc_margin.best_ms);
-  const Timing scalar = timeIt(std::max(1, repeat / 5), [&] { result = assessFeasibilityPerSample(pack, profile, fp, 1, no_margin); });
-  std::printf("| same P_success, one sample at a time (reference) | %.2f | %.2f | - |\n", scalar.median_ms,
-              scalar.best_ms);
+  printRow("same + margin (hover until every sample fails; margin " + std::to_string(static_cast<int>(result.margin_s)) +
+               " s)",
+           mc_margin, "-");
+  const Timing scalar =
+      timeIt(std::max(1, repeat / 5), [&] { result = assessFeasibilityPerSample(pack, profile, fp, 1, no_margin); });
+  printRow("same P_success, one sample at a time (reference)", scalar, "-");
   uvm::SimulationResult cell;
   const Timing single = timeIt(repeat, [&] {
     cell = uvm::simulateCell(pack.cell(), pack.cell().restState(1.0),
                              uvm::LoadProfile::constant(uvm::LoadKind::Current, 2.0), uvm::SimulationOptions{});
   });
-  std::printf("| one cell, 2 A to end of discharge (%.0f steps) | %.3f | %.3f | - |\n", cell.t_end_s, single.median_ms,
-              single.best_ms);
+  printRow("one cell, 2 A to end of discharge (" + std::to_string(static_cast<int>(cell.t_end_s)) + " steps)", single,
+           "-", 3);
   std::printf("P_success %.4f, SoC mean %.4f, 5th percentile %.4f\n", result.p_success, result.soc_mean,
               result.soc_p05);
   return 0;
