@@ -140,7 +140,8 @@ TEST(Feasibility, ClearGoAndClearHold) {
 }
 
 // The EHang 184 default mission (20 km cruise at 27.78 m/s, then the 500 -> 5 m descent at hover power) on its
-// 97s19p pack: the decision and the SoC at landing are consistent with the single nominal-pack run.
+// 97s19p pack: the decision and the SoC at landing are consistent with the single nominal-pack run. The pack
+// draws about 2.8C, far above the default cell's calibrated 1-4 A, so the mission is a hold (docs/battery.md).
 TEST(Feasibility, EhangDefaultMission) {
   const uvm::VehicleConfig config = uvm_test::loadTestVehicle("ehang184");
   ASSERT_TRUE(config.pack.has_value());
@@ -163,4 +164,6 @@ TEST(Feasibility, EhangDefaultMission) {
   EXPECT_NEAR(r.soc_mean, nominal.soc_end, 0.02);
   EXPECT_LE(r.soc_p05, r.soc_mean);
   EXPECT_EQ(r.go, r.p_success >= 0.95);
+  EXPECT_FALSE(r.go);
+  EXPECT_TRUE(nominal.below_eod);
 }
