@@ -28,6 +28,7 @@ add_library(uam_scheduler_core
   src/exact_dp.cpp
   src/milp.cpp
   src/solve.cpp
+  src/methods/builtin_methods.cpp
   src/io.cpp
   src/scenario_config.cpp
   src/rta_stability.cpp
@@ -65,6 +66,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_scenario_config.cpp
     test/test_arrival_manager.cpp
     test/test_cli.cpp
+    test/test_scheduling_methods.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core nlohmann_json::nlohmann_json)
   target_compile_definitions(test_uam_scheduler_core PRIVATE

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "detail.h"
+#include "uam_scheduler/scheduling_methods.h"
 
 namespace uam_scheduler
 {
@@ -20,31 +21,13 @@ Schedule exactMilp(const TimeAdvance& ta, const std::vector<Placement>& incumben
 
 Method parseMethod(const std::string& name)
 {
-  if (name == "fcfs")
-    return Method::Fcfs;
-  if (name == "ils-ta" || name == "ils_ta" || name == "ils")
-    return Method::IlsTa;
-  if (name == "ils-milp" || name == "ils_milp")
-    return Method::IlsMilp;
-  if (name == "exact")
-    return Method::Exact;
-  throw std::invalid_argument("unknown method '" + name + "' (expected fcfs, ils-ta, ils-milp or exact)");
+  const SchedulingMethod* method = findSchedulingMethod(name);
+  if (!method)
+    throw std::invalid_argument("unknown method '" + name + "' (expected one of " + schedulingMethodNames() + ")");
+  return Method{ method->name };
 }
 
-std::string toString(Method method)
-{
-  switch (method)
-  {
-    case Method::Fcfs:
-      return "fcfs";
-    case Method::IlsTa:
-      return "ils-ta";
-    case Method::IlsMilp:
-      return "ils-milp";
-    default:
-      return "exact";
-  }
-}
+std::string toString(const Method& method) { return method.name; }
 
 double makespanLowerBound(const Problem& problem)
 {
@@ -167,23 +150,10 @@ Schedule solve(const Problem& problem, const SolverOptions& options)
   validateProblem(problem);
   if (options.window_k < 1 || options.window_k > 10)
     throw InputError("window k must be in 1..10 (got " + std::to_string(options.window_k) + ")");
-  Schedule s;
-  switch (options.method)
-  {
-    case Method::Fcfs:
-      s = solveFcfs(problem, options.objective);
-      break;
-    case Method::IlsTa:
-      s = solveIlsTa(problem, options.objective, options.window_k);
-      break;
-    case Method::IlsMilp:
-      s = solveIlsMilp(problem, options.objective, options.window_k);
-      break;
-    case Method::Exact:
-      s = solveExact(problem, options);
-      break;
-  }
-  return s;
+  const SchedulingMethod* method = findSchedulingMethod(options.method.name);
+  if (!method)
+    throw InputError("unknown method '" + options.method.name + "' (expected one of " + schedulingMethodNames() + ")");
+  return method->solve(problem, options);
 }
 
 }  // namespace uam_scheduler

@@ -16,21 +16,33 @@
 
 namespace uam_scheduler
 {
-/// Scheduling method.
-enum class Method
+struct SolverOptions;
+
+/// A scheduling method, named by its registry entry (scheduling_methods.h): built-in `fcfs`,
+/// `ils-ta`, `ils-milp`, `exact`. The constants are shorthands for the built-in names.
+struct Method
 {
-  Fcfs,     ///< FCFS (ETA order) + time advance
-  IlsTa,    ///< insertion and local search, window k, time advance (Malik & Jung 2016)
-  IlsMilp,  ///< ILS windows, each candidate sequence timed by an LP (Clp via CBC's Osi)
-  Exact     ///< DP over (set, boundary state) for small single-pad instances, else warm-started CBC MILP
+  std::string name = "ils-ta";  ///< registry name
+  static const Method Fcfs;     ///< FCFS (ETA order) + time advance
+  static const Method IlsTa;    ///< insertion and local search, window k, time advance (Malik & Jung 2016)
+  static const Method IlsMilp;  ///< ILS windows, each candidate sequence timed by an LP (Clp via CBC's Osi)
+  static const Method Exact;    ///< DP over (set, boundary state) for small single-pad instances, else CBC MILP
+  bool operator==(const Method& other) const { return name == other.name; }
+  bool operator!=(const Method& other) const { return name != other.name; }
 };
-Method parseMethod(const std::string& name);  ///< fcfs|ils-ta|ils-milp|exact
-std::string toString(Method method);
+inline const Method Method::Fcfs{ "fcfs" };
+inline const Method Method::IlsTa{ "ils-ta" };
+inline const Method Method::IlsMilp{ "ils-milp" };
+inline const Method Method::Exact{ "exact" };
+/// The registered method called `name` or one of its aliases; throws std::invalid_argument listing the
+/// registered names.
+Method parseMethod(const std::string& name);
+std::string toString(const Method& method);
 
 /// Solver settings.
 struct SolverOptions
 {
-  Method method = Method::IlsTa;
+  Method method;  ///< default ils-ta
   Objective objective = Objective::Makespan;
   int window_k = 3;                   ///< ILS window size (k! orders per window)
   int exact_dp_max_arrivals = 16;     ///< exact: DP if at most this many free arrivals and 1 pad

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uam_scheduler/arrival_manager.h"
+#include "uam_scheduler/scheduling_methods.h"
 
 using namespace uam_scheduler;
 
@@ -50,7 +51,7 @@ int main(int argc, char** argv)
   app.add_option("-u,--updates", updates, "ETA updates streamed after the initial load")->check(CLI::Range(1, 1000000));
   app.add_option("--ops", ops, "emergent | expanded | matrix");
   app.add_option("--pads", pads, "landing pads")->check(CLI::Range(1, 64));
-  app.add_option("--method", method, "fcfs | ils-ta | ils-milp | exact");
+  app.add_option("--method", method, "one of " + schedulingMethodNames());
   app.add_option("--spacing", spacing_s, "mean ETA spacing of the initial load [s]")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "random seed");
   CLI11_PARSE(app, argc, argv);

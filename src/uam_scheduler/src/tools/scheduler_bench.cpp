@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "uam_scheduler/algorithms.h"
+#include "uam_scheduler/scheduling_methods.h"
 #include "uam_scheduler/io.h"
 
 #include <uam_vehicle_models/cli_util.h>
@@ -63,7 +64,7 @@ Row run(const std::string& dir, const Scenario& sc, const SolverOptions& opt)
 {
   Row r;
   r.method = toString(opt.method);
-  r.k = opt.method == Method::IlsTa || opt.method == Method::IlsMilp ? opt.window_k : 0;
+  r.k = findSchedulingMethod(opt.method.name)->uses_window_k ? opt.window_k : 0;
   for (uint32_t seed : sc.seeds)
   {
     const Problem p = loadInstance(dir, sc.instance, seed, sc.rules);

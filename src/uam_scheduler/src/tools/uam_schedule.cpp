@@ -15,6 +15,7 @@
 #include <string>
 
 #include "uam_scheduler/algorithms.h"
+#include "uam_scheduler/scheduling_methods.h"
 #include "uam_scheduler/io.h"
 
 #include <uam_vehicle_models/cli_util.h>
@@ -115,7 +116,7 @@ int main(int argc, char** argv)
                "OR-Library airland file. The last stdout line is one JSON object ({\"error\": ...} with exit 2).",
                "uam_schedule");
   app.add_option("input", input, "arrivals CSV");
-  app.add_option("--method", method, "fcfs | ils-ta | ils-milp | exact")
+  app.add_option("--method", method, "one of " + schedulingMethodNames())
       ->check(parsedBy(parseMethod, "METHOD"))
       ->capture_default_str();
   app.add_option("--k", options.window_k, "ILS window size [arrivals]")
