@@ -20,7 +20,9 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${CBC_INCLUDE_DIRS})
 
-# ROS-free core library.
+# ROS-free core library. Scheduling methods: every src/methods/*.cpp (a new method is one new file there
+# plus its line in builtin_methods.cpp; CONFIGURE_DEPENDS picks a new file up at the next build).
+file(GLOB UAM_SCHEDULER_METHOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/methods/*.cpp)
 add_library(uam_scheduler_core
   src/problem.cpp
   src/time_advance.cpp
@@ -28,7 +30,7 @@ add_library(uam_scheduler_core
   src/exact_dp.cpp
   src/milp.cpp
   src/solve.cpp
-  src/methods/builtin_methods.cpp
+  ${UAM_SCHEDULER_METHOD_SOURCES}
   src/io.cpp
   src/scenario_config.cpp
   src/rta_stability.cpp
