@@ -26,7 +26,18 @@ catkin_package(
 
 # ---- ROS-free core: multiphase OCP on Ipopt + standard problems ----
 add_library(uam_trajopt_core
-  src/ocp.cpp
+  src/ocp/dynamics.cpp
+  src/ocp/validation.cpp
+  src/ocp/variables.cpp
+  src/ocp/defects.cpp
+  src/ocp/path_constraints.cpp
+  src/ocp/events.cpp
+  src/ocp/costs.cpp
+  src/ocp/warm_start.cpp
+  src/ocp/ipopt_adapter.cpp
+  src/ocp/solution.cpp
+  src/ocp/reintegration.cpp
+  src/ocp/mesh_refinement.cpp
   src/standard_problems.cpp
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
@@ -59,6 +70,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_jet2.cpp
     test/test_standard_problems.cpp
     test/test_multifrontal_ldl.cpp
+    test/test_ocp_sets.cpp
   )
   if(TARGET ${PROJECT_NAME}_core_test)
     target_link_libraries(${PROJECT_NAME}_core_test uam_trajopt_core gtest_main)

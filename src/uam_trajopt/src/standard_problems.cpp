@@ -53,6 +53,47 @@ struct Goddard
   }
 };
 
+/// Orbit raising (Bryson and Ho, Applied Optimal Control, 1975, sec. 2.5), normalized (mu = 1):
+/// r' = v_r, v_r' = v_t^2 / r - 1 / r^2 + T w_r / m, v_t' = -v_r v_t / r + T w_t / m, m' = -mdot,
+/// thrust direction (w_r, w_t) on the unit circle (path constraint w_r^2 + w_t^2 = 1).
+/// w = [r, v_r, v_t, m, w_r, w_t].
+struct OrbitRaising
+{
+  static constexpr double kThrust = 0.1405, kMassFlow = 0.0749;
+  template <class S>
+  void operator()(const S* w, S* out) const
+  {
+    const S inv_r = 1.0 / w[0];
+    const S thrust_per_mass = kThrust / w[3];
+    out[0] = w[1];
+    out[1] = w[2] * w[2] * inv_r - inv_r * inv_r + thrust_per_mass * w[4];
+    out[2] = -1.0 * w[1] * w[2] * inv_r + thrust_per_mass * w[5];
+    out[3] = S(-kMassFlow);
+    out[4] = w[4] * w[4] + w[5] * w[5];
+    out[5] = S(0.0);
+  }
+};
+
+/// Circular-orbit condition r v_t^2 = mu (q = [r, v_t] at t_f).
+struct CircularOrbit
+{
+  template <class S>
+  S operator()(const S* q) const
+  {
+    return q[0] * q[1] * q[1];
+  }
+};
+
+/// Radial velocity at t_f (q = [v_r]); linear, stated as a nonlinear event.
+struct RadialVelocity
+{
+  template <class S>
+  S operator()(const S* q) const
+  {
+    return q[0];
+  }
+};
+
 double lagrangeValue(const OcpSolution& s) { return s.objective; }
 double durationValue(const OcpSolution& s) { return s.phases.empty() ? 0.0 : s.phases.back().duration; }
 double finalAltitudeValue(const OcpSolution& s)
@@ -163,11 +204,50 @@ StandardProblem goddard(int intervals)
   return sp;
 }
 
+StandardProblem orbitRaising(int intervals)
+{
+  StandardProblem sp;
+  sp.name = "orbit_raising";
+  sp.value = &finalAltitudeValue;
+  sp.value_name = "r_f";
+  PhaseSpec ph;
+  ph.initialize(std::make_shared<AutoDiffPhaseDynamics<OrbitRaising>>(OrbitRaising(), 4, 2, 0, 1), sp.name,
+                intervals);
+  const double tf = 3.32;
+  ph.initial_state_lower << 1.0, 0.0, 1.0, 1.0;  // r0 = 1, v_r0 = 0, v_t0 = sqrt(mu / r0), m0 = 1
+  ph.initial_state_upper = ph.initial_state_lower;
+  ph.state_lower << 0.5, -1.0, 0.1, 0.1;
+  ph.state_upper << 5.0, 1.0, 2.0, 1.0;
+  ph.control_lower << -1.0, -1.0;
+  ph.control_upper << 1.0, 1.0;
+  ph.path_lower << 1.0;
+  ph.path_upper << 1.0;
+  ph.duration_lower = ph.duration_upper = ph.guess_duration = tf;
+  ph.guess_initial_state << 1.0, 0.0, 1.0, 1.0;
+  ph.guess_final_state << 1.5, 0.0, 1.0 / std::sqrt(1.5), 1.0 - OrbitRaising::kMassFlow * tf;
+  ph.guess_control << 0.0, 1.0;
+  sp.problem.phases.push_back(ph);
+  NonlinearEventConstraint radial;
+  radial.name = "v_r(t_f) = 0";
+  radial.inputs = {{0, EndpointKind::FinalState, 1}};
+  radial.function = std::make_shared<AutoDiffEndpointFunction<RadialVelocity>>(RadialVelocity(), 1);
+  sp.problem.nonlinear_events.push_back(radial);
+  NonlinearEventConstraint circular;
+  circular.name = "r v_t^2 = mu at t_f";
+  circular.inputs = {{0, EndpointKind::FinalState, 0}, {0, EndpointKind::FinalState, 2}};
+  circular.function = std::make_shared<AutoDiffEndpointFunction<CircularOrbit>>(CircularOrbit(), 2);
+  circular.lower = circular.upper = 1.0;
+  sp.problem.nonlinear_events.push_back(circular);
+  sp.problem.mayer.push_back({0, EndpointKind::FinalState, 0, -1.0});  // maximize r(t_f)
+  sp.problem.reintegration_tolerance = 1e-4;
+  return sp;
+}
+
 }  // namespace
 
 std::vector<std::string> standardProblemNames()
 {
-  return {"double_integrator", "bryson_denham", "brachistochrone", "goddard"};
+  return {"double_integrator", "bryson_denham", "brachistochrone", "goddard", "orbit_raising"};
 }
 
 bool makeStandardProblem(const std::string& name, int intervals, StandardProblem& out, std::string& error)
@@ -185,9 +265,11 @@ bool makeStandardProblem(const std::string& name, int intervals, StandardProblem
     out = brachistochrone(intervals);
   else if (name == "goddard")
     out = goddard(intervals);
+  else if (name == "orbit_raising")
+    out = orbitRaising(intervals);
   else
   {
-    error = "unknown problem '" + name + "' (known: double_integrator, bryson_denham, brachistochrone, goddard)";
+    error = "unknown problem '" + name + "' (known: double_integrator, bryson_denham, brachistochrone, goddard, orbit_raising)";
     return false;
   }
   return true;

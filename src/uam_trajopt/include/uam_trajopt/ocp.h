@@ -4,16 +4,22 @@
 /// Each phase has states x (nx), controls u (nu), algebraic variables z (nz), a duration T
 /// (fixed or free), path constraints g(x,u,z) within bounds, a Lagrange integrand L(x,u,z),
 /// and autonomous dynamics dx/dt = f(x,u,z). Phases are joined by linkage constraints
-/// (x_final of phase k = x_initial of phase k+1, per listed state) and by linear event
-/// constraints over the phase endpoints and durations; the Mayer cost is linear in the same
-/// endpoint quantities. Transcription: separated Hermite-Simpson collocation (README.md).
+/// (x_final of phase k = x_initial of phase k+1, per listed state), by linear event
+/// constraints over the phase endpoints, durations and start/end times, and by nonlinear event
+/// constraints (functions of the same endpoint quantities, differentiated exactly); the Mayer cost
+/// is linear in those quantities plus nonlinear endpoint functions. Transcription: separated
+/// Hermite-Simpson collocation (docs/transcription.md); the NLP is assembled from the variable,
+/// constraint and cost sets of ocp_sets.h.
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <uam_trajopt/jet2.h>
 
 namespace uam_trajopt
 {
@@ -34,6 +40,9 @@ public:
   /// integrates; the others (e.g. actuator positions driven by rate controls, so continuous
   /// controls of the physical model) are followed from the collocated cubic during it.
   virtual int numIntegratedStates() const { return numStates(); }
+  /// Largest numPointVariables() the implementation supports (AutoDiffPhaseDynamics: the Jet2
+  /// capacity kJet2MaxVariables); validateProblem() rejects a phase above it.
+  virtual int pointVariableCapacity() const { return std::numeric_limits<int>::max(); }
 
   /// Evaluate out = [f; g; L] at w. If jacobian is non-null also fill the dense
   /// numOutputs() x numPointVariables() Jacobian d out / d w (row-major).
@@ -62,7 +71,9 @@ enum class EndpointKind
 {
   InitialState,
   FinalState,
-  Duration
+  Duration,
+  StartTime,  ///< [s] start of the phase from the start of phase 0 (sum of the earlier durations)
+  EndTime     ///< [s] end of the phase from the start of phase 0 (start time + duration)
 };
 
 /// coefficient * (quantity of phase `phase`); for states `index` selects the component.
@@ -81,6 +92,54 @@ struct LinearEventConstraint
   double lower = 0.0;
   double upper = 0.0;
   double scale = 1.0;
+};
+
+/// One endpoint quantity of a phase (input of an EndpointFunction); `index` selects the state
+/// component for InitialState and FinalState.
+struct EndpointQuantity
+{
+  int phase = 0;
+  EndpointKind kind = EndpointKind::Duration;
+  int index = 0;
+};
+
+/// A scalar function phi(q) of endpoint quantities q (nonlinear events and Mayer terms), with its
+/// exact gradient and Hessian.
+class EndpointFunction
+{
+public:
+  virtual ~EndpointFunction() = default;
+  virtual int numInputs() const = 0;
+  /// phi(q); if gradient is non-null also d phi / dq (numInputs()).
+  virtual double evaluate(const double* q, double* gradient) const = 0;
+  /// d^2 phi / dq^2, dense numInputs()^2, row-major.
+  virtual void hessian(const double* q, double* H) const = 0;
+  /// Largest numInputs() the implementation supports (see PhaseDynamics::pointVariableCapacity).
+  virtual int inputCapacity() const { return std::numeric_limits<int>::max(); }
+};
+
+/// EndpointFunction from a functor templated on the scalar type,
+/// `template <class S> S operator()(const S* q) const;`, differentiated exactly with Jet2.
+template <class Functor>
+class AutoDiffEndpointFunction;
+
+/// lower <= function(inputs) <= upper: a nonlinear event or boundary condition. scale: its
+/// typical size.
+struct NonlinearEventConstraint
+{
+  std::string name;  ///< for messages
+  std::vector<EndpointQuantity> inputs;
+  std::shared_ptr<const EndpointFunction> function;
+  double lower = 0.0;
+  double upper = 0.0;
+  double scale = 1.0;
+};
+
+/// A nonlinear Mayer cost term: function(inputs) added to the objective.
+struct NonlinearMayerTerm
+{
+  std::vector<EndpointQuantity> inputs;
+  std::shared_ptr<const EndpointFunction> function;
 };
 
 /// x_final(phase)[states[k]] == x_initial(phase + 1)[next_states[k]] for every k; next_states
@@ -110,8 +169,10 @@ struct PhaseSpec
   Eigen::VectorXd control_lower, control_upper;
   Eigen::VectorXd algebraic_lower, algebraic_upper;
   Eigen::VectorXd path_lower, path_upper;  ///< bounds on g
-  double duration_lower = 0.0;             ///< [s]
-  double duration_upper = 0.0;             ///< [s]
+  /// [s] bounds on the duration; both must be set (NaN = unset, rejected by validateProblem());
+  /// lower == upper fixes it.
+  double duration_lower = std::numeric_limits<double>::quiet_NaN();
+  double duration_upper = std::numeric_limits<double>::quiet_NaN();  ///< [s]
 
   /// Typical magnitudes (scaling; default 1).
   Eigen::VectorXd state_scale, control_scale, algebraic_scale, path_scale;
@@ -135,8 +196,14 @@ struct OcpProblem
   std::vector<Linkage> linkages;
   std::vector<LinearEventConstraint> events;
   std::vector<EndpointTerm> mayer;
+  std::vector<NonlinearEventConstraint> nonlinear_events;
+  std::vector<NonlinearMayerTerm> nonlinear_mayer;
   double lagrange_weight = 1.0;
   double objective_scale = 1.0;  ///< typical magnitude of the objective
+  /// Largest accepted re-integration error of the solution: max over the integrated states of
+  /// |OcpSolution::reintegration_error| / state_scale of the last phase (dimensionless). Infinite
+  /// (the default): not checked. See OcpSolution::accurate().
+  double reintegration_tolerance = std::numeric_limits<double>::infinity();
 };
 
 enum class HessianMode
@@ -223,6 +290,8 @@ struct PhaseSolution
   /// RK4 of each interval alone from its collocated start with the interpolated controls, against
   /// its collocated end: max over the states of |difference| / state_scale (local error).
   std::vector<double> interval_errors;
+  /// Normalized interval lengths (differences of node_tau; sum 1).
+  std::vector<double> intervalLengths() const;
   /// Interval containing normalized time tau (clamped to [0, 1]); s: position in it, in [0, 1].
   int intervalAt(double tau, double& s) const;
   /// Interpolated state at normalized time tau in [0, 1] (Hermite-Simpson cubic).
@@ -248,12 +317,20 @@ struct OcpSolution
   std::vector<PhaseSolution> phases;
   /// reintegrated_final_state - collocated final state of the last phase.
   Eigen::VectorXd reintegration_error;
+  /// max over the integrated states of |reintegration_error| / state_scale (dimensionless).
+  double scaled_reintegration_error = 0.0;
+  /// scaled_reintegration_error <= OcpProblem::reintegration_tolerance (true when not checked).
+  bool reintegration_within_tolerance = true;
+  /// Why the solution is not accurate (empty when it is).
+  std::string accuracy_message;
 
   // Raw NLP iterate (for warm starts).
   std::vector<int> structure;  ///< intervals and sizes per phase; equal structure => direct warm start
   std::vector<double> primal, bound_multipliers_lower, bound_multipliers_upper, constraint_multipliers;
 
   bool ok() const { return status == SolveStatus::Optimal || status == SolveStatus::Acceptable; }
+  /// ok() and the re-integration error within OcpProblem::reintegration_tolerance.
+  bool accurate() const { return ok() && reintegration_within_tolerance; }
 };
 
 /// True for a name SolverOptions::linear_solver accepts: "multifrontal" or "mumps".
@@ -279,6 +356,22 @@ std::string validateProblem(const OcpProblem& problem);
 
 // --------------------------------------------------------------------------------------
 template <class Functor>
+class AutoDiffEndpointFunction : public EndpointFunction
+{
+public:
+  AutoDiffEndpointFunction(Functor functor, int num_inputs) : functor_(std::move(functor)), n_(num_inputs) {}
+  int numInputs() const override { return n_; }
+  int inputCapacity() const override { return kJet2MaxVariables; }
+  const Functor& functor() const { return functor_; }
+  double evaluate(const double* q, double* gradient) const override;
+  void hessian(const double* q, double* H) const override;
+
+private:
+  Functor functor_;
+  int n_;
+};
+
+template <class Functor>
 class AutoDiffPhaseDynamics : public PhaseDynamics
 {
 public:
@@ -291,6 +384,7 @@ public:
   int numAlgebraic() const override { return nz_; }
   int numPathConstraints() const override { return ng_; }
   bool hasExactHessian() const override { return true; }
+  int pointVariableCapacity() const override { return kJet2MaxVariables; }
   const Functor& functor() const { return functor_; }
 
   void evaluate(const double* w, double* out, double* jacobian) const override;
@@ -302,8 +396,6 @@ private:
 };
 
 }  // namespace uam_trajopt
-
-#include <uam_trajopt/jet2.h>
 
 namespace uam_trajopt
 {
@@ -348,6 +440,32 @@ void AutoDiffPhaseDynamics<Functor>::hessian(const double* w, const double* weig
       for (int j = 0; j < n; ++j)
         H[i * n + j] += weights[r] * oj[r].H(i, j);
   }
+}
+
+template <class Functor>
+double AutoDiffEndpointFunction<Functor>::evaluate(const double* q, double* gradient) const
+{
+  if (!gradient)
+    return jet2Value(functor_(q));
+  Jet2 qj[kJet2MaxVariables];
+  for (int i = 0; i < n_; ++i)
+    qj[i] = Jet2::variable(q[i], i, n_);
+  const Jet2 phi = functor_(static_cast<const Jet2*>(qj));
+  for (int i = 0; i < n_; ++i)
+    gradient[i] = phi.g.size() ? phi.g(i) : 0.0;
+  return phi.v;
+}
+
+template <class Functor>
+void AutoDiffEndpointFunction<Functor>::hessian(const double* q, double* H) const
+{
+  Jet2 qj[kJet2MaxVariables];
+  for (int i = 0; i < n_; ++i)
+    qj[i] = Jet2::variable(q[i], i, n_);
+  const Jet2 phi = functor_(static_cast<const Jet2*>(qj));
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      H[i * n_ + j] = phi.H.size() ? phi.H(i, j) : 0.0;
 }
 
 }  // namespace uam_trajopt

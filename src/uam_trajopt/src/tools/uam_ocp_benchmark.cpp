@@ -22,7 +22,7 @@ int main(int argc, char** argv)
   uam_trajopt::SolverOptions options;
   CLI::App app("Solves one standard optimal-control problem; the last stdout line is one JSON object.",
                "uam_ocp_benchmark");
-  app.add_option("--problem", name, "double_integrator | bryson_denham | brachistochrone | goddard")->required();
+  app.add_option("--problem", name, "double_integrator | bryson_denham | brachistochrone | goddard | orbit_raising")->required();
   app.add_option("--nodes", intervals, "Hermite-Simpson mesh intervals [count]")
       ->check(cli::integerRange(1, 100000))
       ->capture_default_str();
@@ -64,6 +64,8 @@ int main(int argc, char** argv)
   summary["ipopt_status"] = sol.message;
   summary["max_defect"] = json::number(sol.max_defect, 3);
   summary["reintegration_error"] = json::number(reint, 3);
+  summary["scaled_reintegration_error"] = json::number(sol.scaled_reintegration_error, 3);
+  summary["reintegration_within_tolerance"] = sol.reintegration_within_tolerance;
   std::cout << json::line(summary) << std::endl;
   return sol.ok() ? 0 : 1;
 }
