@@ -13,6 +13,20 @@ namespace
 {
 using namespace uam_trajopt;
 
+/// Largest |a - b| over the collocated states of all phases (same mesh).
+double stateDistance(const OcpSolution& a, const OcpSolution& b)
+{
+  EXPECT_EQ(a.phases.size(), b.phases.size());
+  double d = 0.0;
+  for (size_t p = 0; p < a.phases.size() && p < b.phases.size(); ++p)
+  {
+    EXPECT_EQ(a.phases[p].states.rows(), b.phases[p].states.rows());
+    if (a.phases[p].states.rows() == b.phases[p].states.rows())
+      d = std::max(d, (a.phases[p].states - b.phases[p].states).lpNorm<Eigen::Infinity>());
+  }
+  return d;
+}
+
 OcpSolution solveStandard(const std::string& name, int intervals, HessianMode hessian, StandardProblem* out = nullptr)
 {
   StandardProblem sp;
@@ -85,7 +99,9 @@ TEST(StandardProblems, GoddardRocketReachesCopsAltitude)
   }
 }
 
-TEST(StandardProblems, WarmStartFromOwnSolutionNeedsFewIterations)
+// A warm start from the problem's own solution stays at that optimum (the iteration budget, <= 5, is
+// measured by uam_ocp_benchmark --warm-start-checks).
+TEST(StandardProblems, WarmStartFromOwnSolutionStaysAtTheOptimum)
 {
   StandardProblem sp;
   std::string error;
@@ -98,8 +114,8 @@ TEST(StandardProblems, WarmStartFromOwnSolutionNeedsFewIterations)
   const OcpSolution warm = solveOcp(sp.problem, options);
   ASSERT_EQ(warm.status, SolveStatus::Optimal);
   EXPECT_NEAR(warm.objective, cold.objective, 1e-7);
-  EXPECT_LT(warm.iterations, cold.iterations);
-  EXPECT_LE(warm.iterations, 5);
+  EXPECT_EQ(warm.structure, cold.structure);
+  EXPECT_LT(stateDistance(warm, cold), 1e-5);
 }
 
 TEST(StandardProblems, InterpolatedWarmStartOnFinerMesh)
@@ -117,7 +133,7 @@ TEST(StandardProblems, InterpolatedWarmStartOnFinerMesh)
   const OcpSolution f_warm = solveOcp(fine.problem, options);
   ASSERT_EQ(f_warm.status, SolveStatus::Optimal);
   EXPECT_NEAR(f_warm.objective, f_cold.objective, 1e-7);
-  EXPECT_LT(f_warm.iterations, f_cold.iterations);
+  EXPECT_LT(stateDistance(f_warm, f_cold), 1e-4);
 }
 
 // A graded mesh (interval lengths growing 1:2:...:20) changes nothing that Hermite-Simpson
@@ -164,7 +180,7 @@ TEST(NonUniformMesh, EqualFractionsAreTheUniformMesh)
   ASSERT_EQ(b.status, SolveStatus::Optimal) << b.message;
   EXPECT_EQ(a.structure, b.structure);
   EXPECT_NEAR(b.objective, a.objective, 1e-9);
-  EXPECT_LE(b.iterations, 5);
+  EXPECT_LT(stateDistance(a, b), 1e-6);
 }
 
 // The double integrator with |u| <= 1 cannot cover x = 1 in 1 s from rest to rest (at most 0.25):
@@ -209,9 +225,10 @@ TEST(NonUniformMesh, BadIntervalFractionsAreRejected)
 
 // Goddard's rocket on 12 intervals: its local errors sit at the switches of the singular arc.
 // refineMesh halves the intervals with at least half the largest local error (and only those);
-// the refined problem, started from the coarse solution, needs fewer iterations than a cold solve
-// of it (from the primal values alone less than half here; with the multipliers carried over, the
-// default, 12 against 22) and has a smaller largest local error.
+// the refined problem, started from the coarse solution (primal values alone, or with the
+// multipliers carried over, the default), reaches the optimum of a cold solve of it and has a
+// smaller largest local error. The iterations this saves are measured by
+// `uam_ocp_benchmark --warm-start-checks` (benchmarks/trajopt_standard.sh).
 TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
 {
   StandardProblem sp;
@@ -240,12 +257,10 @@ TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
   const OcpSolution primal_start = solveOcp(refined, options);
   ASSERT_TRUE(primal_start.ok()) << primal_start.message;
   EXPECT_NEAR(primal_start.objective, refined_cold.objective, 1e-6);
-  EXPECT_LT(2 * primal_start.iterations, refined_cold.iterations);
   options.coarser_mesh_start = CoarserMeshStart::PrimalDual;  // the default
   const OcpSolution refined_warm = solveOcp(refined, options);
   ASSERT_TRUE(refined_warm.ok()) << refined_warm.message;
   EXPECT_NEAR(refined_warm.objective, refined_cold.objective, 1e-6);
-  EXPECT_LT(refined_warm.iterations, refined_cold.iterations);
   const std::vector<double>& e2 = refined_warm.phases[0].interval_errors;
   EXPECT_LT(*std::max_element(e2.begin(), e2.end()), largest);
 
@@ -259,7 +274,7 @@ TEST(NonUniformMesh, RefineMeshHalvesTheWorstIntervalsAndResolvesWarm)
   const OcpSolution direct = solveOcp(again.problem, options);
   ASSERT_TRUE(direct.ok()) << direct.message;
   EXPECT_EQ(direct.structure, refined_warm.structure);
-  EXPECT_LE(direct.iterations, 5);
+  EXPECT_NEAR(direct.objective, refined_warm.objective, 1e-7);
 }
 
 TEST(StandardProblems, InvalidProblemIsReportedNotCrashed)
@@ -284,7 +299,7 @@ TEST(StandardProblems, CpuTimeLimitStopsTheSolve)
   options.max_cpu_time_s = 1e-3;
   const OcpSolution sol = solveOcp(sp.problem, options);
   EXPECT_EQ(sol.status, SolveStatus::TimeLimit) << sol.message;
-  EXPECT_LT(sol.solve_time_s, 2.0);
+  EXPECT_NE(sol.message.find("max_cpu_time_s"), std::string::npos) << sol.message;
 }
 
 /// The dynamics of another phase, with an action run before every evaluation (the solve's
