@@ -12,7 +12,7 @@ fi
 nodes="${2:-50}"
 echo "| problem | hessian | intervals | value | status | iterations | solve time [s] | RK4 error (scaled) |"
 echo "|---|---|---|---|---|---|---|---|"
-for p in double_integrator bryson_denham brachistochrone goddard orbit_raising; do
+for p in double_integrator bryson_denham brachistochrone goddard orbit_raising hang_glider; do
   for h in exact limited-memory; do
     "$bin" --problem "$p" --nodes "$nodes" --hessian "$h" | tail -1 | /usr/bin/python3 -c "
 import json, sys

@@ -94,6 +94,35 @@ struct RadialVelocity
   }
 };
 
+/// Hang glider in a thermal (Bulirsch, Nerz, Pesch, von Stryk 1993; Betts, Practical Methods for
+/// Optimal Control, 2nd ed.; COPS 3.0): x' = v_x, y' = v_y,
+/// v_x' = (-L sin eta - D cos eta) / m, v_y' = (L cos eta - D sin eta - m g) / m with the updraft
+/// u_a = u_M (1 - X) exp(-X), X = (x / R - 2.5)^2, relative velocity (v_x, v_y - u_a), lift and drag
+/// 0.5 rho S v_r^2 (C_L, C_0 + k C_L^2). w = [x, y, v_x, v_y, C_L], SI units, unscaled.
+struct HangGlider
+{
+  template <class S>
+  void operator()(const S* w, S* out) const
+  {
+    using std::exp;
+    using std::sqrt;
+    const double u_max = 2.5, radius = 100.0, c0 = 0.034, k = 0.069662, mass = 100.0, area = 14.0, rho = 1.13;
+    const S xr = w[0] / radius - 2.5;
+    const S big_x = xr * xr;
+    const S updraft = u_max * (1.0 - big_x) * exp(-1.0 * big_x);
+    const S vy_rel = w[3] - updraft;
+    const S vr = sqrt(w[2] * w[2] + vy_rel * vy_rel);
+    const S q = 0.5 * rho * area * vr;  // dynamic pressure times area over v_r
+    const S lift = q * w[4];            // L / v_r
+    const S drag = q * (c0 + k * w[4] * w[4]);  // D / v_r
+    out[0] = w[2];
+    out[1] = w[3];
+    out[2] = (-1.0 * lift * vy_rel - drag * w[2]) / mass;
+    out[3] = (lift * w[2] - drag * vy_rel) / mass - kGravity;
+    out[4] = S(0.0);
+  }
+};
+
 double lagrangeValue(const OcpSolution& s) { return s.objective; }
 double durationValue(const OcpSolution& s) { return s.phases.empty() ? 0.0 : s.phases.back().duration; }
 double finalAltitudeValue(const OcpSolution& s)
@@ -243,11 +272,37 @@ StandardProblem orbitRaising(int intervals)
   return sp;
 }
 
+StandardProblem hangGlider(int intervals)
+{
+  StandardProblem sp;
+  sp.name = "hang_glider";
+  sp.value = &finalAltitudeValue;  // x(t_f), the first state
+  sp.value_name = "x_f";
+  PhaseSpec ph;
+  ph.initialize(std::make_shared<AutoDiffPhaseDynamics<HangGlider>>(HangGlider(), 4, 1, 0, 0), sp.name, intervals);
+  ph.initial_state_lower << 0.0, 1000.0, 13.2275675, -1.28750052;
+  ph.initial_state_upper = ph.initial_state_lower;
+  ph.final_state_lower << 0.0, 900.0, 13.2275675, -1.28750052;
+  ph.final_state_upper << 1e20, 900.0, 13.2275675, -1.28750052;
+  ph.state_lower << 0.0, 0.0, 0.0, -1e20;
+  ph.control_lower << 0.0;
+  ph.control_upper << 1.4;
+  ph.duration_lower = 10.0;
+  ph.duration_upper = 200.0;
+  ph.guess_duration = 100.0;
+  ph.guess_initial_state << 0.0, 1000.0, 13.2275675, -1.28750052;
+  ph.guess_final_state << 1250.0, 900.0, 13.2275675, -1.28750052;
+  ph.guess_control << 1.0;
+  sp.problem.phases.push_back(ph);
+  sp.problem.mayer.push_back({0, EndpointKind::FinalState, 0, -1.0});  // maximize x(t_f)
+  return sp;
+}
+
 }  // namespace
 
 std::vector<std::string> standardProblemNames()
 {
-  return {"double_integrator", "bryson_denham", "brachistochrone", "goddard", "orbit_raising"};
+  return {"double_integrator", "bryson_denham", "brachistochrone", "goddard", "orbit_raising", "hang_glider"};
 }
 
 bool makeStandardProblem(const std::string& name, int intervals, StandardProblem& out, std::string& error)
@@ -267,9 +322,11 @@ bool makeStandardProblem(const std::string& name, int intervals, StandardProblem
     out = goddard(intervals);
   else if (name == "orbit_raising")
     out = orbitRaising(intervals);
+  else if (name == "hang_glider")
+    out = hangGlider(intervals);
   else
   {
-    error = "unknown problem '" + name + "' (known: double_integrator, bryson_denham, brachistochrone, goddard, orbit_raising)";
+    error = "unknown problem '" + name + "' (known: double_integrator, bryson_denham, brachistochrone, goddard, orbit_raising, hang_glider)";
     return false;
   }
   return true;

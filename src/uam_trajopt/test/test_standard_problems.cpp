@@ -99,6 +99,22 @@ TEST(StandardProblems, GoddardRocketReachesCopsAltitude)
   }
 }
 
+// The hang glider (Betts, Practical Methods for Optimal Control, 2nd ed.; COPS 3.0), unscaled (SI
+// units, every scale 1), solves with the default SolverOptions (exact Hessian): x(t_f) = 1248.03 m
+// (Betts: 1248.031026) within 0.1 % on 100 intervals (1248.85 m).
+TEST(StandardProblems, UnscaledHangGliderSolvesWithTheDefaultOptions)
+{
+  ASSERT_EQ(SolverOptions().hessian, HessianMode::Exact);
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("hang_glider", 100, sp, error)) << error;
+  const OcpSolution sol = solveOcp(sp.problem);
+  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
+  EXPECT_NEAR(sp.value(sol), 1248.03, 1.25);
+  const PhaseSolution& ph = sol.phases[0];
+  EXPECT_NEAR(ph.states(ph.states.rows() - 1, 1), 900.0, 1e-6);
+}
+
 // A warm start from the problem's own solution stays at that optimum (the iteration budget, <= 5, is
 // measured by uam_ocp_benchmark --warm-start-checks).
 TEST(StandardProblems, WarmStartFromOwnSolutionStaysAtTheOptimum)

@@ -239,7 +239,9 @@ enum class CoarserMeshStart
 
 struct SolverOptions
 {
-  HessianMode hessian = HessianMode::LimitedMemory;
+  /// Exact: PhaseDynamics::hessian (Jet2 second derivatives for AutoDiffPhaseDynamics, central
+  /// differences of the analytic Jacobian otherwise).
+  HessianMode hessian = HessianMode::Exact;
   double tolerance = 1e-7;
   double acceptable_tolerance = 1e-5;
   int max_iterations = 3000;

@@ -15,7 +15,7 @@ struct StandardProblem
   std::string name;
   OcpProblem problem;
   /// Natural value: J for minimum-energy problems, t_f for the brachistochrone, h(t_f) for Goddard,
-  /// r(t_f) for orbit raising.
+  /// r(t_f) for orbit raising, x(t_f) for the hang glider.
   double (*value)(const OcpSolution&) = nullptr;
   std::string value_name;  ///< e.g. "J", "t_f", "h_f"
 };
@@ -24,7 +24,7 @@ struct StandardProblem
 std::vector<std::string> standardProblemNames();
 
 /// Build a problem by name ("double_integrator", "bryson_denham", "brachistochrone",
-/// "goddard", "orbit_raising") on `intervals` Hermite-Simpson intervals. Returns false and sets error for an
+/// "goddard", "orbit_raising", "hang_glider") on `intervals` Hermite-Simpson intervals. Returns false and sets error for an
 /// unknown name or intervals < 1.
 bool makeStandardProblem(const std::string& name, int intervals, StandardProblem& out, std::string& error);
 

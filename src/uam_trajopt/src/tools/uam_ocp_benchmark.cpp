@@ -122,7 +122,7 @@ int main(int argc, char** argv)
   CLI::App app("Solves one standard optimal-control problem; the last stdout line is one JSON object.",
                "uam_ocp_benchmark");
   bool warm_start_checks = false;
-  app.add_option("--problem", name, "double_integrator | bryson_denham | brachistochrone | goddard | orbit_raising");
+  app.add_option("--problem", name, "double_integrator | bryson_denham | brachistochrone | goddard | orbit_raising | hang_glider");
   app.add_flag("--warm-start-checks", warm_start_checks,
                "warm-start, mesh-refinement and time-limit budgets: measured vs target");
   app.add_option("--nodes", intervals, "Hermite-Simpson mesh intervals [count]")
