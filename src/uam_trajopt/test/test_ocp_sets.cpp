@@ -271,3 +271,187 @@ TEST(StandardProblems, OrbitRaisingReachesBrysonHoRadius)
   EXPECT_NEAR(ph.states(last, 0) * ph.states(last, 2) * ph.states(last, 2), 1.0, 1e-8);
 }
 }  // namespace
+
+namespace
+{
+/// x' = u + cos(t), L = u^2 / 2; w = [x, u, t].
+struct Forced
+{
+  template <class S>
+  void operator()(const S* w, S* out) const
+  {
+    using std::cos;
+    out[0] = w[1] + cos(w[2]);
+    out[1] = 0.5 * w[1] * w[1];
+  }
+};
+
+/// x' = v, v' = u + sin(t) v, g = x t, L = u^2 / 2 + t x^2; w = [x, v, u, t].
+struct TimeVarying
+{
+  template <class S>
+  void operator()(const S* w, S* out) const
+  {
+    using std::sin;
+    out[0] = w[1];
+    out[1] = w[2] + sin(w[3]) * w[1];
+    out[2] = w[0] * w[3];
+    out[3] = 0.5 * w[2] * w[2] + w[3] * w[0] * w[0];
+  }
+};
+
+/// Dense matrix from triplets (duplicates summed).
+Eigen::MatrixXd dense(int rows, int cols, const std::vector<int>& r, const std::vector<int>& c,
+                      const std::vector<double>& v)
+{
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows, cols);
+  for (size_t k = 0; k < v.size(); ++k)
+    M(r[k], c[k]) += v[k];
+  return M;
+}
+}  // namespace
+
+// Time available to the dynamics: x' = u + cos(t), x(0) = 0, x(1) = 1, min int u^2 / 2, split into
+// phases [0, 0.25] and [0.25, 1] (the second sees t from its start time): u = 1 - sin(1) throughout,
+// J = (1 - sin 1)^2 / 2; the RK4 re-integration, given the time too, lands on x(1) = 1.
+TEST(TimeDependence, ForcedIntegratorHasTheAnalyticOptimum)
+{
+  auto dyn = std::make_shared<AutoDiffPhaseDynamics<Forced>>(Forced(), 1, 1, 0, 0, true);
+  ASSERT_TRUE(dyn->dependsOnTime());
+  OcpProblem p;
+  for (int k = 0; k < 2; ++k)
+  {
+    PhaseSpec ph;
+    ph.initialize(dyn, k == 0 ? "first" : "second", 10);
+    ph.duration_lower = ph.duration_upper = ph.guess_duration = k == 0 ? 0.25 : 0.75;
+    p.phases.push_back(ph);
+  }
+  p.phases[0].initial_state_lower << 0.0;
+  p.phases[0].initial_state_upper << 0.0;
+  p.phases[1].final_state_lower << 1.0;
+  p.phases[1].final_state_upper << 1.0;
+  p.linkages.push_back(Linkage{0, {}, {}});
+  const OcpSolution sol = solveOcp(p);
+  ASSERT_EQ(sol.status, SolveStatus::Optimal) << sol.message;
+  const double u = 1.0 - std::sin(1.0);
+  EXPECT_NEAR(sol.objective, 0.5 * u * u, 1e-8);
+  for (const PhaseSolution& ph : sol.phases)
+    for (int j = 0; j < ph.controls.rows(); ++j)
+      EXPECT_NEAR(ph.controls(j, 0), u, 1e-6) << ph.name << " point " << j;
+  EXPECT_NEAR(sol.phases[1].start_time, 0.25, 1e-12);
+  EXPECT_LT(sol.reintegration_error.lpNorm<Eigen::Infinity>(), 1e-8);
+}
+
+// The chain rule through t = start + tau T reaches every duration: for two time-dependent phases
+// with free durations, the constraint Jacobian of all sets matches central differences of their
+// values (1e-6), and the Hessian of the Lagrangian (objective factor 0.7, fixed multipliers)
+// matches central differences of its gradient (1e-5), at a fixed pseudo-random point.
+TEST(TimeDependence, JacobianAndHessianThroughTheDurationsMatchDifferences)
+{
+  auto dyn = std::make_shared<AutoDiffPhaseDynamics<TimeVarying>>(TimeVarying(), 2, 1, 0, 1, true);
+  OcpProblem p;
+  for (int k = 0; k < 2; ++k)
+  {
+    PhaseSpec ph;
+    ph.initialize(dyn, "phase" + std::to_string(k), 3);
+    ph.duration_lower = 0.1;
+    ph.duration_upper = 5.0;
+    p.phases.push_back(ph);
+  }
+  p.linkages.push_back(Linkage{0, {}, {}});
+  const ocp::VariableLayout vars(p);
+  ocp::PointEvaluations points(p, vars);
+  const auto sets = ocp::makeConstraintSets(p, vars);
+  const auto costs = ocp::makeCostTerms(p, vars);
+  const ocp::PointHessianBlock point_hessian(vars);
+  int m = 0, nnz = 0, hnnz = point_hessian.nonzeros();
+  for (const auto& s : sets)
+  {
+    m += s->rows();
+    nnz += s->jacobianNonzeros();
+    hnnz += s->hessianNonzeros();
+  }
+  const int n = vars.num_vars;
+  std::vector<double> x(n), lambda(m);
+  for (int i = 0; i < n; ++i)
+    x[i] = 0.5 + 0.37 * std::fmod(13.0 * i, 7.0) / 7.0;
+  for (int r = 0; r < m; ++r)
+    lambda[r] = -1.0 + 2.0 * std::fmod(11.0 * r, 5.0) / 5.0;
+  const double obj_factor = 0.7;
+  auto constraints = [&](const std::vector<double>& at, std::vector<double>& g, Eigen::MatrixXd* J) {
+    EXPECT_TRUE(points.update(at.data(), true));
+    const ocp::EvalContext c{p, vars, points, at.data()};
+    g.assign(m, 0.0);
+    std::vector<int> rows(nnz), cols(nnz);
+    std::vector<double> values(nnz);
+    int row = 0, k = 0;
+    for (const auto& s : sets)
+    {
+      s->values(c, g.data() + row);
+      s->jacobianStructure(rows.data() + k, cols.data() + k);
+      s->jacobianValues(c, values.data() + k);
+      for (int i = 0; i < s->jacobianNonzeros(); ++i)
+        rows[k + i] += row;
+      row += s->rows();
+      k += s->jacobianNonzeros();
+    }
+    if (J)
+      *J = dense(m, n, rows, cols, values);
+  };
+  auto lagrangianGradient = [&](const std::vector<double>& at) {
+    std::vector<double> g;
+    Eigen::MatrixXd J;
+    constraints(at, g, &J);
+    const ocp::EvalContext c{p, vars, points, at.data()};
+    std::vector<double> grad(n, 0.0);
+    for (const auto& t : costs)
+      t->addGradient(c, grad.data());
+    Eigen::VectorXd result = obj_factor * Eigen::Map<Eigen::VectorXd>(grad.data(), n);
+    result += J.transpose() * Eigen::Map<Eigen::VectorXd>(lambda.data(), m);
+    return result;
+  };
+  std::vector<double> g0;
+  Eigen::MatrixXd J0;
+  constraints(x, g0, &J0);
+  const double step = 1e-6;
+  for (int i = 0; i < n; ++i)
+  {
+    std::vector<double> xp = x, xm = x, gp, gm;
+    xp[i] += step;
+    xm[i] -= step;
+    constraints(xp, gp, nullptr);
+    constraints(xm, gm, nullptr);
+    for (int r = 0; r < m; ++r)
+      EXPECT_NEAR(J0(r, i), (gp[r] - gm[r]) / (2 * step), 1e-6) << "row " << r << " variable " << i;
+  }
+  // Hessian of the Lagrangian from the sets, as the adapter assembles it
+  EXPECT_TRUE(points.update(x.data(), true));
+  const ocp::EvalContext c{p, vars, points, x.data()};
+  ocp::PointWeights weights(vars);
+  int row = 0;
+  for (const auto& s : sets)
+  {
+    s->addPointWeights(c, lambda.data() + row, weights);
+    row += s->rows();
+  }
+  for (const auto& t : costs)
+    t->addPointWeights(c, obj_factor, weights);
+  std::vector<int> hr(hnnz), hc(hnnz);
+  std::vector<double> hv(hnnz);
+  point_hessian.structure(hr.data(), hc.data());
+  point_hessian.values(c, weights, hv.data());
+  for (int k = 0; k < hnnz; ++k)
+    ASSERT_GE(hr[k], hc[k]) << "entry " << k << " is not in the lower triangle";
+  Eigen::MatrixXd H = dense(n, n, hr, hc, hv);
+  const Eigen::MatrixXd diagonal = H.diagonal().asDiagonal();
+  H = H + H.transpose() - diagonal;
+  for (int i = 0; i < n; ++i)
+  {
+    std::vector<double> xp = x, xm = x;
+    xp[i] += step;
+    xm[i] -= step;
+    const Eigen::VectorXd column = (lagrangianGradient(xp) - lagrangianGradient(xm)) / (2 * step);
+    for (int r = 0; r < n; ++r)
+      EXPECT_NEAR(H(r, i), column(r), 1e-5) << "entry " << r << "," << i;
+  }
+}

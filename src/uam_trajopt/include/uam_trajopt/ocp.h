@@ -3,7 +3,7 @@
 ///
 /// Each phase has states x (nx), controls u (nu), algebraic variables z (nz), a duration T
 /// (fixed or free), path constraints g(x,u,z) within bounds, a Lagrange integrand L(x,u,z),
-/// and autonomous dynamics dx/dt = f(x,u,z). Phases are joined by linkage constraints
+/// and dynamics dx/dt = f(x,u,z), or f(x,u,z,t) for PhaseDynamics::dependsOnTime(). Phases are joined by linkage constraints
 /// (x_final of phase k = x_initial of phase k+1, per listed state), by linear event
 /// constraints over the phase endpoints, durations and start/end times, and by nonlinear event
 /// constraints (functions of the same endpoint quantities, differentiated exactly); the Mayer cost
@@ -25,7 +25,8 @@ namespace uam_trajopt
 {
 /// Dynamics, path constraints and integrand of one phase, evaluated at a single collocation
 /// point. The point vector is w = [x; u; z] (size nx + nu + nz), the output vector is
-/// out = [f (nx); g (ng); L (1)].
+/// out = [f (nx); g (ng); L (1)]. Dynamics that depend on absolute time (dependsOnTime()) receive
+/// w = [x; u; z; t] instead, t [s] from the start of phase 0 (numEvaluationInputs() entries).
 class PhaseDynamics
 {
 public:
@@ -35,6 +36,12 @@ public:
   virtual int numAlgebraic() const { return 0; }
   virtual int numPathConstraints() const { return 0; }
   int numPointVariables() const { return numStates() + numControls() + numAlgebraic(); }
+  /// True if f, g or L depend on absolute time t = phase start + tau * duration (start and
+  /// duration are NLP variables, so the transcription differentiates through them). Then
+  /// evaluate() and hessian() take the time as the last input.
+  virtual bool dependsOnTime() const { return false; }
+  /// Inputs of evaluate() and hessian(): numPointVariables(), plus 1 (the time) if dependsOnTime().
+  int numEvaluationInputs() const { return numPointVariables() + (dependsOnTime() ? 1 : 0); }
   int numOutputs() const { return numStates() + numPathConstraints() + 1; }
   /// The first numIntegratedStates() states are the physical ones the re-integration check
   /// integrates; the others (e.g. actuator positions driven by rate controls, so continuous
@@ -45,12 +52,12 @@ public:
   virtual int pointVariableCapacity() const { return std::numeric_limits<int>::max(); }
 
   /// Evaluate out = [f; g; L] at w. If jacobian is non-null also fill the dense
-  /// numOutputs() x numPointVariables() Jacobian d out / d w (row-major).
+  /// numOutputs() x numEvaluationInputs() Jacobian d out / d w (row-major).
   virtual void evaluate(const double* w, double* out, double* jacobian) const = 0;
 
   /// True if hessian() returns exact second derivatives.
   virtual bool hasExactHessian() const { return false; }
-  /// H = sum_i weights_i d^2 out_i / dw^2, dense numPointVariables()^2, row-major.
+  /// H = sum_i weights_i d^2 out_i / dw^2, dense numEvaluationInputs()^2, row-major.
   /// The default differentiates evaluate()'s analytic Jacobian by central differences.
   virtual void hessian(const double* w, const double* weights, double* H) const;
 
@@ -377,16 +384,18 @@ template <class Functor>
 class AutoDiffPhaseDynamics : public PhaseDynamics
 {
 public:
-  AutoDiffPhaseDynamics(Functor functor, int nx, int nu, int nz, int ng)
-    : functor_(std::move(functor)), nx_(nx), nu_(nu), nz_(nz), ng_(ng)
+  /// depends_on_time: the functor reads the time w[nx + nu + nz] (PhaseDynamics::dependsOnTime()).
+  AutoDiffPhaseDynamics(Functor functor, int nx, int nu, int nz, int ng, bool depends_on_time = false)
+    : functor_(std::move(functor)), nx_(nx), nu_(nu), nz_(nz), ng_(ng), depends_on_time_(depends_on_time)
   {
   }
+  bool dependsOnTime() const override { return depends_on_time_; }
   int numStates() const override { return nx_; }
   int numControls() const override { return nu_; }
   int numAlgebraic() const override { return nz_; }
   int numPathConstraints() const override { return ng_; }
   bool hasExactHessian() const override { return true; }
-  int pointVariableCapacity() const override { return kJet2MaxVariables; }
+  int pointVariableCapacity() const override { return kJet2MaxVariables - (depends_on_time_ ? 1 : 0); }
   const Functor& functor() const { return functor_; }
 
   void evaluate(const double* w, double* out, double* jacobian) const override;
@@ -395,6 +404,7 @@ public:
 private:
   Functor functor_;
   int nx_, nu_, nz_, ng_;
+  bool depends_on_time_;
 };
 
 }  // namespace uam_trajopt
@@ -409,7 +419,7 @@ void AutoDiffPhaseDynamics<Functor>::evaluate(const double* w, double* out, doub
     functor_(w, out);
     return;
   }
-  const int n = numPointVariables();
+  const int n = numEvaluationInputs();
   const int m = numOutputs();
   std::vector<Jet2> wj(n), oj(m);
   for (int i = 0; i < n; ++i)
@@ -426,7 +436,7 @@ void AutoDiffPhaseDynamics<Functor>::evaluate(const double* w, double* out, doub
 template <class Functor>
 void AutoDiffPhaseDynamics<Functor>::hessian(const double* w, const double* weights, double* H) const
 {
-  const int n = numPointVariables();
+  const int n = numEvaluationInputs();
   const int m = numOutputs();
   std::vector<Jet2> wj(n), oj(m);
   for (int i = 0; i < n; ++i)

@@ -28,6 +28,13 @@ namespace ocp
 struct PhaseLayout
 {
   int nx = 0, nu = 0, nz = 0, ng = 0, nw = 0, nout = 0;
+  int ne = 0;            ///< evaluation inputs per point: nw, plus the time if the dynamics depend on it
+  bool timed = false;    ///< PhaseDynamics::dependsOnTime()
+  /// Duration variables the time of this phase's points depends on (phases 0 ... this one):
+  /// t_j = sum of the earlier durations + tau_j T.
+  std::vector<int> time_durations;
+  /// d t_j / d time_durations[q]: 1 for earlier phases, tau_j for this one.
+  double timeDerivative(size_t q, int j) const { return q + 1 < time_durations.size() ? 1.0 : point_tau[j]; }
   int intervals = 0, points = 0;
   int var_offset = 0;               ///< first point variable
   int duration_index = 0;           ///< duration variable
@@ -68,17 +75,21 @@ public:
   bool update(const double* x, bool new_x);
   /// [f; g; L] at point j of phase pi.
   const double* out(size_t pi, int j) const { return &out_[pi][j * vars_.phases[pi].nout]; }
-  /// Row-major d out / d w at point j of phase pi.
+  /// Row-major d out / d w at point j of phase pi (numEvaluationInputs() = ne columns; the last is
+  /// d out / dt for a phase whose dynamics depend on time).
   const double* jac(size_t pi, int j) const
   {
     const PhaseLayout& pl = vars_.phases[pi];
-    return &jac_[pi][j * pl.nout * pl.nw];
+    return &jac_[pi][j * pl.nout * pl.ne];
   }
+  /// Time of point j of phase pi at the last iterate [s].
+  double time(size_t pi, int j) const { return time_[pi][j]; }
 
 private:
   const OcpProblem& problem_;
   const VariableLayout& vars_;
-  std::vector<std::vector<double>> out_, jac_;
+  std::vector<std::vector<double>> out_, jac_, time_;
+  std::vector<double> inputs_;  // [w; t] of one point
   bool evaluated_ = false;
 };
 
@@ -154,7 +165,9 @@ public:
 };
 
 /// The Hessian of the point outputs: per point the lower triangle of the w-w block
-/// (PhaseDynamics::hessian with weights T timed + plain) and the T-w row (J^T timed).
+/// (PhaseDynamics::hessian with weights T timed + plain) and the T-w row (J^T timed); for dynamics
+/// that depend on time, a second section with the terms through t = start + tau T (rows and
+/// columns of every duration the time depends on).
 class PointHessianBlock
 {
 public:
@@ -165,7 +178,7 @@ public:
 
 private:
   const VariableLayout& vars_;
-  mutable std::vector<double> weights_, H_;  // per-point scratch, sized once
+  mutable std::vector<double> weights_, H_, inputs_;  // per-point scratch, sized once
 };
 
 /// Constraint sets of a problem, in row order (see the file comment).

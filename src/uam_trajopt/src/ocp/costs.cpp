@@ -30,9 +30,12 @@ public:
     {
       const double wq = weight_ * pl_.quadratureWeight(j);
       grad[pl_.duration_index] += wq * c.points.out(phase_, j)[row];
-      const double* J = c.points.jac(phase_, j) + row * pl_.nw;
+      const double* J = c.points.jac(phase_, j) + row * pl_.ne;
       for (int col = 0; col < pl_.nw; ++col)
         grad[pl_.pointVar(j) + col] += wq * T * J[col];
+      if (pl_.timed)  // L depends on t = sum of durations
+        for (size_t q = 0; q < pl_.time_durations.size(); ++q)
+          grad[pl_.time_durations[q]] += wq * T * J[pl_.nw] * pl_.timeDerivative(q, j);
     }
   }
   void addPointWeights(const EvalContext&, double obj_factor, PointWeights& w) const override

@@ -49,7 +49,11 @@ public:
       }
     }
   }
-  int jacobianNonzeros() const override { return pl_.intervals * pl_.nx * ((2 * pl_.nw + 2) + (3 * pl_.nw + 1)); }
+  int jacobianNonzeros() const override
+  {
+    const int time_columns = pl_.timed ? static_cast<int>(pl_.time_durations.size()) : 0;
+    return pl_.intervals * pl_.nx * ((2 * pl_.nw + 2) + (3 * pl_.nw + 1)) + rows() * time_columns;
+  }
   void jacobianStructure(int* rows, int* cols) const override { visit(nullptr, rows, cols, nullptr); }
   void jacobianValues(const EvalContext& c, double* values) const override { visit(&c, nullptr, nullptr, values); }
   void addPointWeights(const EvalContext&, const double* lambda, PointWeights& w) const override
@@ -102,7 +106,7 @@ private:
       ++n;
     };
     const double T = c ? c->x[pl_.duration_index] : 0.0;
-    const int nw = pl_.nw;
+    const int nw = pl_.nw, ne = pl_.ne;
     for (int ki = 0; ki < pl_.intervals; ++ki)
     {
       const int a = 2 * ki, mi = 2 * ki + 1, b = 2 * ki + 2;
@@ -114,7 +118,7 @@ private:
       const double* fa = c ? c->points.out(phase_, a) : nullptr;
       const double* fm = c ? c->points.out(phase_, mi) : nullptr;
       const double* fb = c ? c->points.out(phase_, b) : nullptr;
-      auto jf = [&](const double* J, int i, int col) { return J ? J[i * nw + col] : 0.0; };
+      auto jf = [&](const double* J, int i, int col) { return J ? J[i * ne + col] : 0.0; };
       for (int i = 0; i < pl_.nx; ++i)
       {
         const int r1 = (2 * ki) * pl_.nx + i;
@@ -136,6 +140,26 @@ private:
           put(r2, pl_.pointVar(b) + col, (col == i ? 1.0 : 0.0) - h / 6.0 * jf(Jb, i, col));
         put(r2, pl_.duration_index, c ? -dt / 6.0 * (fa[i] + 4.0 * fm[i] + fb[i]) : 0.0);
       }
+    }
+    if (!pl_.timed)
+      return;
+    // f depends on t = sum of durations: d f_j / d T_q = (d f_j / dt) (d t_j / d T_q)
+    for (int ki = 0; ki < pl_.intervals; ++ki)
+    {
+      const int a = 2 * ki, mi = 2 * ki + 1, b = 2 * ki + 2;
+      const double h = T * pl_.dtau[ki];
+      const double* Ja = c ? c->points.jac(phase_, a) : nullptr;
+      const double* Jm = c ? c->points.jac(phase_, mi) : nullptr;
+      const double* Jb = c ? c->points.jac(phase_, b) : nullptr;
+      auto ft = [&](const double* J, int i, int point, size_t q) {
+        return J ? J[i * ne + nw] * pl_.timeDerivative(q, point) : 0.0;
+      };
+      for (int d = 0; d < 2; ++d)
+        for (int i = 0; i < pl_.nx; ++i)
+          for (size_t q = 0; q < pl_.time_durations.size(); ++q)
+            put((2 * ki + d) * pl_.nx + i, pl_.time_durations[q],
+                d == 0 ? -h / 8.0 * (ft(Ja, i, a, q) - ft(Jb, i, b, q))
+                       : -h / 6.0 * (ft(Ja, i, a, q) + 4.0 * ft(Jm, i, mi, q) + ft(Jb, i, b, q)));
     }
   }
 

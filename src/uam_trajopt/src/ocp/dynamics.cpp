@@ -13,7 +13,7 @@ Eigen::VectorXd filled(int n, double v) { return Eigen::VectorXd::Constant(n, v)
 
 void PhaseDynamics::hessian(const double* w, const double* weights, double* H) const
 {
-  std::vector<int> all(numPointVariables());
+  std::vector<int> all(numEvaluationInputs());
   for (size_t c = 0; c < all.size(); ++c)
     all[c] = static_cast<int>(c);
   differenceHessian(w, weights, H, all);
@@ -22,7 +22,7 @@ void PhaseDynamics::hessian(const double* w, const double* weights, double* H) c
 void PhaseDynamics::differenceHessian(const double* w, const double* weights, double* H,
                                       const std::vector<int>& columns) const
 {
-  const int n = numPointVariables(), m = numOutputs();
+  const int n = numEvaluationInputs(), m = numOutputs();
   std::fill(H, H + n * n, 0.0);
   std::vector<double> wp(w, w + n), out(m), jp(m * n), jm(m * n);
   for (const int c : columns)

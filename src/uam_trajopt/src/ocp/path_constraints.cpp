@@ -43,7 +43,7 @@ public:
         g[j * pl_.ng + r] = o[pl_.nx + r];
     }
   }
-  int jacobianNonzeros() const override { return pl_.points * pl_.ng * pl_.nw; }
+  int jacobianNonzeros() const override { return pl_.points * pl_.ng * (pl_.nw + timeColumns()); }
   void jacobianStructure(int* rows, int* cols) const override
   {
     int n = 0;
@@ -54,6 +54,13 @@ public:
           rows[n] = j * pl_.ng + r;
           cols[n] = pl_.pointVar(j) + col;
         }
+    for (int j = 0; j < pl_.points; ++j)
+      for (int r = 0; r < pl_.ng; ++r)
+        for (int q = 0; q < timeColumns(); ++q, ++n)
+        {
+          rows[n] = j * pl_.ng + r;
+          cols[n] = pl_.time_durations[q];
+        }
   }
   void jacobianValues(const EvalContext& c, double* values) const override
   {
@@ -63,7 +70,14 @@ public:
       const double* J = c.points.jac(phase_, j);
       for (int r = 0; r < pl_.ng; ++r)
         for (int col = 0; col < pl_.nw; ++col)
-          values[n++] = J[(pl_.nx + r) * pl_.nw + col];
+          values[n++] = J[(pl_.nx + r) * pl_.ne + col];
+    }
+    for (int j = 0; j < pl_.points; ++j)
+    {
+      const double* J = c.points.jac(phase_, j);
+      for (int r = 0; r < pl_.ng; ++r)
+        for (int q = 0; q < timeColumns(); ++q)
+          values[n++] = J[(pl_.nx + r) * pl_.ne + pl_.nw] * pl_.timeDerivative(q, j);
     }
   }
   void addPointWeights(const EvalContext&, const double* lambda, PointWeights& w) const override
@@ -87,6 +101,7 @@ public:
   }
 
 private:
+  int timeColumns() const { return pl_.timed ? static_cast<int>(pl_.time_durations.size()) : 0; }
   const PhaseSpec& spec_;
   const PhaseLayout& pl_;
   size_t phase_;

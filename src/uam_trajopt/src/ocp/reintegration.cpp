@@ -34,7 +34,7 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
       x = start;
     }
     const int substeps = std::max(1, options.rk4_steps_per_interval);
-    Eigen::VectorXd w(nx + nu + nz), out(nout);
+    Eigen::VectorXd w(dyn.numEvaluationInputs()), out(nout);
     double cost = 0.0;
     const int ni = dyn.numIntegratedStates();
     auto rhs = [&](const Eigen::VectorXd& xs, double tau, Eigen::VectorXd& dx) -> double {
@@ -42,7 +42,9 @@ void reintegrate(const OcpProblem& problem, const SolverOptions& options, OcpSol
       if (ni < nx)
         w.segment(ni, nx - ni) = ps.stateAt(tau).tail(nx - ni);
       w.segment(nx, nu) = ps.controlAt(tau);
-      w.tail(nz) = ps.algebraicAt(tau);
+      w.segment(nx + nu, nz) = ps.algebraicAt(tau);
+      if (dyn.dependsOnTime())
+        w(nx + nu + nz) = ps.start_time + tau * ps.duration;
       dyn.evaluate(w.data(), out.data(), nullptr);
       dx = out.head(nx);
       dx.tail(nx - ni).setZero();
@@ -126,18 +128,21 @@ void unpackSolution(const OcpProblem& problem, const VariableLayout& L, OcpSolut
     for (double dt : pl.dtau)
       ps.node_tau.push_back(ps.node_tau.back() + dt);
     ps.node_tau.back() = 1.0;
-    std::vector<double> out(pl.nout);
+    std::vector<double> out(pl.nout), inputs(pl.ne);
     double cost = 0.0;
     for (int j = 0; j < pl.points; ++j)
     {
       const double* w = &sol.primal[pl.pointVar(j)];
+      std::copy(w, w + pl.nw, inputs.begin());
+      if (pl.timed)
+        inputs[pl.nw] = t0 + pl.tauOfPoint(j) * ps.duration;
       for (int i = 0; i < pl.nx; ++i)
         ps.states(j, i) = w[i];
       for (int i = 0; i < pl.nu; ++i)
         ps.controls(j, i) = w[pl.nx + i];
       for (int i = 0; i < pl.nz; ++i)
         ps.algebraic(j, i) = w[pl.nx + pl.nu + i];
-      dyn.evaluate(w, out.data(), nullptr);
+      dyn.evaluate(inputs.data(), out.data(), nullptr);
       for (int i = 0; i < pl.nx; ++i)
         ps.derivatives(j, i) = out[i];
       for (int r = 0; r < pl.ng; ++r)

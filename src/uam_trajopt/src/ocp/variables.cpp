@@ -23,6 +23,8 @@ PhaseLayout phaseLayout(const PhaseSpec& ph, int var_offset)
   pl.ng = ph.dynamics->numPathConstraints();
   pl.nw = pl.nx + pl.nu + pl.nz;
   pl.nout = pl.nx + pl.ng + 1;
+  pl.timed = ph.dynamics->dependsOnTime();
+  pl.ne = pl.nw + (pl.timed ? 1 : 0);
   pl.intervals = ph.intervals;
   pl.points = 2 * ph.intervals + 1;
   pl.dtau = intervalLengths(ph);
@@ -72,6 +74,8 @@ VariableLayout::VariableLayout(const OcpProblem& problem)
   {
     phases.push_back(phaseLayout(ph, num_vars));
     num_vars = phases.back().duration_index + 1;
+    for (const auto& earlier : phases)
+      phases.back().time_durations.push_back(earlier.duration_index);
   }
 }
 
@@ -206,7 +210,9 @@ PointEvaluations::PointEvaluations(const OcpProblem& problem, const VariableLayo
   for (const auto& pl : vars.phases)
   {
     out_.emplace_back(pl.points * pl.nout, 0.0);
-    jac_.emplace_back(pl.points * pl.nout * pl.nw, 0.0);
+    jac_.emplace_back(pl.points * pl.nout * pl.ne, 0.0);
+    time_.emplace_back(pl.points, 0.0);
+    inputs_.resize(std::max(inputs_.size(), static_cast<size_t>(pl.ne)));
   }
 }
 
@@ -215,18 +221,29 @@ bool PointEvaluations::update(const double* x, bool new_x)
   if (!new_x && evaluated_)
     return true;
   evaluated_ = false;
+  double start = 0.0;
   for (size_t pi = 0; pi < vars_.phases.size(); ++pi)
   {
     const PhaseLayout& pl = vars_.phases[pi];
     const PhaseDynamics& dyn = *problem_.phases[pi].dynamics;
+    const double T = x[pl.duration_index];
     for (int j = 0; j < pl.points; ++j)
     {
       double* o = &out_[pi][j * pl.nout];
-      dyn.evaluate(x + pl.pointVar(j), o, &jac_[pi][j * pl.nout * pl.nw]);
+      time_[pi][j] = start + pl.point_tau[j] * T;
+      const double* w = x + pl.pointVar(j);
+      if (pl.timed)
+      {
+        std::copy(w, w + pl.nw, inputs_.begin());
+        inputs_[pl.nw] = time_[pi][j];
+        w = inputs_.data();
+      }
+      dyn.evaluate(w, o, &jac_[pi][j * pl.nout * pl.ne]);
       for (int r = 0; r < pl.nout; ++r)
         if (!std::isfinite(o[r]))
           return false;  // Ipopt backtracks
     }
+    start += T;
   }
   evaluated_ = true;
   return true;
@@ -251,27 +268,54 @@ void PointWeights::clear()
 
 PointHessianBlock::PointHessianBlock(const VariableLayout& vars) : vars_(vars)
 {
-  int nout = 0, nw = 0;
+  int nout = 0, ne = 0;
   for (const auto& pl : vars.phases)
   {
     nout = std::max(nout, pl.nout);
-    nw = std::max(nw, pl.nw);
+    ne = std::max(ne, pl.ne);
   }
   weights_.assign(nout, 0.0);
-  H_.assign(nw * nw, 0.0);
+  H_.assign(ne * ne, 0.0);
+  inputs_.assign(ne, 0.0);
 }
+
+namespace
+{
+/// Entries of one point in the time section: (T_q, w) for every duration the time depends on, and
+/// the lower triangle of (T_q, T_r).
+int timeEntriesPerPoint(const PhaseLayout& pl)
+{
+  if (!pl.timed)
+    return 0;
+  const int nq = static_cast<int>(pl.time_durations.size());
+  return nq * pl.nw + nq * (nq + 1) / 2;
+}
+
+int standardNonzeros(const std::vector<PhaseLayout>& phases)
+{
+  int k = 0;
+  for (const auto& pl : phases)
+    k += pl.points * (pl.nw * (pl.nw + 1) / 2 + pl.nw);
+  return k;
+}
+}  // namespace
 
 int PointHessianBlock::nonzeros() const
 {
-  int k = 0;
+  int k = standardNonzeros(vars_.phases);
   for (const auto& pl : vars_.phases)
-    k += pl.points * (pl.nw * (pl.nw + 1) / 2 + pl.nw);
+    k += pl.points * timeEntriesPerPoint(pl);
   return k;
 }
 
 void PointHessianBlock::structure(int* rows, int* cols) const
 {
   int k = 0;
+  int kt = standardNonzeros(vars_.phases);
+  auto lower = [&](int a, int b) {
+    rows[kt] = std::max(a, b);
+    cols[kt++] = std::min(a, b);
+  };
   for (const auto& pl : vars_.phases)
     for (int j = 0; j < pl.points; ++j)
     {
@@ -287,27 +331,45 @@ void PointHessianBlock::structure(int* rows, int* cols) const
         rows[k] = pl.duration_index;
         cols[k] = o + c;
       }
+      if (!pl.timed)
+        continue;
+      const size_t nq = pl.time_durations.size();
+      for (size_t q = 0; q < nq; ++q)
+        for (int c = 0; c < pl.nw; ++c)
+          lower(pl.time_durations[q], o + c);
+      for (size_t q = 0; q < nq; ++q)
+        for (size_t r = 0; r <= q; ++r)
+          lower(pl.time_durations[q], pl.time_durations[r]);
     }
 }
 
 void PointHessianBlock::values(const EvalContext& c, const PointWeights& weights, double* values) const
 {
   int k = 0;
+  int kt = standardNonzeros(vars_.phases);
   for (size_t pi = 0; pi < vars_.phases.size(); ++pi)
   {
     const PhaseLayout& pl = vars_.phases[pi];
     const PhaseDynamics& dyn = *c.problem.phases[pi].dynamics;
     const double T = c.x[pl.duration_index];
+    const int ne = pl.ne;
     for (int j = 0; j < pl.points; ++j)
     {
       const double* timed = &weights.timed[pi][j * pl.nout];
       const double* plain = &weights.plain[pi][j * pl.nout];
       for (int o = 0; o < pl.nout; ++o)
         weights_[o] = T * timed[o] + plain[o];
-      dyn.hessian(c.x + pl.pointVar(j), weights_.data(), H_.data());
+      const double* w = c.x + pl.pointVar(j);
+      if (pl.timed)
+      {
+        std::copy(w, w + pl.nw, inputs_.begin());
+        inputs_[pl.nw] = c.points.time(pi, j);
+        w = inputs_.data();
+      }
+      dyn.hessian(w, weights_.data(), H_.data());
       for (int r = 0; r < pl.nw; ++r)
         for (int col = 0; col <= r; ++col)
-          values[k++] = H_[r * pl.nw + col];
+          values[k++] = H_[r * ne + col];
       // d2/dT dw of T (timed . out) = J^T timed
       const double* J = c.points.jac(pi, j);
       for (int col = 0; col < pl.nw; ++col)
@@ -315,9 +377,31 @@ void PointHessianBlock::values(const EvalContext& c, const PointWeights& weights
         double s = 0.0;
         for (int o = 0; o < pl.nout; ++o)
           if (timed[o] != 0.0)
-            s += timed[o] * J[o * pl.nw + col];
+            s += timed[o] * J[o * ne + col];
         values[k++] = s;
       }
+      if (!pl.timed)
+        continue;
+      // t = sum of durations: d2/dT_q dw = H_tw dt/dT_q; d2/dT_q dT_r = H_tt dt/dT_q dt/dT_r plus
+      // the first-order terms of T (timed . out) through t
+      const size_t nq = pl.time_durations.size();
+      double timed_dt = 0.0;  // timed . d out / dt
+      for (int o = 0; o < pl.nout; ++o)
+        timed_dt += timed[o] * J[o * ne + pl.nw];
+      for (size_t q = 0; q < nq; ++q)
+        for (int col = 0; col < pl.nw; ++col)
+          values[kt++] = H_[pl.nw * ne + col] * pl.timeDerivative(q, j);
+      for (size_t q = 0; q < nq; ++q)
+        for (size_t r = 0; r <= q; ++r)
+        {
+          const double aq = pl.timeDerivative(q, j), ar = pl.timeDerivative(r, j);
+          double v = H_[pl.nw * ne + pl.nw] * aq * ar;
+          if (q + 1 == nq)
+            v += timed_dt * ar;
+          if (r + 1 == nq)
+            v += timed_dt * aq;
+          values[kt++] = v;
+        }
     }
   }
 }
