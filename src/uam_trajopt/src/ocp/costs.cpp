@@ -1,6 +1,8 @@
 // Cost terms: Lagrange quadrature per phase, linear Mayer terms, nonlinear Mayer terms.
 #include <uam_trajopt/ocp_sets.h>
 
+#include <algorithm>
+
 namespace uam_trajopt
 {
 namespace ocp

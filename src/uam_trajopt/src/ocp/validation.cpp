@@ -2,7 +2,6 @@
 #include <uam_trajopt/ocp.h>
 
 #include <cmath>
-#include <sstream>
 
 namespace uam_trajopt
 {
@@ -28,7 +27,6 @@ const char* toString(SolveStatus status)
 
 std::string validateProblem(const OcpProblem& problem)
 {
-  std::ostringstream err;
   if (problem.phases.empty())
     return "problem has no phases";
   for (size_t pi = 0; pi < problem.phases.size(); ++pi)
