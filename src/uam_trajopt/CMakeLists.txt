@@ -25,6 +25,10 @@ catkin_package(
 )
 
 # ---- ROS-free core: multiphase OCP on Ipopt + standard problems ----
+# Vehicle types and CONOPs: every file in src/arrival/ and src/conops/ (a new one is one new file plus its
+# registration line; CONFIGURE_DEPENDS picks a new file up at the next build).
+file(GLOB UAM_TRAJOPT_ARRIVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/arrival/*.cpp)
+file(GLOB UAM_TRAJOPT_CONOP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/conops/*.cpp)
 add_library(uam_trajopt_core
   src/ocp/dynamics.cpp
   src/ocp/validation.cpp
@@ -44,17 +48,8 @@ add_library(uam_trajopt_core
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
   src/planner_pipeline.cpp
-  src/arrival/arrival_registry.cpp
-  src/arrival/multirotor_arrival.cpp
-  src/arrival/multirotor_mission.cpp
-  src/arrival/tiltwing_arrival.cpp
-  src/conops/conop_registry.cpp
-  src/conops/conop0_free.cpp
-  src/conops/conop1_descent_absorbs.cpp
-  src/conops/conop2_fixed_tod.cpp
-  src/conops/conop3_cruise_absorbs.cpp
-  src/conops/conop4_hover_absorbs.cpp
-  src/conops/conop5_split.cpp
+  ${UAM_TRAJOPT_ARRIVAL_SOURCES}
+  ${UAM_TRAJOPT_CONOP_SOURCES}
   src/multifrontal_ldl.cpp
   src/ipopt_linear_solver.cpp
   src/worker_pool.cpp
