@@ -88,9 +88,26 @@ TEST(EhangKnownNumbers, IsaDensityDoesNotReproduceTheSeaLevelNumbers) {
   // With ISA the same vehicle hovers at 500 m with v_h = 7.92 m/s and descends 500 -> 5 m in 159.8 s
   // (< 160 s): the reference numbers (docs/vehicle_models.md) are the sea-level ones.
   const uvm::MultirotorModel isa = withIsa("ehang184");
-  EXPECT_NEAR(isa.hoverInducedVelocity(isa.weight_N(), 500.0).value, 7.917, 0.005);
+  // Momentum theory: v_h = sqrt(T_r / (2 rho A)) scales with sqrt(rho_0 / rho(h)) (rho from the ISA table test).
+  const double vh_sea = ehang().hoverInducedVelocity(isa.weight_N(), 0.0).value;
+  const double vh_500 = vh_sea * std::sqrt(uvm::isaDensity(0.0) / uvm::isaDensity(500.0));
+  EXPECT_NEAR(isa.hoverInducedVelocity(isa.weight_N(), 500.0).value, vh_500, 1e-9 * vh_500);
+  EXPECT_NEAR(vh_500, 7.92, 0.005);
+  // The VRS-safe rate 0.28 sqrt(2) v_h(h) grows with altitude; the descent time is its integral
+  // t = int_5^500 dh / rate(h), here by Simpson's rule on 990 panels (error far below the 0.01 s tolerance).
+  const auto rate = [&](double h) {
+    return 0.28 * std::sqrt(2.0) * vh_sea * std::sqrt(uvm::isaDensity(0.0) / uvm::isaDensity(h));
+  };
+  EXPECT_NEAR(isa.maxVrsSafeDescentRate(500.0), rate(500.0), 1e-9 * rate(500.0));
+  const int panels = 990;
+  const double step = 495.0 / panels;
+  double integral = 1.0 / rate(5.0) + 1.0 / rate(500.0);
+  for (int k = 1; k < panels; ++k)
+    integral += (k % 2 ? 4.0 : 2.0) / rate(5.0 + k * step);
+  integral *= step / 3.0;
   const double t_isa = isa.fastestVerticalDescentTime(500.0, 5.0);
-  EXPECT_NEAR(t_isa, 159.8, 0.1);
+  EXPECT_NEAR(t_isa, integral, 0.01);
+  EXPECT_NEAR(integral, 159.8, 0.05);
   EXPECT_LT(t_isa, ehang().fastestVerticalDescentTime(500.0, 5.0));
   EXPECT_GT(isa.levelTrim(27.78, 500.0).theta_rad, 0.0);
   EXPECT_LT(isa.levelTrim(27.78, 500.0).theta_rad / kDeg, 22.5);  // less drag at 500 m ISA
