@@ -21,6 +21,31 @@ std::string toString(Status status)
   return status == Status::Late ? "LATE" : "SCHEDULED";
 }
 
+namespace
+{
+/// The next row's id and vehicle class (column `class_column`); throws InputError naming the row when the
+/// id is empty, the class unknown, or the problem would exceed kMaxArrivals.
+Arrival nextArrival(const uam_vehicle_models::CsvReader& csv, size_t rows_so_far, const std::string& class_column)
+{
+  if (rows_so_far >= static_cast<size_t>(kMaxArrivals))
+    throw InputError(csv.where() + ": more than " + std::to_string(kMaxArrivals) +
+                     " arrivals (the limit of one problem)");
+  Arrival a;
+  a.id = csv.cell("id");
+  if (a.id.empty())
+    throw InputError(csv.where() + ": empty id");
+  try
+  {
+    a.vehicle_class = parseVehicleClass(csv.cell(class_column));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(csv.where() + " (id '" + a.id + "'): " + e.what());
+  }
+  return a;
+}
+}  // namespace
+
 std::vector<Arrival> readArrivalsCsv(std::istream& in, const std::string& source)
 {
   try
@@ -32,21 +57,7 @@ std::vector<Arrival> readArrivalsCsv(std::istream& in, const std::string& source
     std::vector<Arrival> arrivals;
     while (csv->next())
     {
-      if (arrivals.size() >= static_cast<size_t>(kMaxArrivals))
-        throw InputError(csv->where() + ": more than " + std::to_string(kMaxArrivals) +
-                         " arrivals (the limit of one problem)");
-      Arrival a;
-      a.id = csv->cell("id");
-      if (a.id.empty())
-        throw InputError(csv->where() + ": empty id");
-      try
-      {
-        a.vehicle_class = parseVehicleClass(csv->cell("type"));
-      }
-      catch (const std::invalid_argument& e)
-      {
-        throw InputError(csv->where() + " (id '" + a.id + "'): " + e.what());
-      }
+      Arrival a = nextArrival(*csv, arrivals.size(), "type");
       a.eta_s = csv->number("eta", true);
       a.earliest_s = csv->number("earliest", false);
       a.latest_s = csv->number("latest", false);
@@ -94,21 +105,7 @@ std::vector<Arrival> readTrafficCsv(std::istream& in, const std::string& source)
     std::vector<Arrival> arrivals;
     while (csv->next())
     {
-      if (arrivals.size() >= static_cast<size_t>(kMaxArrivals))
-        throw InputError(csv->where() + ": more than " + std::to_string(kMaxArrivals) +
-                         " arrivals (the limit of one problem)");
-      Arrival a;
-      a.id = csv->cell("id");
-      if (a.id.empty())
-        throw InputError(csv->where() + ": empty id");
-      try
-      {
-        a.vehicle_class = parseVehicleClass(csv->cell("class"));
-      }
-      catch (const std::invalid_argument& e)
-      {
-        throw InputError(csv->where() + " (id '" + a.id + "'): " + e.what());
-      }
+      Arrival a = nextArrival(*csv, arrivals.size(), "class");
       a.eta_s = csv->number("entry_time_s", true);
       a.earliest_s = std::numeric_limits<double>::quiet_NaN();
       a.latest_s = std::numeric_limits<double>::quiet_NaN();
