@@ -222,6 +222,11 @@ private:
   mutable std::vector<double> q_, dq_, Hq_;
 };
 
+/// Hessian nonzeros and structure of a list of endpoint function blocks, one after the other (the
+/// nonlinear events and the nonlinear Mayer terms).
+int hessianNonzeros(const std::vector<EndpointFunctionBlock>& blocks);
+void hessianStructure(const std::vector<EndpointFunctionBlock>& blocks, int* rows, int* cols);
+
 /// Structure vector of a problem (intervals, mesh hash, sizes per phase; counts of linkages and
 /// events): equal structure => direct warm start.
 std::vector<int> structureOf(const OcpProblem& problem);

@@ -104,22 +104,8 @@ public:
         grad[b.variables()[v]] += gradient_[v];
     }
   }
-  int hessianNonzeros() const override
-  {
-    int n = 0;
-    for (const auto& b : blocks_)
-      n += b.hessianNonzeros();
-    return n;
-  }
-  void hessianStructure(int* rows, int* cols) const override
-  {
-    int n = 0;
-    for (const auto& b : blocks_)
-    {
-      b.hessianStructure(rows + n, cols + n);
-      n += b.hessianNonzeros();
-    }
-  }
+  int hessianNonzeros() const override { return ocp::hessianNonzeros(blocks_); }
+  void hessianStructure(int* rows, int* cols) const override { ocp::hessianStructure(blocks_, rows, cols); }
   void hessianValues(const EvalContext& c, double obj_factor, double* values) const override
   {
     int n = 0;

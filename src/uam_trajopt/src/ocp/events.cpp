@@ -13,6 +13,23 @@ constexpr double kInf = 1e20;
 
 double clampInf(double v) { return std::max(-kInf, std::min(kInf, v)); }
 
+// Bounds and scaling of one constraint row per event (linear or nonlinear: both carry lower, upper, scale).
+template <class Event>
+void eventBounds(const std::vector<Event>& events, double* lower, double* upper)
+{
+  for (size_t e = 0; e < events.size(); ++e)
+  {
+    lower[e] = clampInf(events[e].lower);
+    upper[e] = clampInf(events[e].upper);
+  }
+}
+template <class Event>
+void eventScaling(const std::vector<Event>& events, double* g_scaling)
+{
+  for (size_t e = 0; e < events.size(); ++e)
+    g_scaling[e] = 1.0 / events[e].scale;
+}
+
 /// x_final(phase)[from] - x_initial(phase + 1)[to] = 0, one row per linked state.
 class LinkageSet : public ConstraintSet
 {
@@ -92,19 +109,8 @@ public:
     }
   }
   int rows() const override { return static_cast<int>(events_.size()); }
-  void bounds(double* lower, double* upper) const override
-  {
-    for (size_t e = 0; e < events_.size(); ++e)
-    {
-      lower[e] = clampInf(events_[e].lower);
-      upper[e] = clampInf(events_[e].upper);
-    }
-  }
-  void scaling(double* g_scaling) const override
-  {
-    for (size_t e = 0; e < events_.size(); ++e)
-      g_scaling[e] = 1.0 / events_[e].scale;
-  }
+  void bounds(double* lower, double* upper) const override { eventBounds(events_, lower, upper); }
+  void scaling(double* g_scaling) const override { eventScaling(events_, g_scaling); }
   void values(const EvalContext& c, double* g) const override
   {
     for (size_t e = 0; e < terms_.size(); ++e)
@@ -155,19 +161,8 @@ public:
       blocks_.emplace_back(vars, e.inputs, e.function);
   }
   int rows() const override { return static_cast<int>(events_.size()); }
-  void bounds(double* lower, double* upper) const override
-  {
-    for (size_t e = 0; e < events_.size(); ++e)
-    {
-      lower[e] = clampInf(events_[e].lower);
-      upper[e] = clampInf(events_[e].upper);
-    }
-  }
-  void scaling(double* g_scaling) const override
-  {
-    for (size_t e = 0; e < events_.size(); ++e)
-      g_scaling[e] = 1.0 / events_[e].scale;
-  }
+  void bounds(double* lower, double* upper) const override { eventBounds(events_, lower, upper); }
+  void scaling(double* g_scaling) const override { eventScaling(events_, g_scaling); }
   void values(const EvalContext& c, double* g) const override
   {
     for (size_t e = 0; e < blocks_.size(); ++e)
@@ -199,22 +194,8 @@ public:
       n += static_cast<int>(b.variables().size());
     }
   }
-  int hessianNonzeros() const override
-  {
-    int n = 0;
-    for (const auto& b : blocks_)
-      n += b.hessianNonzeros();
-    return n;
-  }
-  void hessianStructure(int* rows, int* cols) const override
-  {
-    int n = 0;
-    for (const auto& b : blocks_)
-    {
-      b.hessianStructure(rows + n, cols + n);
-      n += b.hessianNonzeros();
-    }
-  }
+  int hessianNonzeros() const override { return ocp::hessianNonzeros(blocks_); }
+  void hessianStructure(int* rows, int* cols) const override { ocp::hessianStructure(blocks_, rows, cols); }
   void hessianValues(const EvalContext& c, const double* lambda, double* values) const override
   {
     int n = 0;
@@ -335,6 +316,24 @@ std::unique_ptr<ConstraintSet> makeLinearEventSet(const OcpProblem& problem, con
 std::unique_ptr<ConstraintSet> makeNonlinearEventSet(const OcpProblem& problem, const VariableLayout& vars)
 {
   return std::make_unique<NonlinearEventSet>(problem, vars);
+}
+
+int hessianNonzeros(const std::vector<EndpointFunctionBlock>& blocks)
+{
+  int n = 0;
+  for (const auto& b : blocks)
+    n += b.hessianNonzeros();
+  return n;
+}
+
+void hessianStructure(const std::vector<EndpointFunctionBlock>& blocks, int* rows, int* cols)
+{
+  int n = 0;
+  for (const auto& b : blocks)
+  {
+    b.hessianStructure(rows + n, cols + n);
+    n += b.hessianNonzeros();
+  }
 }
 
 }  // namespace ocp
