@@ -16,6 +16,7 @@
 
 #include <uam_trajopt/ocp.h>
 
+#include <algorithm>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -24,6 +25,13 @@ namespace uam_trajopt
 {
 namespace ocp
 {
+/// An infinite bound as Ipopt takes it: |v| clamped to 1e20, Ipopt's default nlp_{lower,upper}_bound_inf.
+inline double clampInf(double v)
+{
+  constexpr double kIpoptInf = 1e20;
+  return std::max(-kIpoptInf, std::min(kIpoptInf, v));
+}
+
 /// Index bookkeeping of one transcribed phase.
 struct PhaseLayout
 {

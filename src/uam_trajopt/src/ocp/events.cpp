@@ -9,10 +9,6 @@ namespace ocp
 {
 namespace
 {
-constexpr double kInf = 1e20;
-
-double clampInf(double v) { return std::max(-kInf, std::min(kInf, v)); }
-
 // Bounds and scaling of one constraint row per event (linear or nonlinear: both carry lower, upper, scale).
 template <class Event>
 void eventBounds(const std::vector<Event>& events, double* lower, double* upper)

@@ -9,8 +9,6 @@ namespace ocp
 {
 namespace
 {
-constexpr double kInf = 1e20;
-
 class PathConstraintSet : public ConstraintSet
 {
 public:
@@ -24,8 +22,8 @@ public:
     for (int j = 0; j < pl_.points; ++j)
       for (int r = 0; r < pl_.ng; ++r)
       {
-        lower[j * pl_.ng + r] = std::max(-kInf, std::min(kInf, spec_.path_lower(r)));
-        upper[j * pl_.ng + r] = std::max(-kInf, std::min(kInf, spec_.path_upper(r)));
+        lower[j * pl_.ng + r] = clampInf(spec_.path_lower(r));
+        upper[j * pl_.ng + r] = clampInf(spec_.path_upper(r));
       }
   }
   void scaling(double* g_scaling) const override

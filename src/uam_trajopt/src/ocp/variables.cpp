@@ -10,10 +10,6 @@ namespace ocp
 {
 namespace
 {
-constexpr double kInf = 1e20;  // Ipopt's default nlp_upper_bound_inf
-
-double clampInf(double v) { return std::max(-kInf, std::min(kInf, v)); }
-
 PhaseLayout phaseLayout(const PhaseSpec& ph, int var_offset)
 {
   PhaseLayout pl;
