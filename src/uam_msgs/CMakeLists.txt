@@ -13,7 +13,7 @@ add_message_files(FILES
   SchedulerEpoch.msg
   WorkerHeartbeat.msg
 )
-add_service_files(FILES OptimizeTrajectory.srv)
+add_service_files(FILES OptimizeTrajectory.srv AssessArrival.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs)

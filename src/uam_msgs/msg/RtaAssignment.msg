@@ -10,6 +10,10 @@ uint8 ADVISORY_HOLD_OR_DIVERT=1   # LATE: the latest time cannot be met (hold or
 uint8 ADVISORY_DISPLACED=2        # the frozen slot this aircraft held went to a committed aircraft: fly the new rta
 uint8 ADVISORY_COMMIT_REFUSED=3   # another aircraft committed to this slot first: leave the descent, fly the new rta
 
+uint8 LATEST_GIVEN=0        # latest came with the request
+uint8 LATEST_NOMINAL=1      # no state of charge: latest = eta + U[latest_margin_min_s, latest_margin_max_s]
+uint8 LATEST_BATTERY=2      # latest = the battery's latest arrival (AssessArrival.srv latest_arrival)
+
 std_msgs/Header header      # stamp: time the schedule was computed (ROS time); frame_id: "vertiport"
 string aircraft_id
 string vehicle_type
@@ -20,6 +24,9 @@ uint8 advisory              # one of ADVISORY_* (docs/reliability.md "Committed 
 time eta                    # ETA at MF1 as requested (ROS time)
 time earliest               # earliest time used by the scheduler (ROS time)
 time latest                 # latest time used by the scheduler (ROS time)
+uint8 latest_source         # one of LATEST_*
+bool priority               # scheduled as a priority arrival (request priority, or a small battery margin)
+float64 battery_margin      # LATEST_BATTERY: the battery's margin at the assessment [s]; NaN otherwise
 time rta                    # required time of arrival at MF1 (ROS time)
 time landing_time           # expected landing time on the pad = rta + vertical descent time (ROS time)
 uint32 sequence_position    # 1-based landing order

@@ -26,4 +26,7 @@ geometry_msgs/Vector3 velocity    # ENU velocity in header.frame_id [m/s]
 
 float64 power               # electrical power drawn [W]
 float64 energy_used         # energy used since the trajectory start [J]
-float64 state_of_charge     # battery state of charge [-], 0..1 (NaN when unknown)
+float64 state_of_charge     # battery state of charge [-], 0..1: the pack cell model's end-of-discharge event
+                            # state (docs/battery.md); NaN when unknown
+float64 state_of_charge_std # standard deviation of state_of_charge [-] (0 or NaN: not given)
+float64 battery_voltage     # pack terminal voltage [V] (NaN when unknown)
