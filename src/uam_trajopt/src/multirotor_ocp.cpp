@@ -743,6 +743,22 @@ FlightOcp buildVerticalDescent(std::shared_ptr<const um::MultirotorModel> model,
                   mesh);
 }
 
+FlightOcp buildMinimumEnergyVerticalDescent(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
+                                            double duration_lower_s, double duration_upper_s, const MeshSizes& mesh)
+{
+  if (!(duration_lower_s > 0.0 && duration_upper_s >= duration_lower_s))
+    throw std::invalid_argument("vertical descent duration bounds need 0 < lower <= upper");
+  FlightOcp f = buildVerticalDescent(model, m, OcpObjective::Energy, duration_lower_s, mesh);
+  // buildVerticalDescent fixes the duration twice: the phase's bounds and the total-duration event
+  // assemble() appends last; both become the range
+  f.problem.phases[0].duration_lower = duration_lower_s;
+  f.problem.phases[0].duration_upper = duration_upper_s;
+  LinearEventConstraint& total = f.problem.events.back();
+  total.lower = duration_lower_s;
+  total.upper = duration_upper_s;
+  return f;
+}
+
 constexpr double kMissionTransientMax_s = 30.0;
 
 FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> model, double altitude_m,

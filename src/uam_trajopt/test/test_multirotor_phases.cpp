@@ -139,3 +139,32 @@ TEST(ReducedMultirotor, StartAboveMaxGroundSpeedUpToVmoIsPlanned)
 }
 
 }  // namespace
+
+// The free-duration minimum-energy vertical descent (CONOPs 3 and 4) against fixed-duration solves
+// over its range [1.02 T_min, 3 T_min]: none is cheaper (within 1e-6 relative, the solver tolerance),
+// its duration lies in the range, and the solve reaches the fix.
+TEST(ReducedMultirotor, FreeDurationVerticalDescentIsTheMinimumOverFixedDurations)
+{
+  const auto model = ehangModel();
+  MultirotorMission mission;
+  mission.pitch_max_rad = model->params().pitch_max_deg * M_PI / 180.0;
+  const MeshSizes mesh;
+  const OcpSolution fastest = solveOcp(buildVerticalDescent(model, mission, OcpObjective::MinimumTime, 0.0, mesh).problem);
+  ASSERT_TRUE(fastest.ok()) << fastest.message;
+  const double t_min = fastest.phases[0].duration;
+  ASSERT_GT(t_min, 0.0);
+  const OcpSolution best =
+      solveOcp(buildMinimumEnergyVerticalDescent(model, mission, 1.02 * t_min, 3.0 * t_min, mesh).problem);
+  ASSERT_TRUE(best.ok()) << best.message;
+  const double t_best = best.phases[0].duration;
+  EXPECT_GE(t_best, 1.02 * t_min * (1.0 - 1e-9));
+  EXPECT_LE(t_best, 3.0 * t_min * (1.0 + 1e-9));
+  for (double factor : {1.02, 1.25, 1.5, 2.0, 3.0})
+  {
+    const OcpSolution fixed =
+        solveOcp(buildVerticalDescent(model, mission, OcpObjective::Energy, factor * t_min, mesh).problem);
+    ASSERT_TRUE(fixed.ok()) << "T = " << factor << " T_min: " << fixed.message;
+    EXPECT_GE(fixed.objective, best.objective * (1.0 - 1e-6)) << "T = " << factor << " T_min";
+  }
+  EXPECT_THROW(buildMinimumEnergyVerticalDescent(model, mission, 10.0, 5.0, mesh), std::invalid_argument);
+}

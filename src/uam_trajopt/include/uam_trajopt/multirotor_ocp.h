@@ -255,6 +255,12 @@ FlightOcp buildVerticalDescent(std::shared_ptr<const uam_vehicle_models::Multiro
                                const MultirotorMission& mission, OcpObjective objective, double duration_s,
                                const MeshSizes& mesh);
 
+/// Minimum-energy vertical descent h0 -> hf (hover to hover above the pad) with its duration free in
+/// [duration_lower_s, duration_upper_s]; the guess lasts duration_lower_s.
+FlightOcp buildMinimumEnergyVerticalDescent(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
+                                            const MultirotorMission& mission, double duration_lower_s,
+                                            double duration_upper_s, const MeshSizes& mesh);
+
 /// DJI Phantom mission (docs/vehicle_models.md): fixed total duration, h0 -> h0, 0.1 m/s at both ends,
 /// range free, constant cruise ground speed: accelerate, cruise at `cruise_speed_mps`, decelerate
 /// (the two transients last at most 30 s each and never exceed the cruise speed).

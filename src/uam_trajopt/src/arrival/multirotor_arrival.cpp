@@ -8,7 +8,6 @@
 #include <uam_trajopt/multirotor_ocp.h>
 #include <uam_vehicle_models/atmosphere.h>
 
-#include <nlopt.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -115,8 +114,8 @@ private:
   }
 
   /// Minimum-energy vertical descent duration h0 -> hf (docs/conops.md, CONOPs 3 and 4): Ipopt gives
-  /// the fastest feasible descent T_min; NLopt (COBYLA, bounded) minimizes E(T) over
-  /// [1.02 T_min, 3 T_min], E(T) an Ipopt solve with fixed duration T. Cached per planner.
+  /// the fastest feasible descent T_min, then one minimum-energy solve with the duration free in
+  /// [1.02 T_min, 3 T_min], started from the fastest descent. Cached per planner.
   double minimumEnergyVerticalDescent(SubproblemSolver& solver, std::string& error) const
   {
     const std::string key = geometryKey("vertical-descent|" + request_.vehicle_type,
@@ -133,46 +132,19 @@ private:
       return -1.0;
     }
     const double t_min = tmin.phases[0].duration;
-    // the minimum-time mesh for every duration tried: each solve warm-starts from the one before
-    // directly (primal-dual), the first from the minimum-time solution
-    MeshSizes energy_mesh = intervals;
+    MeshSizes energy_mesh = intervals;  // the minimum-time mesh, so the solve starts from its solution
     for (const PhaseSolution& ps : tmin.phases)
       energy_mesh.fixed.push_back(static_cast<int>(ps.node_tau.size()) - 1);
-    std::shared_ptr<OcpSolution> last = std::make_shared<OcpSolution>(tmin);
-    std::function<double(double)> energyOf = [&](double T) -> double {
-      const FlightOcp e = buildVerticalDescent(model_, mission_, OcpObjective::Energy, T, energy_mesh);
-      const OcpSolution sol = solver.solve(e.problem, last ? last.get() : nullptr);
-      if (!sol.ok())
-        return 1e30;
-      last = std::make_shared<OcpSolution>(sol);
-      return sol.objective;
-    };
-    nlopt::opt opt(nlopt::LN_COBYLA, 1);
-    opt.set_lower_bounds(std::vector<double>{1.02 * t_min});
-    opt.set_upper_bounds(std::vector<double>{3.0 * t_min});
-    opt.set_min_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* d) -> double {
-          return (*static_cast<std::function<double(double)>*>(d))(x[0]);
-        },
-        &energyOf);
-    opt.set_xtol_abs(0.5);
-    opt.set_maxeval(25);
-    // from the fastest allowed descent: E(T) rises with T for the EHang (hover power dominates), so
-    // COBYLA stops after three solves (113 -> 91 Ipopt iterations with the fastest descent included)
-    opt.set_initial_step(0.05 * t_min);
-    std::vector<double> x{1.02 * t_min};
-    double best = 0.0;
-    try
+    const FlightOcp e = buildMinimumEnergyVerticalDescent(model_, mission_, 1.02 * t_min, 3.0 * t_min, energy_mesh);
+    const OcpSolution sol = solver.solve(e.problem, &tmin);
+    if (!sol.ok())
     {
-      opt.optimize(x, best);
-    }
-    catch (const std::exception& e)
-    {
-      error = std::string("NLopt (vertical descent duration): ") + e.what();
+      error = std::string("minimum-energy vertical descent: ") + sol.message;
       return -1.0;
     }
-    solver.store(key, x[0]);
-    return x[0];
+    const double duration = sol.phases[0].duration;
+    solver.store(key, duration);
+    return duration;
   }
 
   um::MultirotorParams params_;
