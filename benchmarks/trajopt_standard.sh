@@ -14,7 +14,8 @@ echo "| problem | hessian | intervals | value | status | iterations | solve time
 echo "|---|---|---|---|---|---|---|---|"
 for p in double_integrator bryson_denham brachistochrone goddard orbit_raising hang_glider; do
   for h in exact limited-memory; do
-    "$bin" --problem "$p" --nodes "$nodes" --hessian "$h" | tail -1 | /usr/bin/python3 -c "
+    # a solve that is not OPTIMAL exits 1 and is still a row of the table
+    { "$bin" --problem "$p" --nodes "$nodes" --hessian "$h" || true; } | tail -1 | /usr/bin/python3 -c "
 import json, sys
 d = json.loads(sys.stdin.read())
 print('| %s | %s | %d | %s = %.9g | %s | %d | %.4f | %.2g |' % (d['problem'], d['hessian'], d['nodes'], d['value_name'],

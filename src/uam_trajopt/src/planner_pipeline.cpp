@@ -229,9 +229,10 @@ public:
   /// One Ipopt solve; warm_from_coarser_mesh: `warm` solves this problem on a coarser mesh.
   /// total_restoration_limit > 0 sets SolverOptions::max_total_restoration_iterations.
   OcpSolution solveWith(const OcpProblem& p, const OcpSolution* warm, bool warm_from_coarser_mesh,
-                        int total_restoration_limit)
+                        int total_restoration_limit, bool reintegrate = true)
   {
     SolverOptions so = opt.solver;
+    so.reintegrate = reintegrate;
     if (total_restoration_limit > 0)
       so.max_total_restoration_iterations = total_restoration_limit;
     so.warm_start = warm;
@@ -241,9 +242,10 @@ public:
     return s;
   }
 
+  /// A sub-problem: only its objective, durations or iterate are used, so no re-integration.
   OcpSolution solve(const OcpProblem& p, const OcpSolution* warm = nullptr) override
   {
-    return solveWith(p, warm, false, 0);
+    return solveWith(p, warm, false, 0, false);
   }
   bool cached(const std::string& key, double& value) override { return impl.lookup(impl.values, key, value); }
   void store(const std::string& key, double value) override { impl.store(impl.values, key, value); }
@@ -278,7 +280,7 @@ private:
   void planMission(const ArrivalProblem& problem, double duration_s)
   {
     const FlightOcp f = problem.build(OcpObjective::Energy, duration_s, meshOf(opt));
-    const OcpSolution sol = solve(f.problem);
+    const OcpSolution sol = solveWith(f.problem, nullptr, false, 0);
     res.rta_solve_time_s = sol.solve_time_s;
     res.status = statusOf(sol);
     res.message = sol.ok() ? sol.message : "Ipopt: " + sol.message;
@@ -420,7 +422,7 @@ private:
     // is judged by the earliest arrival, and solved again in full if that says it is feasible.
     OcpSolution sol = solveWith(f.problem, warm, false, maybe_infeasible ? kTentativeRestorationIterations : 0);
     if (maybe_infeasible && !sol.ok() && !beforeEarliest())
-      sol = solve(f.problem, warm);
+      sol = solveWith(f.problem, warm, false, 0);
     res.rta_solve_time_s = sol.solve_time_s;
     res.status = statusOf(sol);
     res.message = sol.message;

@@ -412,3 +412,31 @@ TEST(MultifrontalLdlInterface, LostFactorizationHandleEndsTheSolveWithAMessage)
   EXPECT_NEAR(next.objective, 6.0, 1e-6);
 }
 }  // namespace
+
+// SolverOptions::reintegrate = false skips the RK4 check (no interval errors, no re-integrated cost) and
+// changes nothing of the solve; a finite OcpProblem::reintegration_tolerance runs the check regardless.
+TEST(StandardProblems, ReintegrationCheckCanBeSkippedUnlessAToleranceAsksForIt)
+{
+  StandardProblem sp;
+  std::string error;
+  ASSERT_TRUE(makeStandardProblem("brachistochrone", 20, sp, error)) << error;
+  ASSERT_FALSE(std::isfinite(sp.problem.reintegration_tolerance));
+  const OcpSolution checked = solveOcp(sp.problem, SolverOptions());
+  SolverOptions skip;
+  skip.reintegrate = false;
+  const OcpSolution skipped = solveOcp(sp.problem, skip);
+  ASSERT_TRUE(checked.ok()) << checked.message;
+  ASSERT_TRUE(skipped.ok()) << skipped.message;
+  EXPECT_EQ(skipped.iterations, checked.iterations);
+  EXPECT_DOUBLE_EQ(skipped.objective, checked.objective);
+  EXPECT_EQ(stateDistance(skipped, checked), 0.0);
+  EXPECT_FALSE(checked.phases[0].interval_errors.empty());
+  EXPECT_TRUE(skipped.phases[0].interval_errors.empty());
+  EXPECT_EQ(skipped.phases[0].reintegrated_cost, 0.0);
+
+  sp.problem.reintegration_tolerance = 1e-3;
+  const OcpSolution toleranced = solveOcp(sp.problem, skip);
+  ASSERT_TRUE(toleranced.ok()) << toleranced.message;
+  EXPECT_EQ(toleranced.phases[0].interval_errors.size(), checked.phases[0].interval_errors.size());
+  EXPECT_EQ(toleranced.accurate(), toleranced.scaled_reintegration_error <= 1e-3);
+}

@@ -22,7 +22,8 @@ class SubproblemSolver
 {
 public:
   virtual ~SubproblemSolver() = default;
-  /// One Ipopt solve with the planner's solver options; warm_start: a solution on the same mesh.
+  /// One Ipopt solve with the planner's solver options, without the RK4 re-integration check (a sub-problem
+  /// gives a number or a warm start); warm_start: a solution on the same mesh.
   virtual OcpSolution solve(const OcpProblem& problem, const OcpSolution* warm_start = nullptr) = 0;
   /// Value stored under `key` by an earlier request to this planner; false if none.
   virtual bool cached(const std::string& key, double& value) = 0;

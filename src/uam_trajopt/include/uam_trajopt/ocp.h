@@ -276,6 +276,10 @@ struct SolverOptions
   bool warm_start_from_coarser_mesh = false;
   CoarserMeshStart coarser_mesh_start = CoarserMeshStart::PrimalDual;
   int rk4_steps_per_interval = 20;  ///< re-integration check fineness
+  /// Run the RK4 re-integration check after the solve (PhaseSolution::reintegrated_final_state,
+  /// reintegrated_cost, interval_errors). Off for a solve whose only use is a number (a duration, an
+  /// earliest time, a warm start); it runs regardless when OcpProblem::reintegration_tolerance is finite.
+  bool reintegrate = true;
   /// Ipopt derivative_test ("none", "first-order", "second-order"; output at print_level >= 4).
   std::string derivative_test = "none";
   /// Further Ipopt options as (name, value) text pairs; numbers are recognised and set as numeric

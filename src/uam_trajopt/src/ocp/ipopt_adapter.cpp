@@ -569,7 +569,8 @@ OcpSolution solveOcp(const OcpProblem& problem, const SolverOptions& options)
   if (!sol.primal.empty())
   {
     ocp::unpackSolution(problem, nlp->variables(), sol);
-    ocp::reintegrate(problem, options, sol);
+    if (options.reintegrate || std::isfinite(problem.reintegration_tolerance))
+      ocp::reintegrate(problem, options, sol);
   }
   sol.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;
