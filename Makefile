@@ -2,7 +2,8 @@
 #   make deps    install every Debian package the project needs (root; apt-get update only if one is missing)
 #   make build   catkin_make with Debian's /usr/bin/python3
 #   make test    deps + build + every gtest and rostest; last line "N passed, N failed"
-#   make run     deps + build + one scenario (SCENARIO=emergent by default; any config/scenarios/<name>.yaml)
+#   make run     deps + build + one scenario (SCENARIO=emergent by default; any config/scenarios/<name>.yaml);
+#                LAUNCH_ARGS="name:=value ..." passes launch arguments (launch/scenario.launch), e.g. battery_aware:=false
 SHELL := /bin/bash
 # catkin and every ROS tool need Debian's python3 (a pyenv python3 may shadow it).
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
@@ -12,6 +13,7 @@ export ROS_HOME ?= $(CURDIR)/build/ros_home
 export PYTHONPATH := $(CURDIR)/devel/lib/python3/dist-packages$(if $(PYTHONPATH),:$(PYTHONPATH))
 JOBS ?= 2
 SCENARIO ?= emergent
+LAUNCH_ARGS ?=
 
 DEB_PACKAGES := \
   catkin ros-core-dev ros-core rosout rosbash python3-roslaunch python3-rostest python3-rosbag \
@@ -51,7 +53,7 @@ test: build
 	@/usr/bin/python3 tools/test_summary.py build/test_results
 
 run: build
-	@bash tools/run_scenario.sh $(SCENARIO)
+	@bash tools/run_scenario.sh $(SCENARIO) $(LAUNCH_ARGS)
 
 clean:
 	rm -rf build devel install
