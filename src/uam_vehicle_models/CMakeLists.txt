@@ -28,6 +28,7 @@ add_library(uam_vehicle_models
   src/cell_model.cpp
   src/battery_pack.cpp
   src/feasibility.cpp
+  src/battery_estimator.cpp
   src/text_input.cpp
   src/yaml_util.cpp
 )
@@ -58,6 +59,11 @@ add_executable(uam_battery_bench src/tools/battery_bench.cpp)
 target_link_libraries(uam_battery_bench uam_vehicle_models)
 target_compile_options(uam_battery_bench PRIVATE -Wall -Wextra)
 
+# ---- UKF benchmark: rosrun uam_vehicle_models uam_battery_estimator_bench (benchmarks/battery_estimator.sh) ----
+add_executable(uam_battery_estimator_bench src/tools/battery_estimator_bench.cpp)
+target_link_libraries(uam_battery_estimator_bench uam_vehicle_models)
+target_compile_options(uam_battery_estimator_bench PRIVATE -Wall -Wextra)
+
 # ---- benchmark table: rosrun uam_vehicle_models uam_vehicle_models_bench ----
 add_executable(uam_vehicle_models_bench src/tools/vehicle_models_bench.cpp)
 target_link_libraries(uam_vehicle_models_bench uam_vehicle_models)
@@ -73,6 +79,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_battery.cpp
     test/test_cell_model.cpp
     test/test_feasibility.cpp
+    test/test_battery_estimator.cpp
     test/test_battery_cli.cpp
     test/test_yaml_util.cpp
     test/test_text_input.cpp
