@@ -1,7 +1,9 @@
 // Unscented Kalman filter on the electrochemistry cell (docs/battery_estimation.md) and uam_battery --estimate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -179,7 +181,7 @@ TEST(CellStateEstimator, NoiselessFilterStartedAtTheTruthTracksItToOneMicro) {
                                                         untilEodOr(4000.0), run);
   EXPECT_EQ(r.truth.t_end_s, 3572.0);
   EXPECT_LE(r.max_abs_error_after_settle, 1e-6);
-  RecordProperty("max_abs_error", std::to_string(r.max_abs_error_after_settle));
+  RecordProperty("max_abs_error", testing::PrintToString(r.max_abs_error_after_settle));
 }
 
 TEST(CellStateEstimator, InitializationPutsTheSocStdOnTheCharges) {
@@ -251,4 +253,61 @@ TEST(CellStateEstimator, BadParametersAndInputsAreRejectedNamingTheField) {
   EXPECT_THROW(filter.initialize(uvm::CellState(3, 0.0), uvm::CellStateEstimator::Covariance::Identity()),
                std::invalid_argument);
   EXPECT_NO_THROW(filter.update(3.9));  // NaN temperature: voltage only
+}
+
+TEST(BatteryCliEstimate, ReportsTheFilterAgainstTheTruthAndTracesIt) {
+  // 2 A from full, filter from 0.8: the true run is the reference one (EOD at 3572 s); the estimate ends
+  // within 0.05 of the truth, max |error| after the default 300 s settle is below 0.05 (the end of
+  // discharge, where the voltage term takes over, dominates it), NEES finite; the same seed prints the same line.
+  const std::string trace = ::testing::TempDir() + "/uvm_estimator_trace.csv";
+  const std::string args = "--cell electrochem --current 2 --estimate --initial-soc-guess 0.8 --noise-v 0.01 "
+                           "--noise-i 0.02 --noise-t 0.1 --seed 3 --trace " + trace;
+  const uam_test::RunResult r = runBattery(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(uam_test::lastLine(r.out));
+  EXPECT_DOUBLE_EQ(j.at("t_end_s").get<double>(), 3572.0);
+  EXPECT_DOUBLE_EQ(j.at("soc_true_end").get<double>(), 0.0);
+  EXPECT_NEAR(j.at("soc_est_end").get<double>(), 0.0, 0.05);
+  EXPECT_GT(j.at("soc_std_end").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j.at("settle_s").get<double>(), 300.0);
+  EXPECT_LT(j.at("max_abs_error_after_s").get<double>(), 0.05);
+  EXPECT_GT(j.at("nees_mean").get<double>(), 0.0);
+  EXPECT_LT(j.at("nees_mean").get<double>(), 5.0);
+  EXPECT_EQ(j.at("nees_points").get<int>(), 3572 - 300 + 1);
+  EXPECT_EQ(j.at("seed").get<int>(), 3);
+  std::ifstream in(trace);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t_s,current_A,voltage_V,soc,temperature_K,soc_est,soc_std");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 6) << line;
+  }
+  EXPECT_EQ(rows, 3573);
+  const uam_test::RunResult again = runBattery(args);
+  EXPECT_EQ(uam_test::lastLine(again.out), uam_test::lastLine(r.out));
+}
+
+TEST(BatteryCliEstimate, VehiclePackNoiseIsConvertedToTheCell) {
+  // Phantom 4 (4s pack) at 80 W for 600 s: pack-level noise 40 mV (10 mV per cell); estimate within 0.02.
+  const uam_test::RunResult r = runBattery("--vehicle phantom4 --power 80 --duration 600 --estimate "
+                                           "--initial-soc-guess 0.8 --noise-v 0.04 --noise-i 0.05 --seed 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(uam_test::lastLine(r.out));
+  EXPECT_NEAR(j.at("soc_est_end").get<double>(), j.at("soc_true_end").get<double>(), 0.02);
+  EXPECT_LT(j.at("max_abs_error_after_s").get<double>(), 0.02);
+}
+
+TEST(BatteryCliEstimate, BadUsageIsOneLineAndExitTwo) {
+  for (const char* args : {"--cell electrochem --current 2 --noise-v 0.01",
+                           "--cell electrochem --current 2 --estimate --noise-v 0.01 --noise-i 0.02",
+                           "--cell electrochem --current 2 --estimate --initial-soc-guess 1.5 --noise-v 0.01 --noise-i 0",
+                           "--cell electrochem --current 2 --estimate --initial-soc-guess 0.8 --noise-v 0 --noise-i 0",
+                           "--cell resistance --current 2 --estimate --initial-soc-guess 0.8 --noise-v 0.01 --noise-i 0"}) {
+    const uam_test::RunResult r = runBattery(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+  }
 }

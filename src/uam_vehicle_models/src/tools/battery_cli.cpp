@@ -4,6 +4,8 @@
 //       (--current A | --power W | --profile FILE.csv) [--dt S] [--until eod|eol|end] [--duration S]
 //       [--aging] [--cycle LOW,HIGH] [--initial-charge C] [--monte-carlo N] [--reserve SOC] [--seed N]
 //       [--trace OUT.csv] [--config-dir DIR]
+//       [--estimate --initial-soc-guess S --noise-v V --noise-i I [--noise-t T] [--initial-soc-std S] [--settle S]]
+// --estimate runs the cell UKF (docs/battery_estimation.md) on seeded noisy measurements of the simulated pack.
 // Human-readable lines, then (last stdout line) one JSON object. Bad input: one line on stderr, exit 2.
 #include <algorithm>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include <uam_vehicle_models/battery_estimator.h>
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/feasibility.h>
 #include <uam_vehicle_models/json_util.h>
@@ -43,6 +46,11 @@ struct Options {
   long long seed = 1;
   std::string trace;
   std::string config_dir = uvm::defaultConfigDir();
+  bool estimate = false;
+  std::optional<double> initial_soc_guess;
+  double initial_soc_std = 0.2;
+  std::optional<double> noise_v_V, noise_i_A, noise_t_K;
+  double settle_s = 300.0;
 };
 
 /// Usage errors found after parsing (one line, exit 2).
@@ -99,8 +107,8 @@ const std::vector<std::string> kAgeingStates = {"q_Mobile_C", "t_Diffusion_s", "
 
 class TraceWriter {
  public:
-  TraceWriter(const std::string& path, const uvm::BatteryPack& pack, bool aging, double current_scale)
-      : pack_(pack), aging_(aging), current_scale_(current_scale) {
+  TraceWriter(const std::string& path, const uvm::BatteryPack& pack, bool aging, double current_scale, bool estimate)
+      : pack_(pack), aging_(aging), estimate_(estimate), current_scale_(current_scale) {
     if (path.empty()) return;
     out_.open(path);
     if (!out_) throw UsageError("cannot write the trace file '" + path + "'");
@@ -112,9 +120,11 @@ class TraceWriter {
       }
       out_ << ",eol_state";
     }
+    if (estimate_) out_ << ",soc_est,soc_std";
     out_ << "\n";
   }
-  void write(const uvm::SimulationPoint& point) {
+  /// @p estimate: the filter's SoC at this point (with --estimate).
+  void write(const uvm::SimulationPoint& point, const uvm::SocEstimate* estimate = nullptr) {
     if (!out_.is_open()) return;
     const double temperature = pack_.cell().temperature_K(*point.state);
     out_ << point.t_s << ',' << point.current_A * current_scale_ << ',' << pack_.packVoltage_V(point.voltage_V) << ','
@@ -124,6 +134,7 @@ class TraceWriter {
       for (std::size_t index : ageing_index_) out_ << ',' << (*point.state)[index];
       out_ << ',' << point.eol_state;
     }
+    if (estimate_ && estimate) out_ << ',' << estimate->mean << ',' << estimate->std;
     out_ << '\n';
   }
   void close() {
@@ -136,9 +147,36 @@ class TraceWriter {
   std::ofstream out_;
   const uvm::BatteryPack& pack_;
   bool aging_;
+  bool estimate_;
   double current_scale_;  // cell current -> pack current
   std::vector<std::size_t> ageing_index_;
 };
+
+/// The --estimate run: the filter on the pack's representative cell, pack noise converted to the cell.
+uvm::EstimationRunResult runWithEstimator(const Options& options, const uvm::BatteryPack& pack,
+                                          const uvm::CellState& initial, const uvm::LoadProfile& cell_load,
+                                          const uvm::SimulationOptions& sim, TraceWriter& trace) {
+  if (pack.params().cell_model != "electrochem") throw UsageError("--estimate needs the electrochem cell");
+  uvm::EstimationRunOptions run;
+  run.initial_soc_guess = *options.initial_soc_guess;
+  run.initial_soc_std = options.initial_soc_std;
+  run.settle_s = options.settle_s;
+  run.seed = static_cast<std::uint64_t>(options.seed);
+  run.noise.voltage_std_V = *options.noise_v_V / pack.params().series_cells;
+  run.noise.current_std_A = pack.cellCurrent_A(*options.noise_i_A);
+  run.noise.measure_temperature = options.noise_t_K.has_value();
+  run.noise.temperature_std_K = options.noise_t_K.value_or(0.0);
+  uvm::CellEstimatorParams params;
+  params.voltage_noise_std_V = run.noise.voltage_std_V;
+  params.current_noise_std_A = run.noise.current_std_A;
+  if (options.noise_t_K) params.temperature_noise_std_K = *options.noise_t_K;
+  uvm::CellStateEstimator filter(pack.params().electrochem, params);
+  return uvm::runEstimation(filter, pack.cell(), initial, cell_load, sim, run,
+                            [&](const uvm::SimulationPoint& p, const uvm::CellStateEstimator& f) {
+                              const uvm::SocEstimate soc = f.stateOfCharge();
+                              trace.write(p, &soc);
+                            });
+}
 
 int run(const Options& options) {
   std::string label;
@@ -175,13 +213,16 @@ int run(const Options& options) {
       options.vehicle.empty() ? 1.0 : pack_params.feasibility.initial_charge_mean);
 
   const bool aging = pack.cell().agingEnabled();
-  TraceWriter trace(options.trace, pack, aging, pack.equivalentParallelCells());
+  TraceWriter trace(options.trace, pack, aging, pack.equivalentParallelCells(), options.estimate);
   const uvm::CellState initial = pack.cell().restState(initial_charge);
-  const uvm::SimulationResult r = simulateCell(pack.cell(), initial, pack.cellLoad(pack_load), sim,
-                                               [&](const uvm::SimulationPoint& p) {
-                                                 trace.write(p);
-                                                 return true;
-                                               });
+  std::optional<uvm::EstimationRunResult> estimation;
+  if (options.estimate) estimation = runWithEstimator(options, pack, initial, pack.cellLoad(pack_load), sim, trace);
+  const uvm::SimulationResult r = estimation ? estimation->truth
+                                             : simulateCell(pack.cell(), initial, pack.cellLoad(pack_load), sim,
+                                                            [&](const uvm::SimulationPoint& p) {
+                                                              trace.write(p);
+                                                              return true;
+                                                            });
   trace.close();
   const double temperature = pack.cell().temperature_K(r.final_state);
 
@@ -205,6 +246,24 @@ int run(const Options& options) {
   if (aging) {
     json["q_Mobile_end_C"] = uvm::json::number(r.final_state[stateIndex(pack.cell(), "q_Mobile_C")]);
     json["eol_state_end"] = uvm::json::number(r.eol_end);
+  }
+  if (estimation) {
+    const uvm::EstimationRunResult& e = *estimation;
+    std::cout << "UKF from SoC guess " << *options.initial_soc_guess << " (seed " << options.seed << "): SoC at the end "
+              << e.soc_est_end << " +- " << e.soc_std_end << " (true " << e.soc_true_end << "); max |error| after "
+              << options.settle_s << " s " << e.max_abs_error_after_settle << ", mean NEES " << e.nees_mean << " over "
+              << e.nees_points << " points\n";
+    json["seed"] = options.seed;
+    json["initial_soc_guess"] = uvm::json::number(*options.initial_soc_guess);
+    json["soc_true_end"] = uvm::json::number(e.soc_true_end);
+    json["soc_est_end"] = uvm::json::number(e.soc_est_end);
+    json["soc_std_end"] = uvm::json::number(e.soc_std_end);
+    json["settle_s"] = uvm::json::number(options.settle_s);
+    json["max_abs_error_after_s"] = uvm::json::number(e.max_abs_error_after_settle);
+    json["nees_mean"] = uvm::json::number(e.nees_mean);
+    json["nees_points"] = e.nees_points;
+    json["covariance_repairs"] = e.health.covariance_repairs;
+    json["clamped_sigma_points"] = e.health.clamped_sigma_points;
   }
 
   if (options.monte_carlo) {
@@ -272,15 +331,41 @@ int main(int argc, char** argv) {
   app.add_option("--monte-carlo", options.monte_carlo, "Monte Carlo feasibility with N samples")
       ->check(uvm::cli::integerRange(1, 1000000));
   app.add_option("--reserve", options.reserve_soc, "reserve SoC at landing")->check(uvm::cli::finiteRange(0.0, 0.999));
-  app.add_option("--seed", options.seed, "Monte Carlo seed")->check(uvm::cli::integerRange(0, 4294967295LL))
+  app.add_option("--seed", options.seed, "Monte Carlo and measurement-noise seed")->check(uvm::cli::integerRange(0, 4294967295LL))
       ->capture_default_str();
-  app.add_option("--trace", options.trace, "write t_s,current_A,voltage_V,soc,temperature_K[,ageing states] here");
+  app.add_option("--trace", options.trace,
+                 "write t_s,current_A,voltage_V,soc,temperature_K[,ageing states][,soc_est,soc_std] here");
+  auto* estimate = app.add_flag("--estimate", options.estimate,
+                                "run the cell UKF on noisy measurements (docs/battery_estimation.md)");
+  app.add_option("--initial-soc-guess", options.initial_soc_guess, "--estimate: the filter's initial SoC")
+      ->check(uvm::cli::finiteRange(0.0, 1.0))
+      ->needs(estimate);
+  app.add_option("--initial-soc-std", options.initial_soc_std, "--estimate: std of the initial SoC guess")
+      ->check(uvm::cli::finiteRange(0.0, 1.0))
+      ->needs(estimate)
+      ->capture_default_str();
+  app.add_option("--noise-v", options.noise_v_V, "--estimate: std of the measured pack voltage [V]")
+      ->check(uvm::cli::finiteRange(1e-9, 100.0, "V"))
+      ->needs(estimate);
+  app.add_option("--noise-i", options.noise_i_A, "--estimate: std of the measured pack current [A]")
+      ->check(uvm::cli::finiteRange(0.0, kMaxLoad, "A"))
+      ->needs(estimate);
+  app.add_option("--noise-t", options.noise_t_K, "--estimate: std of the measured temperature [K] (absent: not measured)")
+      ->check(uvm::cli::finiteRange(1e-9, 100.0, "K"))
+      ->needs(estimate);
+  app.add_option("--settle", options.settle_s, "--estimate: errors and NEES count from this time on [s]")
+      ->check(uvm::cli::finiteRange(0.0, kMaxDuration_s, "s"))
+      ->needs(estimate)
+      ->capture_default_str();
   app.add_option("--config-dir", options.config_dir, "configuration directory (holds vehicles/)")
       ->capture_default_str();
   const int parsed = uvm::cli::parse(app, argc, argv);
   if (parsed >= 0) return parsed;
   if (!options.current_A && !options.power_W && options.profile.empty()) {
     return uvm::cli::reportError(kProgram, "one of --current, --power, --profile is required");
+  }
+  if (options.estimate && (!options.initial_soc_guess || !options.noise_v_V || !options.noise_i_A)) {
+    return uvm::cli::reportError(kProgram, "--estimate needs --initial-soc-guess, --noise-v and --noise-i");
   }
   try {
     return run(options);
