@@ -1,4 +1,8 @@
 // Unscented Kalman filter on the electrochemistry cell (docs/battery_estimation.md).
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's tridiagonalization of the 8 x 8 eigen solver
+// (instantiated in this file).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <uam_vehicle_models/battery_estimator.h>
 
 #include <algorithm>

@@ -90,8 +90,9 @@ TEST(CellStateEstimator, ConvergesFromAGuessTwoTenthsOffAndStaysWithinThreeSigma
   EXPECT_LE(worst_error_before_eod, 0.02);
   EXPECT_LE(worst_sigmas, 3.0);
   EXPECT_DOUBLE_EQ(r.max_abs_error_after_settle, worst_error);
-  RecordProperty("worst_error", std::to_string(worst_error));
-  RecordProperty("worst_sigmas", std::to_string(worst_sigmas));
+  RecordProperty("worst_error", testing::PrintToString(worst_error));
+  RecordProperty("worst_error_before_eod", testing::PrintToString(worst_error_before_eod));
+  RecordProperty("worst_sigmas", testing::PrintToString(worst_sigmas));
 }
 
 TEST(CellStateEstimator, SocNeesOverFiftyRunsIsInsideTheChiSquareInterval) {
@@ -111,7 +112,7 @@ TEST(CellStateEstimator, SocNeesOverFiftyRunsIsInsideTheChiSquareInterval) {
     nees_sum += std::pow((r.soc_est_end - r.soc_true_end) / r.soc_std_end, 2);
   }
   const double nees_mean = nees_sum / kRuns;
-  RecordProperty("nees_mean", std::to_string(nees_mean));
+  RecordProperty("nees_mean", testing::PrintToString(nees_mean));
   EXPECT_GE(nees_mean, 0.648);
   EXPECT_LE(nees_mean, 1.43);
 }
@@ -144,6 +145,11 @@ TEST(CellStateEstimator, CovarianceStaysPositiveDefiniteThroughChargeSwitchesAnd
           if (p.t_s >= 300.0) worst_error = std::max(worst_error, std::fabs(soc.mean - p.soc));
         });
     SCOPED_TRACE("current " + std::to_string(current) + " A");
+    RecordProperty("smallest_correlation_eigenvalue_" + std::to_string(static_cast<int>(current)) + "A",
+                   testing::PrintToString(smallest));
+    RecordProperty("worst_error_" + std::to_string(static_cast<int>(current)) + "A", testing::PrintToString(worst_error));
+    RecordProperty("repairs_" + std::to_string(static_cast<int>(current)) + "A",
+                   testing::PrintToString(r.health.covariance_repairs));
     EXPECT_EQ(failures, 0);
     EXPECT_GT(smallest, 1e-12);
     EXPECT_LE(worst_error, 0.05);
@@ -216,6 +222,25 @@ TEST(CellStateEstimator, SigmaPointsOutsideThePhysicalRangeAreClampedAndCounted)
     EXPECT_LE(mean[k], q_max);
   }
   EXPECT_GT(mean[7], 0.0);
+}
+
+TEST(CellStateEstimator, AnIndefiniteCovarianceIsRepairedToPositiveDefinite) {
+  // A symmetric covariance with a negative eigenvalue (q_nB and q_nS perfectly anti-correlated beyond
+  // correlation 1): initialize() repairs it once (jitter, then an eigenvalue floor), the result has a
+  // Cholesky factor, and a predict / update cycle works on it with a finite SoC.
+  uvm::CellStateEstimator filter;
+  uvm::CellStateEstimator::Covariance p = uvm::CellStateEstimator::Covariance::Identity() * 1e-4;
+  p(0, 0) = 1.0;
+  p(1, 1) = 1.0;
+  p(0, 1) = p(1, 0) = 2.0;  // eigenvalues 3 and -1 in this block
+  filter.initialize(filter.cell().restState(0.6), p);
+  EXPECT_EQ(filter.health().covariance_repairs, 1u);
+  EXPECT_EQ(Eigen::LLT<uvm::CellStateEstimator::Covariance>(filter.covariance()).info(), Eigen::Success);
+  EXPECT_GT(smallestCorrelationEigenvalue(filter.covariance()), 0.0);
+  filter.predict(2.0, 1.0);
+  filter.update(3.8, 292.5);
+  EXPECT_TRUE(std::isfinite(filter.stateOfCharge().mean));
+  EXPECT_EQ(Eigen::LLT<uvm::CellStateEstimator::Covariance>(filter.covariance()).info(), Eigen::Success);
 }
 
 TEST(CellStateEstimator, BadParametersAndInputsAreRejectedNamingTheField) {
