@@ -111,6 +111,7 @@ void CellStateEstimator::initialize(const CellState& mean, const Covariance& cov
   if (!covariance.isApprox(covariance.transpose(), 1e-9)) {
     throw std::invalid_argument("estimator initial covariance must be symmetric");
   }
+  health_ = EstimatorHealth{};
   state_ = mean;
   work_ = mean;
   z_ = readScaled(state_);
@@ -336,6 +337,7 @@ EstimationRunResult runEstimation(CellStateEstimator& filter, const CellModel& t
     if (noise.measure_temperature) {
       measured_temperature = truth_cell.temperature_K(*point.state) + noise.temperature_std_K * unit_normal(rng);
     }
+    // a noise draw below 0 V (only with a noise std of volts) reads as the smallest positive voltage
     filter.update(std::max(measured_voltage, 1e-6), measured_temperature);
     const SocEstimate soc = filter.stateOfCharge();
     result.soc_true_end = point.soc;

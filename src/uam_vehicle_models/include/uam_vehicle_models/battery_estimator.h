@@ -53,7 +53,7 @@ struct SocEstimate {
   double std = 0.0;
 };
 
-/// Counters of the robustness measures (docs/battery_estimation.md "Robustness").
+/// Counters of the robustness measures since the last initialize() (docs/battery_estimation.md "Robustness").
 struct EstimatorHealth {
   std::uint64_t predictions = 0;            ///< predict() calls
   std::uint64_t updates = 0;                ///< update() calls
@@ -153,9 +153,9 @@ struct EstimationRunResult {
   double soc_est_end = 0.0;
   double soc_std_end = 0.0;
   double max_abs_error_after_settle = 0.0;  ///< max |SoC estimate - truth| at t >= settle_s
-  double nees_mean = 0.0;          ///< mean of (estimate - truth)^2 / std^2 at t >= settle_s (std > 0)
+  double nees_mean = 0.0;          ///< mean of (estimate - truth)^2 / std^2 at t >= settle_s (std > 0); NaN if none
   std::size_t nees_points = 0;     ///< points in nees_mean
-  EstimatorHealth health;
+  EstimatorHealth health;          ///< the filter's counters over this run
 };
 
 /// Called after every filter step with the true point and the filter (after its update).
