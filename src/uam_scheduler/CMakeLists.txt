@@ -35,6 +35,7 @@ add_library(uam_scheduler_core
   src/scenario_config.cpp
   src/rta_stability.cpp
   src/arrival_manager.cpp
+  src/battery_policy.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models nlohmann_json::nlohmann_json yaml-cpp)
@@ -69,6 +70,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_arrival_manager.cpp
     test/test_cli.cpp
     test/test_scheduling_methods.cpp
+    test/test_battery_policy.cpp
   )
   target_link_libraries(test_uam_scheduler_core uam_scheduler_core nlohmann_json::nlohmann_json)
   target_compile_definitions(test_uam_scheduler_core PRIVATE

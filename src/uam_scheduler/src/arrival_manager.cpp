@@ -48,6 +48,7 @@ void ArrivalManagerParams::validate() const
   requireNonNegative(hysteresis.threshold_s, "rta_hysteresis_s");
   requireNonNegative(max_past_s, "max_past_s");
   requireNonNegative(max_future_s, "max_future_s");
+  battery.validate();
   requireNonNegative(windows.latest_margin_min_s, "latest_margin_min_s");
   requireNonNegative(windows.latest_margin_max_s, "latest_margin_max_s");
   if (windows.latest_margin_max_s < windows.latest_margin_min_s)
@@ -87,39 +88,41 @@ bool ArrivalManager::knows(const std::string& aircraft_id) const
   return tracks_.count(aircraft_id) > 0 || queued_ids_.count(aircraft_id) > 0;
 }
 
-bool ArrivalManager::requestWindow(const ArrivalRequest& r, double now_s, double* eta_s, double* earliest_s,
-                                   double* latest_s, std::string* reason) const
+bool ArrivalManager::requestWindow(const ArrivalRequest& r, double now_s, Window* window, std::string* reason) const
 {
   Arrival a;
   a.id = r.aircraft_id;
   a.vehicle_class = static_cast<VehicleClass>(r.vehicle_class);
   a.eta_s = std::isnan(r.eta_s) && r.action == RequestAction::Commit ? r.slot_rta_s : r.eta_s;
   a.earliest_s = r.earliest_s;
-  a.latest_s = r.latest_s;
+  a.latest_s = kNaN;  // the nominal latest; decideLatest() chooses L(i)
   TimeWindowSettings windows = params_.windows;
   windows.scheduling_time_s = std::min(now_s, a.eta_s);  // E = t0 + (V_cruise/VMO)(ETA - t0)
   std::vector<Arrival> one{ a };
   computeMissingTimeWindows(one, windows);
   a = one.front();
+  const LatestDecision latest = decideLatest(params_.battery, r.latest_s, a.latest_s, r.battery);
   if (!insideRosTimeRange(a.earliest_s))
   {
     *reason = "earliest (" + number(a.earliest_s) + " s) outside the ROS time range";
     return false;
   }
-  if (!insideRosTimeRange(a.latest_s))
+  if (!insideRosTimeRange(latest.latest_s))
   {
-    *reason = "latest (" + std::string(std::isnan(r.latest_s) ? "eta + margin = " : "") + number(a.latest_s) +
-              " s) outside the ROS time range [0, 4294967295] s";
+    *reason = "latest (" + std::string(latest.source == LatestSource::Nominal ? "eta + margin = " : "") +
+              number(latest.latest_s) + " s) outside the ROS time range [0, 4294967295] s";
     return false;
   }
-  if (a.earliest_s > a.latest_s)
+  const bool battery = latest.source == LatestSource::Battery;
+  if (a.earliest_s > latest.latest_s && !battery)  // a battery latest before E: LATE at once, not rejected
   {
-    *reason = "earliest (" + number(a.earliest_s) + " s) > latest (" + number(a.latest_s) + " s)";
+    *reason = "earliest (" + number(a.earliest_s) + " s) > latest (" + number(latest.latest_s) + " s)";
     return false;
   }
-  *eta_s = a.eta_s;
-  *earliest_s = a.earliest_s;
-  *latest_s = a.latest_s;
+  window->eta_s = a.eta_s;
+  window->earliest_s = a.earliest_s;
+  window->latest_s = battery ? std::max(a.earliest_s, latest.latest_s) : latest.latest_s;
+  window->latest = latest;
   return true;
 }
 
@@ -171,8 +174,10 @@ std::string ArrivalManager::validateRequest(const ArrivalRequest& r, double now_
     return reason;
   if (!std::isfinite(r.stamp_s) || !insideRosTimeRange(r.stamp_s))
     return "stamp (" + number(r.stamp_s) + " s) outside the ROS time range";
-  double eta = 0.0, earliest = 0.0, latest = 0.0;
-  if (!requestWindow(r, now_s, &eta, &earliest, &latest, &reason))
+  if (std::isinf(r.state_of_charge) || r.state_of_charge < 0.0 || r.state_of_charge > 1.0)
+    return "state_of_charge (" + number(r.state_of_charge) + ") must be in [0, 1] (NaN or 0: unknown)";
+  Window window;
+  if (!requestWindow(r, now_s, &window, &reason))
     return reason;
   return "";
 }
@@ -187,6 +192,8 @@ AssignmentOutput ArrivalManager::rejection(const ArrivalRequest& r, const std::s
   out.eta_s = rosTimeOrZero(r.eta_s);
   out.earliest_s = rosTimeOrZero(r.earliest_s);
   out.latest_s = rosTimeOrZero(r.latest_s);
+  out.latest_source = std::isnan(r.latest_s) ? LatestSource::Nominal : LatestSource::Given;
+  out.priority = r.priority > 0;
   const auto it = tracks_.find(r.aircraft_id);
   out.revision = it != tracks_.end() ? it->second.assignment.revision : r.last_revision;
   out.scheduler_epoch = epoch_;
@@ -271,13 +278,14 @@ void ArrivalManager::applyRequest(const std::string& id, Pending& pending, doubl
            std::to_string(params_.max_tracked_aircraft) + "): request shed");
     return;
   }
-  double eta = 0.0, earliest = 0.0, latest = 0.0;
+  Window window;
   std::string reason;
-  if (!requestWindow(r, now_s, &eta, &earliest, &latest, &reason))
+  if (!requestWindow(r, now_s, &window, &reason))
   {
     reject(reason);
     return;
   }
+  const double eta = window.eta_s, earliest = window.earliest_s;
   const bool is_new = it == tracks_.end();
   Track& t = tracks_[id];
   if (is_new)
@@ -291,7 +299,8 @@ void ArrivalManager::applyRequest(const std::string& id, Pending& pending, doubl
   t.requested_eta_s = eta;
   t.fcfs_key_s = params_.sequence_by_earliest_eta ? std::min(t.fcfs_key_s, eta) : eta;
   t.earliest_s = earliest;
-  t.latest_s = latest;
+  t.latest_s = window.latest_s;
+  t.latest = window.latest;
   if (t.frozen && t.assignment.rta_s < earliest - kSameTime_s)
     t.frozen = false;  // it can no longer make its frozen RTA
   if (pending.commit && pending.commit->slot_pad >= static_cast<uint32_t>(params_.rules.num_pads))
@@ -444,7 +453,7 @@ void ArrivalManager::reschedule(double now_s, Batch& batch, StepResult& result)
     a.eta_s = t.fcfs_key_s;
     a.earliest_s = t.earliest_s;
     a.latest_s = t.latest_s;
-    a.priority = t.priority;
+    a.priority = t.latest.priority ? std::max(t.priority, 1) : t.priority;
     const auto f = fixed.find(kv.first);
     if (f != fixed.end())
     {
@@ -536,8 +545,7 @@ void ArrivalManager::reschedule(double now_s, Batch& batch, StepResult& result)
 
   result.makespan_s = schedule.assignments.empty() ? 0.0 : rosTimeOrZero(schedule.makespan_s + epoch);
   result.cost = params_.solver.objective == Objective::Makespan ? schedule.makespan_s + epoch - now_s : schedule.cost;
-  result.num_late = schedule.num_late;
-  num_late_ = schedule.num_late;
+  int late_count = 0;
   std::vector<std::string> out_of_range;
   for (const Assignment& as : schedule.assignments)
   {
@@ -550,13 +558,26 @@ void ArrivalManager::reschedule(double now_s, Batch& batch, StepResult& result)
       out_of_range.push_back(id);
       continue;
     }
+    // A battery latest is reported as it is (the solver's may be raised to the earliest time or to now).
+    const bool battery = t.latest.source == LatestSource::Battery;
+    const double latest_s = battery ? t.latest.latest_s : a.latest_s + epoch;
+    const bool late = as.status == Status::Late || (battery && rta_s - latest_s > kSameTime_s);
+    const double lateness_s = !late ? 0.0 : battery ? std::max(rta_s - latest_s, as.lateness_s) : as.lateness_s;
+    late_count += late ? 1 : 0;
     AssignmentOutput m;
     m.aircraft_id = id;
     m.vehicle_type = t.vehicle_type;
-    m.status = as.status == Status::Late ? AnswerStatus::Late : AnswerStatus::Scheduled;
-    m.message = as.status == Status::Late ? "latest time cannot be met by " + number(as.lateness_s) + " s: hold or divert"
-                                          : "";
-    m.advisory = as.status == Status::Late ? Advisory::HoldOrDivert : Advisory::None;
+    m.status = late ? AnswerStatus::Late : AnswerStatus::Scheduled;
+    if (late && battery)
+      m.message = std::string(t.latest.battery_feasible ? "battery: the latest arrival it allows cannot be met by " +
+                                                              number(lateness_s) + " s"
+                                                        : "battery: no feasible arrival") +
+                  ": hold or divert";
+    else if (late)
+      m.message = "latest time cannot be met by " + number(lateness_s) + " s: hold or divert";
+    if (!t.latest.note.empty())
+      m.message = m.message.empty() ? t.latest.note : m.message + "; " + t.latest.note;
+    m.advisory = late ? Advisory::HoldOrDivert : Advisory::None;
     const auto adv = advisories_.find(id);
     if (adv != advisories_.end())
     {
@@ -565,19 +586,23 @@ void ArrivalManager::reschedule(double now_s, Batch& batch, StepResult& result)
     }
     m.eta_s = t.requested_eta_s;  // as requested (the FCFS key may be an earlier announced ETA)
     m.earliest_s = rosTimeOrZero(a.earliest_s + epoch);
-    m.latest_s = rosTimeOrZero(a.latest_s + epoch);
+    m.latest_s = rosTimeOrZero(latest_s);
+    m.latest_source = t.latest.source;
+    m.priority = a.priority > 0;
+    m.battery_margin_s = t.latest.battery_margin_s;
     m.rta_s = rta_s;
     m.landing_time_s = landing_s;
     m.sequence_position = static_cast<uint32_t>(as.position);
     m.pad = static_cast<uint32_t>(as.pad);
     m.delay_s = m.rta_s - m.eta_s;
-    m.lateness_s = as.lateness_s;
+    m.lateness_s = lateness_s;
     m.frozen = a.fixed;
     m.committed = t.committed;
     m.scheduler_epoch = epoch_;
     const bool changed = !t.assigned || std::fabs(m.rta_s - t.assignment.rta_s) > params_.rta_change_tolerance_s ||
                          m.pad != t.assignment.pad || m.status != t.assignment.status ||
-                         m.frozen != t.assignment.frozen || m.advisory != t.assignment.advisory;
+                         m.frozen != t.assignment.frozen || m.advisory != t.assignment.advisory ||
+                         m.latest_source != t.assignment.latest_source || m.priority != t.assignment.priority;
     m.revision = t.assigned ? t.assignment.revision + (changed ? 1 : 0) : t.base_revision + 1;
     const auto p = batch.find(id);
     const bool answered = p != batch.end() && !p->second.answered;
@@ -595,6 +620,8 @@ void ArrivalManager::reschedule(double now_s, Batch& batch, StepResult& result)
       result.outputs.push_back(m);
     result.schedule.push_back(stored);
   }
+  result.num_late = late_count;
+  num_late_ = late_count;
   for (const std::string& id : out_of_range)
   {
     Track& t = tracks_.at(id);

@@ -9,6 +9,9 @@
  * time (seconds since 1970); every time the manager outputs lies in ROS time's range
  * [0, 4294967295] s. Policy (docs/reliability.md):
  * - windows: a missing earliest / latest time is computed by computeMissingTimeWindows() (problem.h);
+ *   with the battery (battery_policy.h) L(i) is the battery's latest; a battery latest before the
+ *   earliest time leaves the aircraft LATE at once (hold or divert); a small battery margin makes it a
+ *   priority arrival;
  * - FCFS key: the earliest ETA an aircraft announced (`sequence_by_earliest_eta`);
  * - frozen horizon: an assignment whose RTA is closer than `freeze_horizon_s` keeps RTA and pad
  *   while the aircraft can still make it;
@@ -33,6 +36,7 @@
 #include <vector>
 
 #include "uam_scheduler/algorithms.h"
+#include "uam_scheduler/battery_policy.h"
 #include "uam_scheduler/problem.h"
 #include "uam_scheduler/rta_stability.h"
 
@@ -76,6 +80,7 @@ struct ArrivalManagerParams
   SeparationRules rules;        ///< separation, pads
   SolverOptions solver;         ///< method, objective, ILS window
   TimeWindowSettings windows;   ///< missing earliest / latest times (scheduling_time_s is set per request)
+  BatteryPolicy battery;        ///< latest time from the battery, priority by battery margin
   double freeze_horizon_s = 120.0;        ///< RTA closer than this to now: frozen [s]
   double retire_after_s = 60.0;           ///< forget an aircraft this long after its landing time [s]
   double rta_change_tolerance_s = 1e-3;   ///< smaller RTA changes do not count as a change [s]
@@ -109,6 +114,10 @@ struct ArrivalRequest
   uint32_t last_revision = 0;  ///< revision of the last assignment the aircraft received; a new track continues from it
   /// Problem found by the caller at the boundary (e.g. a NaN in the vehicle state); non-empty: rejected with it.
   std::string boundary_error;
+  double state_of_charge = std::numeric_limits<double>::quiet_NaN();      ///< [-] in (0, 1]; NaN or 0: unknown
+  double state_of_charge_std = std::numeric_limits<double>::quiet_NaN();  ///< its standard deviation [-]; NaN: not given
+  /// The battery's assessment (attachBatteryAssessment()); used only when params.battery.battery_aware.
+  std::optional<BatteryAssessment> battery;
 };
 
 /// One assignment or answer (uam_msgs/RtaAssignment without ROS types; times [s], 0 = not set).
@@ -122,6 +131,9 @@ struct AssignmentOutput
   double eta_s = 0.0;            ///< ETA as requested [s]
   double earliest_s = 0.0;       ///< earliest time used [s]
   double latest_s = 0.0;         ///< latest time used [s]
+  LatestSource latest_source = LatestSource::Nominal;  ///< where latest_s comes from
+  bool priority = false;         ///< scheduled as a priority arrival (request priority or a small battery margin)
+  double battery_margin_s = std::numeric_limits<double>::quiet_NaN();  ///< LatestSource::Battery: margin [s]; NaN otherwise
   double rta_s = 0.0;            ///< RTA at MF1 [s]
   double landing_time_s = 0.0;   ///< rta + descent time [s]
   uint32_t sequence_position = 0;  ///< 1-based landing order
@@ -199,7 +211,8 @@ private:
     double requested_eta_s = 0.0;  ///< newest ETA (echoed)
     double fcfs_key_s = 0.0;       ///< FCFS key (the solver's ETA)
     double earliest_s = 0.0;
-    double latest_s = 0.0;
+    double latest_s = 0.0;           ///< latest time the solver uses (>= earliest) [s]
+    LatestDecision latest;           ///< L(i) as decided (a battery latest may lie before earliest_s)
     bool committed = false;
     double commit_rta_s = 0.0;
     int commit_pad = 0;
@@ -230,9 +243,16 @@ private:
   };
 
   std::string validateRequest(const ArrivalRequest& request, double now_s) const;
-  /// Earliest / latest time of a request (missing ones computed); false + reason if not usable.
-  bool requestWindow(const ArrivalRequest& request, double now_s, double* eta_s, double* earliest_s,
-                     double* latest_s, std::string* reason) const;
+  struct Window
+  {
+    double eta_s = 0.0;
+    double earliest_s = 0.0;
+    double latest_s = 0.0;  ///< for the solver: max(earliest, L(i)) when L(i) is the battery's
+    LatestDecision latest;
+  };
+  /// Earliest / latest time of a request (missing ones computed, L(i) by decideLatest()); false + reason if
+  /// not usable.
+  bool requestWindow(const ArrivalRequest& request, double now_s, Window* window, std::string* reason) const;
   AssignmentOutput rejection(const ArrivalRequest& request, const std::string& reason) const;
   void answer(AssignmentOutput& out, const Pending& pending) const;
   void applyWithdraw(const std::string& id, Pending& pending, StepResult& result);

@@ -11,19 +11,29 @@
  * startup_collect_s so a re-announcement lands in one batch. Health on /diagnostics
  * (diagnostic_updater, hardware id "uam_scheduler"). Parameters: config/scheduler/*.yaml and
  * src/uam_scheduler/README.md; the contract: docs/reliability.md.
+ *
+ * Battery (docs/scheduling.md "Latest time from the battery"): with ~battery_aware, a request with a known
+ * state of charge is assessed by the AssessArrival service (~assess_service) on the node's assessment
+ * thread before it is submitted, so neither the intake nor the scheduler's timers wait for the service;
+ * requests of one aircraft keep their order. A cached assessment answers a little-changed state at once.
  */
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <uam_msgs/AssessArrival.h>
 #include <uam_msgs/EtaRequest.h>
 #include <uam_msgs/RtaAssignment.h>
 #include <uam_msgs/Schedule.h>
@@ -41,6 +51,12 @@ struct SchedulerNodeParams
   double startup_collect_s = 1.0;   ///< [startup_collect_s] no step during this wall time after start [s]
   int request_queue_size = 20000;   ///< [request_queue_size] subscriber queue of /uam/eta_requests
   int rta_queue_size = 20000;       ///< [rta_queue_size] publisher queue of /uam/rta
+  // Battery (the policy itself: manager.battery, [battery_aware] and [priority_margin_s]).
+  std::string assess_service = "/uam_trajopt/assess_arrival";  ///< [assess_service] AssessArrival service
+  int assess_conop = 1;             ///< [assess_conop] OptimizeTrajectory CONOP_* asked for wingless aircraft
+  double assess_timeout_s = 10.0;   ///< [assess_timeout_s] longer calls: latest nominal, no further call until it ends [s]
+  double assess_retry_s = 5.0;      ///< [assess_retry_s] service absent: look again after this wall time [s]
+  AssessmentCacheRule assess_cache; ///< [assess_cache_soc_tolerance], [assess_cache_distance_m]
 };
 
 /**
@@ -61,6 +77,14 @@ std::string validateVehicleState(const uam_msgs::VehicleState& state);
 /// The request as plain values; problems found in the message (unknown action, NaN in the state, a zero
 /// ETA) go to ArrivalRequest::boundary_error. Never throws.
 ArrivalRequest toArrivalRequest(const uam_msgs::EtaRequest& msg);
+/// The AssessArrival request for an ETA request: its state (distance to go, altitude, ground speed, state of
+/// charge and its std, NaN std as 0 = the pack's), start_time = the state's stamp (the request's if zero).
+uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop);
+/// The assessment in an AssessArrival answer: OK -> the latest arrival and margin; NO_FEASIBLE_ARRIVAL ->
+/// latest = `now_s`, not feasible; anything else (or an OK without a latest arrival) -> none, with the
+/// reason in `problem`. Never throws.
+std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArrival::Response& response, double now_s,
+                                                    std::string* problem);
 /// An output as a message (times outside the ROS range, which the manager never produces, become 0).
 uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::Time& stamp,
                                         const uam_msgs::VehicleState& state);
@@ -80,6 +104,14 @@ private:
   void runStep(bool only_if_queued);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   void countCallbackError(const char* where, const std::string& what);
+  /// Validate and submit one request (after its assessment, if any); publishes a rejection at once.
+  void submitRequest(const uam_msgs::EtaRequest& msg, const ArrivalRequest& request);
+  /// True if the request went to the assessment thread (it needs a service call, or an earlier request of
+  /// the aircraft waits there); false: submit it now (with a cached assessment attached, if one applies).
+  bool routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request);
+  void assessmentLoop();
+  /// The service's assessment of one request (none: unavailable, failed, timed out; counted and logged).
+  std::optional<BatteryAssessment> callAssessService(const uam_msgs::EtaRequest& msg);
 
   ros::NodeHandle nh_, nh_private_;
   SchedulerNodeParams params_;
@@ -104,6 +136,32 @@ private:
   uint64_t callback_errors_ = 0;
   uint32_t schedule_sequence_ = 0;
   std::string last_callback_error_;
+
+  struct QueuedAssessment
+  {
+    uam_msgs::EtaRequest::ConstPtr msg;
+    ArrivalRequest request;
+  };
+  /// Battery assessment thread state; assess_mutex_ is taken after mutex_, never before it.
+  std::mutex assess_mutex_;  ///< guards the members below up to the client
+  std::condition_variable assess_cv_;
+  std::deque<QueuedAssessment> assess_queue_;
+  std::unordered_map<std::string, int> assess_pending_;  ///< per aircraft: requests queued or in the service
+  BatteryAssessmentCache assess_cache_;
+  bool assess_stop_ = false;
+  uint64_t assess_calls_ = 0;        ///< service calls made
+  uint64_t assess_cache_hits_ = 0;   ///< requests answered from the cache
+  uint64_t assess_unavailable_ = 0;  ///< no call: service absent or a call still hanging (latest nominal)
+  uint64_t assess_failures_ = 0;     ///< failed calls, timeouts, non-OK answers other than no feasible arrival
+  uint64_t assess_no_feasible_ = 0;  ///< NO_FEASIBLE_ARRIVAL answers
+  double assess_last_call_s_ = 0.0;     ///< wall time of the last call [s]
+  double assess_largest_call_s_ = 0.0;  ///< largest wall time of a call [s]
+  std::string assess_last_problem_;
+  // Used by the assessment thread only.
+  ros::ServiceClient assess_client_;  ///< persistent
+  ros::WallTime assess_absent_since_; ///< zero: not known absent
+  std::future<bool> assess_hung_call_;  ///< a call that outlived assess_timeout_s (valid until it ends)
+  std::thread assess_thread_;
 };
 
 }  // namespace uam_scheduler

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <uam_msgs/OptimizeTrajectory.h>
 #include <uam_msgs/SchedulerEpoch.h>
 #include <uam_vehicle_models/vehicle.h>
 #include <uam_vehicle_models/yaml_util.h>
@@ -155,6 +156,9 @@ std::string validateVehicleState(const uam_msgs::VehicleState& s)
       return std::string("state.") + f.first + " is not a finite number (" + std::to_string(f.second) + ")";
   if (std::isinf(s.state_of_charge))
     return "state.state_of_charge is infinite (NaN means unknown)";
+  if (std::isinf(s.state_of_charge_std) || s.state_of_charge_std < 0.0)
+    return "state.state_of_charge_std must be a finite number >= 0 (got " + std::to_string(s.state_of_charge_std) +
+           "; 0 or NaN: not given)";
   return "";
 }
 
@@ -169,6 +173,8 @@ ArrivalRequest toArrivalRequest(const uam_msgs::EtaRequest& msg)
   r.slot_pad = msg.slot_pad;
   r.last_revision = msg.last_revision;
   r.stamp_s = msg.header.stamp.toSec();
+  r.state_of_charge = msg.state.state_of_charge;
+  r.state_of_charge_std = msg.state.state_of_charge_std;
   const bool commit = msg.action == uam_msgs::EtaRequest::ACTION_COMMIT;
   const auto time = [&](const char* name, const ros::Time& t, double if_zero) {
     if (t.nsec >= 1000000000u && r.boundary_error.empty())
@@ -215,6 +221,9 @@ uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::
   m.eta = safeRosTime(out.eta_s);
   m.earliest = safeRosTime(out.earliest_s);
   m.latest = safeRosTime(out.latest_s);
+  m.latest_source = static_cast<uint8_t>(out.latest_source);
+  m.priority = out.priority;
+  m.battery_margin = out.battery_margin_s;
   m.rta = safeRosTime(out.rta_s);
   m.landing_time = safeRosTime(out.landing_time_s);
   m.sequence_position = out.sequence_position;
@@ -228,6 +237,49 @@ uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::
   m.requests_answered = out.requests_answered;
   m.state = state;
   return m;
+}
+
+uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop)
+{
+  uam_msgs::AssessArrival::Request q;
+  const uam_msgs::VehicleState& s = msg.state;
+  q.vehicle_type = msg.vehicle_type;
+  q.conop = conop;
+  q.distance_to_go = s.distance_to_go;
+  q.initial_altitude = s.altitude;
+  q.initial_speed = s.ground_speed;
+  q.state_of_charge = s.state_of_charge;
+  q.state_of_charge_std = std::isfinite(s.state_of_charge_std) ? s.state_of_charge_std : 0.0;
+  q.aircraft_id = msg.aircraft_id;
+  q.start_time = s.header.stamp.isZero() ? msg.header.stamp : s.header.stamp;
+  return q;
+}
+
+std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArrival::Response& response, double now_s,
+                                                    std::string* problem)
+{
+  BatteryAssessment a;
+  a.message = response.message;
+  a.margin_s = response.margin;
+  switch (response.status)
+  {
+    case uam_msgs::AssessArrival::Response::OK:
+      if (response.latest_arrival.isZero() || response.latest_arrival.nsec >= 1000000000u)
+      {
+        *problem = "answer OK without a latest arrival (" + response.message + ")";
+        return std::nullopt;
+      }
+      a.latest_arrival_s = response.latest_arrival.toSec();
+      return a;
+    case uam_msgs::AssessArrival::Response::NO_FEASIBLE_ARRIVAL:
+      a.latest_arrival_s = now_s;
+      a.margin_s = 0.0;
+      a.feasible = false;
+      return a;
+    default:
+      *problem = "answer status " + std::to_string(response.status) + ": " + response.message;
+      return std::nullopt;
+  }
 }
 
 SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
@@ -350,6 +402,19 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   node.startup_collect_s = positiveOrZero(nh, "startup_collect_s", node.startup_collect_s);
   node.request_queue_size = intInRange(nh, "request_queue_size", node.request_queue_size, 1, 10000000);
   node.rta_queue_size = intInRange(nh, "rta_queue_size", node.rta_queue_size, 1, 10000000);
+  p.battery.battery_aware = param(nh, "battery_aware", p.battery.battery_aware);
+  p.battery.priority_margin_s = positiveOrZero(nh, "priority_margin_s", p.battery.priority_margin_s);
+  node.assess_service = param(nh, "assess_service", node.assess_service);
+  if (p.battery.battery_aware && node.assess_service.empty())
+    throw std::runtime_error("parameter ~assess_service must name the AssessArrival service (~battery_aware is true)");
+  node.assess_conop = intInRange(nh, "assess_conop", node.assess_conop, uam_msgs::OptimizeTrajectory::Request::CONOP_FREE,
+                                 uam_msgs::OptimizeTrajectory::Request::CONOP_SPLIT);
+  node.assess_timeout_s = positiveOrZero(nh, "assess_timeout_s", node.assess_timeout_s);
+  if (node.assess_timeout_s <= 0.0)
+    throw std::runtime_error("parameter ~assess_timeout_s must be > 0");
+  node.assess_retry_s = positiveOrZero(nh, "assess_retry_s", node.assess_retry_s);
+  node.assess_cache.soc_tolerance = positiveOrZero(nh, "assess_cache_soc_tolerance", node.assess_cache.soc_tolerance);
+  node.assess_cache.distance_tolerance_m = positiveOrZero(nh, "assess_cache_distance_m", node.assess_cache.distance_tolerance_m);
   try
   {
     p.validate();
@@ -365,6 +430,7 @@ SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
   : nh_(nh), nh_private_(nh_private), updater_(nh, nh_private)
 {
   params_ = loadSchedulerNodeParams(nh_private_);
+  assess_cache_ = BatteryAssessmentCache(params_.assess_cache);
   epoch_ns_ = static_cast<uint64_t>(
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   manager_ = std::make_unique<ArrivalManager>(params_.manager, epoch_ns_);
@@ -400,10 +466,15 @@ SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
   const ArrivalManagerParams& p = params_.manager;
   ROS_INFO_NAMED(kLogger,
                  "uam_scheduler: epoch %llu, %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s, RTA "
-                 "hysteresis %.0f s, batch %.3f s, collecting re-announcements for %.1f s",
+                 "hysteresis %.0f s, batch %.3f s, collecting re-announcements for %.1f s; battery %s",
                  static_cast<unsigned long long>(epoch_ns_), toString(p.rules.mode).c_str(), p.rules.num_pads,
                  toString(p.solver.method).c_str(), p.solver.window_k, toString(p.solver.objective).c_str(),
-                 p.freeze_horizon_s, p.hysteresis.threshold_s, params_.batch_period_s, params_.startup_collect_s);
+                 p.freeze_horizon_s, p.hysteresis.threshold_s, params_.batch_period_s, params_.startup_collect_s,
+                 p.battery.battery_aware ? ("aware (" + params_.assess_service + ", priority below a margin of " +
+                                            std::to_string(p.battery.priority_margin_s) + " s)").c_str()
+                                         : "blind");
+  if (p.battery.battery_aware)  // last: nothing after it throws (a joinable thread must not be destroyed)
+    assess_thread_ = std::thread(&SchedulerNode::assessmentLoop, this);
 }
 
 SchedulerNode::~SchedulerNode()
@@ -411,6 +482,13 @@ SchedulerNode::~SchedulerNode()
   if (intake_spinner_)
     intake_spinner_->stop();
   request_sub_.shutdown();
+  {
+    std::lock_guard<std::mutex> lock(assess_mutex_);
+    assess_stop_ = true;
+  }
+  assess_cv_.notify_all();
+  if (assess_thread_.joinable())
+    assess_thread_.join();
 }
 
 void SchedulerNode::countCallbackError(const char* where, const std::string& what)
@@ -427,9 +505,9 @@ void SchedulerNode::onRequest(const ros::MessageEvent<uam_msgs::EtaRequest const
 {
   try
   {
-    const uam_msgs::EtaRequest& msg = *event.getConstMessage();
-    const ArrivalRequest request = toArrivalRequest(msg);
-    std::optional<AssignmentOutput> rejected;
+    const uam_msgs::EtaRequest::ConstPtr msg_ptr = event.getConstMessage();
+    const uam_msgs::EtaRequest& msg = *msg_ptr;
+    ArrivalRequest request = toArrivalRequest(msg);
     uint64_t gap = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -440,23 +518,12 @@ void SchedulerNode::onRequest(const ros::MessageEvent<uam_msgs::EtaRequest const
         gap = msg.header.seq - seq->second - 1;
       transport_gaps_ += gap;
       last_seq_[publisher] = msg.header.seq;
-      rejected = manager_->submit(request, ros::Time::now().toSec());
-      if (!rejected)
-      {
-        states_[request.aircraft_id] = msg.state;
-        ros::Time& newest = queued_stamps_[request.aircraft_id];
-        newest = std::max(newest, msg.header.stamp);
-      }
     }
     if (gap > 0)
       ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "%llu ETA request(s) lost in transport from %s (header.seq gap)",
                               static_cast<unsigned long long>(gap), event.getPublisherName().c_str());
-    if (rejected)
-    {
-      ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "rejected ETA request '%s': %s", request.aircraft_id.c_str(),
-                              rejected->message.c_str());
-      rta_pub_.publish(toRtaAssignment(*rejected, ros::Time::now(), msg.state));
-    }
+    if (!routeToAssessment(msg_ptr, request))
+      submitRequest(msg, request);
   }
   catch (const std::exception& e)
   {
@@ -466,6 +533,206 @@ void SchedulerNode::onRequest(const ros::MessageEvent<uam_msgs::EtaRequest const
   {
     countCallbackError("ETA request callback", "unknown exception");
   }
+}
+
+void SchedulerNode::submitRequest(const uam_msgs::EtaRequest& msg, const ArrivalRequest& request)
+{
+  std::optional<AssignmentOutput> rejected;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    rejected = manager_->submit(request, ros::Time::now().toSec());
+    if (!rejected)
+    {
+      states_[request.aircraft_id] = msg.state;
+      ros::Time& newest = queued_stamps_[request.aircraft_id];
+      newest = std::max(newest, msg.header.stamp);
+    }
+  }
+  if (rejected)
+  {
+    ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "rejected ETA request '%s': %s", request.aircraft_id.c_str(),
+                            rejected->message.c_str());
+    rta_pub_.publish(toRtaAssignment(*rejected, ros::Time::now(), msg.state));
+  }
+}
+
+namespace
+{
+AssessedState assessedState(const uam_msgs::EtaRequest& msg)
+{
+  AssessedState s;
+  s.vehicle_type = msg.vehicle_type;
+  s.state_of_charge = msg.state.state_of_charge;
+  s.distance_to_go_m = msg.state.distance_to_go;
+  return s;
+}
+}  // namespace
+
+bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request)
+{
+  const BatteryPolicy& policy = params_.manager.battery;
+  if (!policy.battery_aware)
+    return false;
+  const bool needs = needsBatteryAssessment(request, policy);
+  std::lock_guard<std::mutex> lock(assess_mutex_);
+  const bool waiting = assess_pending_.count(request.aircraft_id) > 0;
+  if (needs && !waiting)
+  {
+    request.battery = assess_cache_.find(request.aircraft_id, assessedState(*msg));
+    if (request.battery)
+    {
+      ++assess_cache_hits_;
+      return false;
+    }
+  }
+  if (!needs && !waiting)
+    return false;
+  assess_queue_.push_back({ msg, request });
+  ++assess_pending_[request.aircraft_id];
+  assess_cv_.notify_one();
+  return true;
+}
+
+void SchedulerNode::assessmentLoop()
+{
+  const BatteryPolicy& policy = params_.manager.battery;
+  while (true)
+  {
+    QueuedAssessment item;
+    {
+      std::unique_lock<std::mutex> lock(assess_mutex_);
+      assess_cv_.wait(lock, [this] { return assess_stop_ || !assess_queue_.empty(); });
+      if (assess_stop_)
+        return;
+      item = std::move(assess_queue_.front());
+      assess_queue_.pop_front();
+    }
+    ArrivalRequest& r = item.request;
+    try
+    {
+      if (needsBatteryAssessment(r, policy) && !r.battery)
+      {
+        const AssessedState state = assessedState(*item.msg);
+        {
+          std::lock_guard<std::mutex> lock(assess_mutex_);
+          r.battery = assess_cache_.find(r.aircraft_id, state);  // an earlier request of the aircraft may have filled it
+          assess_cache_hits_ += r.battery ? 1 : 0;
+        }
+        if (!r.battery)
+        {
+          r.battery = callAssessService(*item.msg);
+          if (r.battery)
+          {
+            std::lock_guard<std::mutex> lock(assess_mutex_);
+            assess_cache_.store(r.aircraft_id, state, *r.battery);
+          }
+        }
+      }
+    }
+    catch (const std::exception& e)
+    {
+      r.battery.reset();
+      countCallbackError("battery assessment", e.what());
+    }
+    try
+    {
+      submitRequest(*item.msg, r);
+    }
+    catch (const std::exception& e)
+    {
+      countCallbackError("submit after battery assessment", e.what());
+    }
+    std::lock_guard<std::mutex> lock(assess_mutex_);
+    const auto pending = assess_pending_.find(r.aircraft_id);
+    if (pending != assess_pending_.end() && --pending->second <= 0)
+      assess_pending_.erase(pending);
+  }
+}
+
+std::optional<BatteryAssessment> SchedulerNode::callAssessService(const uam_msgs::EtaRequest& msg)
+{
+  const auto unavailable = [this](const std::string& why) {
+    {
+      std::lock_guard<std::mutex> lock(assess_mutex_);
+      ++assess_unavailable_;
+      assess_last_problem_ = why;
+    }
+    ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "battery assessment unavailable (%s): latest time nominal", why.c_str());
+    return std::optional<BatteryAssessment>();
+  };
+  const auto failed = [this](const std::string& why) {
+    {
+      std::lock_guard<std::mutex> lock(assess_mutex_);
+      ++assess_failures_;
+      assess_last_problem_ = why;
+    }
+    ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "battery assessment failed (%s): latest time nominal", why.c_str());
+    return std::optional<BatteryAssessment>();
+  };
+  if (assess_hung_call_.valid())
+  {
+    if (assess_hung_call_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+      return unavailable("a call to " + params_.assess_service + " still runs after assess_timeout_s");
+    assess_hung_call_ = std::future<bool>();
+    assess_client_ = ros::ServiceClient();
+  }
+  if (!assess_client_.isValid())
+  {
+    const ros::WallTime now = ros::WallTime::now();
+    if (!assess_absent_since_.isZero() && (now - assess_absent_since_).toSec() < params_.assess_retry_s)
+      return unavailable("service " + params_.assess_service + " absent");
+    if (!ros::service::exists(params_.assess_service, false))
+    {
+      assess_absent_since_ = now;
+      return unavailable("service " + params_.assess_service + " absent");
+    }
+    assess_absent_since_ = ros::WallTime();
+    assess_client_ = nh_.serviceClient<uam_msgs::AssessArrival>(params_.assess_service, true);
+  }
+  auto service = std::make_shared<uam_msgs::AssessArrival>();
+  service->request = toAssessRequest(msg, static_cast<uint8_t>(params_.assess_conop));
+  ros::ServiceClient client = assess_client_;
+  const ros::WallTime started = ros::WallTime::now();
+  std::future<bool> call = std::async(std::launch::async, [client, service]() mutable {
+    try
+    {
+      return client.call(*service);
+    }
+    catch (...)
+    {
+      return false;
+    }
+  });
+  if (call.wait_for(std::chrono::duration<double>(params_.assess_timeout_s)) != std::future_status::ready)
+  {
+    assess_hung_call_ = std::move(call);
+    return failed("call to " + params_.assess_service + " longer than assess_timeout_s = " +
+                  std::to_string(params_.assess_timeout_s) + " s");
+  }
+  const bool called = call.get();
+  const double elapsed_s = (ros::WallTime::now() - started).toSec();
+  {
+    std::lock_guard<std::mutex> lock(assess_mutex_);
+    ++assess_calls_;
+    assess_last_call_s_ = elapsed_s;
+    assess_largest_call_s_ = std::max(assess_largest_call_s_, elapsed_s);
+  }
+  if (!called)
+  {
+    assess_client_ = ros::ServiceClient();
+    return failed("call to " + params_.assess_service + " failed");
+  }
+  std::string problem;
+  std::optional<BatteryAssessment> assessment =
+      fromAssessResponse(service->response, ros::Time::now().toSec(), &problem);
+  if (!assessment)
+    return failed(params_.assess_service + ": " + problem);
+  if (!assessment->feasible)
+  {
+    std::lock_guard<std::mutex> lock(assess_mutex_);
+    ++assess_no_feasible_;
+  }
+  return assessment;
 }
 
 void SchedulerNode::onBatchTimer(const ros::WallTimerEvent&)
@@ -564,6 +831,9 @@ void SchedulerNode::runStep(bool only_if_queued)
     }
     for (auto it = states_.begin(); it != states_.end();)
       it = manager_->knows(it->first) ? std::next(it) : states_.erase(it);
+    std::lock_guard<std::mutex> assess_lock(assess_mutex_);
+    assess_cache_.retain(
+        [this](const std::string& id) { return manager_->knows(id) || assess_pending_.count(id) > 0; });
     shed = manager_->counters().requests_shed - shed_before;
     late = static_cast<size_t>(result.num_late);
   }
@@ -600,12 +870,29 @@ void SchedulerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   status.add("callback errors", callback_errors_);
   const std::string last_error = !last_callback_error_.empty() ? last_callback_error_ : c.last_error;
   status.add("last error", last_error.empty() ? "none" : last_error);
+  uint64_t assess_problems = 0;
+  {
+    std::lock_guard<std::mutex> assess_lock(assess_mutex_);
+    status.add("battery aware", params_.manager.battery.battery_aware);
+    status.add("battery assessment queue", assess_queue_.size());
+    status.add("battery assessments called", assess_calls_);
+    status.add("battery assessments from cache", assess_cache_hits_);
+    status.add("battery assessment unavailable", assess_unavailable_);
+    status.add("battery assessment failures", assess_failures_);
+    status.add("battery no feasible arrival", assess_no_feasible_);
+    status.addf("last battery assessment call [s]", "%.4f", assess_last_call_s_);
+    status.addf("largest battery assessment call [s]", "%.4f", assess_largest_call_s_);
+    status.add("last battery assessment problem", assess_last_problem_.empty() ? "none" : assess_last_problem_);
+    assess_problems = assess_unavailable_ + assess_failures_;
+  }
   if (c.scheduling_failures > 0 || callback_errors_ > 0)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "errors: " + last_error);
   else if (c.requests_shed > 0 || transport_gaps_ > 0)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "requests shed or lost in transport");
   else if (manager_->lateCount() > 0)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, std::to_string(manager_->lateCount()) + " aircraft LATE");
+  else if (assess_problems > 0)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "battery assessment unavailable or failed: latest nominal");
   else
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
 }
