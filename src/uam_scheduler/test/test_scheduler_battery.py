@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""rostest for the latest time from the battery (docs/scheduling.md "Latest time from the battery"), against
+the fake AssessArrival service of fake_assess_arrival.py (latest = start + 3000 s * (SoC - 0.2), margin =
+1000 s * (SoC - 0.2), NO_FEASIBLE_ARRIVAL below SoC 0.25):
+- battery-aware: a known SoC gives LATEST_BATTERY with the fake's latest (1 ms) and margin; a little-changed
+  state (SoC within 0.002, distance within 200 m) reuses the assessment (no new call), a changed one asks
+  again; NaN SoC gives LATEST_NOMINAL; a small margin is a priority arrival; NO_FEASIBLE_ARRIVAL is LATE at
+  once with ADVISORY_HOLD_OR_DIVERT and a message naming the battery;
+- service absent (a scheduler whose ~assess_service does not exist) and battery-blind: LATEST_NOMINAL,
+  battery_margin NaN, no call."""
+import math
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from uam_msgs.msg import EtaRequest, RtaAssignment
+
+TOL = 1e-3
+FAKE = "/uam_trajopt"
+SERVICE = FAKE + "/assess_arrival"
+
+
+def fake_latest_s(soc):
+    return 3000.0 * (soc - 0.2)
+
+
+def fake_margin_s(soc):
+    return 1000.0 * (soc - 0.2)
+
+
+class SchedulerBatteryTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_scheduler_battery")
+        cls.lock = threading.Lock()
+        cls.answers = {"/uam": [], "/absent": [], "/blind": []}
+        cls.pubs = {}
+        for ns in cls.answers:
+            rospy.Subscriber(ns + "/rta", RtaAssignment, cls.on_rta, callback_args=ns, queue_size=1000)
+            cls.pubs[ns] = rospy.Publisher(ns + "/eta_requests", EtaRequest, queue_size=100)
+        rospy.wait_for_service(SERVICE, timeout=20.0)
+        deadline = time.time() + 20.0
+        while any(p.get_num_connections() == 0 for p in cls.pubs.values()) and time.time() < deadline:
+            rospy.sleep(0.1)
+        rospy.sleep(1.5)  # the schedulers' startup_collect_s (1 s)
+        cls.t0 = rospy.Time.now()
+
+    @classmethod
+    def on_rta(cls, msg, ns):
+        with cls.lock:
+            cls.answers[ns].append(msg)
+
+    def request(self, aircraft_id, eta_s, soc, distance_m=15000.0):
+        msg = EtaRequest()
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = "vertiport"
+        msg.aircraft_id = aircraft_id
+        msg.vehicle_type = "ehang184"
+        msg.vehicle_class = EtaRequest.CLASS_WINGLESS
+        msg.action = EtaRequest.ACTION_UPDATE
+        msg.eta = self.t0 + rospy.Duration(eta_s)
+        msg.state.aircraft_id = aircraft_id
+        msg.state.vehicle_type = "ehang184"
+        msg.state.distance_to_go = distance_m
+        msg.state.altitude = 300.0
+        msg.state.ground_speed = 30.0
+        msg.state.state_of_charge = soc
+        msg.state.state_of_charge_std = 0.01
+        return msg
+
+    def answer(self, msg, ns="/uam"):
+        """Publish one request; return its answer (the first RtaAssignment answering its stamp) and the wall
+        time it took [s]."""
+        with self.lock:
+            start = len(self.answers[ns])
+        sent = time.time()
+        self.pubs[ns].publish(msg)
+        deadline = sent + 15.0
+        while time.time() < deadline:
+            with self.lock:
+                for a in self.answers[ns][start:]:
+                    if a.aircraft_id == msg.aircraft_id and a.requests_answered > 0 and \
+                            a.request_stamp == msg.header.stamp:
+                        return a, time.time() - sent
+            rospy.sleep(0.01)
+        self.fail("request %r on %s not answered" % (msg.aircraft_id, ns))
+
+    def calls(self):
+        return rospy.get_param(FAKE + "/calls")
+
+    def test_battery_latest_and_cache(self):
+        calls = self.calls()
+        msg = self.request("full", 600.0, 0.8)
+        a, cold_s = self.answer(msg)
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_BATTERY, a.message)
+        self.assertAlmostEqual(a.latest.to_sec(), msg.header.stamp.to_sec() + fake_latest_s(0.8), delta=TOL)
+        self.assertAlmostEqual(a.battery_margin, fake_margin_s(0.8), delta=TOL)
+        self.assertFalse(a.priority)
+        self.assertEqual(a.status, RtaAssignment.STATUS_SCHEDULED, a.message)
+        self.assertEqual(self.calls(), calls + 1)
+        # A burst of little-changed states: the first assessment answers them (its latest, no call).
+        for k in range(5):
+            again = self.request("full", 600.0 + k, 0.8 - 0.0003 * k, 15000.0 - 30.0 * k)
+            b, cached_s = self.answer(again)
+            self.assertEqual(b.latest_source, RtaAssignment.LATEST_BATTERY)
+            self.assertAlmostEqual(b.latest.to_sec(), a.latest.to_sec(), delta=TOL)
+        self.assertEqual(self.calls(), calls + 1)
+        # A changed state of charge asks again.
+        changed = self.request("full", 700.0, 0.7, 12000.0)
+        c, _ = self.answer(changed)
+        self.assertEqual(self.calls(), calls + 2)
+        self.assertAlmostEqual(c.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
+        rospy.loginfo("answer with a service call %.3f s, from the cache %.3f s (wall)", cold_s, cached_s)
+
+    def test_unknown_soc_is_nominal(self):
+        calls = self.calls()
+        a, _ = self.answer(self.request("unknown", 3000.0, float("nan")))
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_NOMINAL)
+        self.assertTrue(math.isnan(a.battery_margin))
+        self.assertEqual(self.calls(), calls)
+
+    def test_low_soc_is_late_with_hold_or_divert(self):
+        a, _ = self.answer(self.request("empty", 6000.0, 0.22))  # NO_FEASIBLE_ARRIVAL
+        self.assertEqual(a.status, RtaAssignment.STATUS_LATE, a.message)
+        self.assertEqual(a.advisory, RtaAssignment.ADVISORY_HOLD_OR_DIVERT)
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_BATTERY)
+        self.assertTrue(a.priority)
+        self.assertIn("battery", a.message)
+        self.assertAlmostEqual(a.lateness, a.rta.to_sec() - a.latest.to_sec(), delta=TOL)
+        self.assertGreater(a.lateness, 0.0)
+        # A small margin (1000 s * 0.05 = 50 s < 120 s): a priority arrival.
+        low = self.request("low", 9000.0, 0.25 + 0.0001)
+        b, _ = self.answer(low)
+        self.assertTrue(b.priority, b.message)
+        self.assertEqual(b.latest_source, RtaAssignment.LATEST_BATTERY)
+        self.assertAlmostEqual(b.battery_margin, fake_margin_s(0.2501), delta=TOL)
+        self.assertIn("priority", b.message)
+
+    def test_service_absent_is_nominal(self):
+        calls = self.calls()
+        a, _ = self.answer(self.request("absent", 600.0, 0.8), ns="/absent")
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_NOMINAL, a.message)
+        self.assertTrue(math.isnan(a.battery_margin))
+        self.assertEqual(a.status, RtaAssignment.STATUS_SCHEDULED)
+        self.assertEqual(self.calls(), calls)
+
+    def test_battery_blind_is_nominal(self):
+        calls = self.calls()
+        a, _ = self.answer(self.request("blind", 600.0, 0.22), ns="/blind")  # would be NO_FEASIBLE_ARRIVAL
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_NOMINAL, a.message)
+        self.assertEqual(a.status, RtaAssignment.STATUS_SCHEDULED, a.message)
+        self.assertFalse(a.priority)
+        self.assertTrue(math.isnan(a.battery_margin))
+        self.assertEqual(self.calls(), calls)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("uam_scheduler", "scheduler_battery", SchedulerBatteryTest)
