@@ -6,7 +6,7 @@
      `make run SCENARIO=<name>` runs this file with scenario:=<name>. A new scenario is one new YAML file.
      Args (all optional): scenario (emergent), time_factor (0 = the scenario's), use_trajopt, use_scheduler,
      traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, rviz,
-     num_trajopt_workers (1), respawn_trajopt (true). See src/uam_sim/launch/pipeline.launch. -->
+     num_trajopt_workers (1), respawn_trajopt (true), battery_aware (true). See src/uam_sim/launch/pipeline.launch. -->
 <launch>
   <arg name="scenario" default="emergent" doc="config/scenarios/NAME.yaml"/>
   <arg name="time_factor" default="0"/>
@@ -20,6 +20,11 @@
   <arg name="rviz" default="false"/>
   <arg name="num_trajopt_workers" default="1"/>
   <arg name="respawn_trajopt" default="true"/>
+  <!-- true: the scheduler takes each aircraft's latest time from its battery (the optimizer's
+       /uam_trajopt/assess_arrival; docs/scheduling.md "Latest time from the battery"); false: battery-blind
+       (latest = ETA + U), the baseline of a comparison -->
+  <arg name="battery_aware" default="true"/>
+  <param name="/uam_scheduler/battery_aware" value="$(arg battery_aware)"/>
   <include file="$(find uam_sim)/launch/pipeline.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="time_factor" value="$(arg time_factor)"/>

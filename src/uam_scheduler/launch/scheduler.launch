@@ -6,8 +6,10 @@
   <arg name="scenario_file" default="$(dirname)/../../../config/scenarios/emergent.yaml"/>
   <arg name="output" default="screen"/>
   <arg name="respawn_delay" default="1" doc="seconds between the node's exit and its restart"/>
+  <arg name="battery_aware" default="true" doc="latest time from the battery (docs/scheduling.md); false: battery-blind"/>
   <node pkg="uam_scheduler" type="uam_scheduler_node" name="uam_scheduler" output="$(arg output)"
         respawn="true" respawn_delay="$(arg respawn_delay)">
     <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="battery_aware" value="$(arg battery_aware)"/>
   </node>
 </launch>

@@ -78,3 +78,113 @@ TEST(NodeConversions, OutputTimesOutsideTheRangeBecomeZero)
   EXPECT_TRUE(m.eta.isZero());
   EXPECT_EQ(m.landing_time, ros::Time(1700000173, 250000000));
 }
+
+TEST(NodeConversions, AssessRequestFromTheRequestState)
+{
+  uam_msgs::EtaRequest msg;
+  msg.aircraft_id = "b1";
+  msg.vehicle_type = "ehang184";
+  msg.header.stamp = ros::Time(1700000000, 0);
+  msg.state.distance_to_go = 15000.0;
+  msg.state.altitude = 300.0;
+  msg.state.ground_speed = 30.0;
+  msg.state.state_of_charge = 0.7;
+  msg.state.state_of_charge_std = std::numeric_limits<double>::quiet_NaN();
+  uam_msgs::AssessArrival::Request q = toAssessRequest(msg, uam_msgs::AssessArrival::Request::_conop_type(1));
+  EXPECT_EQ(q.vehicle_type, "ehang184");
+  EXPECT_EQ(q.aircraft_id, "b1");
+  EXPECT_EQ(q.conop, 1u);
+  EXPECT_EQ(q.distance_to_go, 15000.0);
+  EXPECT_EQ(q.initial_altitude, 300.0);
+  EXPECT_EQ(q.initial_speed, 30.0);
+  EXPECT_EQ(q.state_of_charge, 0.7);
+  EXPECT_EQ(q.state_of_charge_std, 0.0) << "NaN std: the pack's default (0)";
+  EXPECT_EQ(q.start_time, msg.header.stamp) << "state stamp zero: the request's";
+  msg.state.header.stamp = ros::Time(1699999990, 500000000);
+  msg.state.state_of_charge_std = 0.02;
+  q = toAssessRequest(msg, 3);
+  EXPECT_EQ(q.start_time, msg.state.header.stamp);
+  EXPECT_EQ(q.state_of_charge_std, 0.02);
+  EXPECT_EQ(q.conop, 3u);
+}
+
+TEST(NodeConversions, AssessResponseStatuses)
+{
+  const double now_s = 1700000100.0;
+  uam_msgs::AssessArrival::Response r;
+  r.status = uam_msgs::AssessArrival::Response::OK;
+  r.latest_arrival = ros::Time(1700001800, 0);
+  r.margin = 640.0;
+  std::string problem;
+  std::optional<BatteryAssessment> a = fromAssessResponse(r, now_s, &problem);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->latest_arrival_s, 1700001800.0);
+  EXPECT_EQ(a->margin_s, 640.0);
+  EXPECT_TRUE(a->feasible);
+
+  r.latest_arrival = ros::Time(0, 0);  // OK without a latest arrival: not usable
+  EXPECT_FALSE(fromAssessResponse(r, now_s, &problem));
+  EXPECT_NE(problem.find("without a latest arrival"), std::string::npos) << problem;
+
+  r.status = uam_msgs::AssessArrival::Response::NO_FEASIBLE_ARRIVAL;  // latest = now: LATE at once
+  r.margin = std::numeric_limits<double>::quiet_NaN();
+  a = fromAssessResponse(r, now_s, &problem);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->latest_arrival_s, now_s);
+  EXPECT_EQ(a->margin_s, 0.0);
+  EXPECT_FALSE(a->feasible);
+
+  for (uint8_t status : { uam_msgs::AssessArrival::Response::SOLVER_FAILED, uam_msgs::AssessArrival::Response::BAD_REQUEST,
+                          uam_msgs::AssessArrival::Response::UNKNOWN_VEHICLE, uam_msgs::AssessArrival::Response::NO_PACK })
+  {
+    r.status = status;
+    r.message = "detail";
+    problem.clear();
+    EXPECT_FALSE(fromAssessResponse(r, now_s, &problem)) << int(status);
+    EXPECT_NE(problem.find("status " + std::to_string(status)), std::string::npos) << problem;
+    EXPECT_NE(problem.find("detail"), std::string::npos) << problem;
+  }
+}
+
+TEST(NodeConversions, AssignmentCarriesLatestSourcePriorityAndMargin)
+{
+  AssignmentOutput out;
+  out.aircraft_id = "b1";
+  out.latest_source = LatestSource::Battery;
+  out.priority = true;
+  out.battery_margin_s = 42.5;
+  uam_msgs::RtaAssignment m = toRtaAssignment(out, ros::Time(1, 0), uam_msgs::VehicleState());
+  EXPECT_EQ(m.latest_source, uam_msgs::RtaAssignment::LATEST_BATTERY);
+  EXPECT_TRUE(m.priority);
+  EXPECT_EQ(m.battery_margin, 42.5);
+  out.latest_source = LatestSource::Nominal;
+  out.battery_margin_s = std::numeric_limits<double>::quiet_NaN();
+  m = toRtaAssignment(out, ros::Time(1, 0), uam_msgs::VehicleState());
+  EXPECT_EQ(m.latest_source, uam_msgs::RtaAssignment::LATEST_NOMINAL);
+  EXPECT_TRUE(std::isnan(m.battery_margin));
+  out.latest_source = LatestSource::Given;
+  EXPECT_EQ(toRtaAssignment(out, ros::Time(1, 0), uam_msgs::VehicleState()).latest_source,
+            uam_msgs::RtaAssignment::LATEST_GIVEN);
+}
+
+TEST(NodeConversions, StateOfChargeBoundary)
+{
+  uam_msgs::EtaRequest msg;
+  msg.aircraft_id = "a";
+  msg.vehicle_type = "ehang184";
+  msg.header.stamp = ros::Time(1700000000, 0);
+  msg.eta = ros::Time(1700000600, 0);
+  msg.state.state_of_charge = 0.6;
+  msg.state.state_of_charge_std = 0.01;
+  ArrivalRequest r = toArrivalRequest(msg);
+  EXPECT_EQ(r.boundary_error, "");
+  EXPECT_EQ(r.state_of_charge, 0.6);
+  EXPECT_EQ(r.state_of_charge_std, 0.01);
+  msg.state.state_of_charge_std = std::numeric_limits<double>::quiet_NaN();  // not given: allowed
+  EXPECT_EQ(toArrivalRequest(msg).boundary_error, "");
+  for (double bad : { -0.01, std::numeric_limits<double>::infinity() })
+  {
+    msg.state.state_of_charge_std = bad;
+    EXPECT_NE(toArrivalRequest(msg).boundary_error.find("state.state_of_charge_std"), std::string::npos) << bad;
+  }
+}
