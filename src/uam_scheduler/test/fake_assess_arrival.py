@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Test-only stand-in for the trajectory optimizer's AssessArrival service (uam_msgs/AssessArrival.srv):
 latest_arrival = start_time + 3000 s * (SoC - 0.2), margin = 1000 s * (SoC - 0.2); below SoC 0.25 it answers
-NO_FEASIBLE_ARRIVAL. Every call is counted in the parameter ~calls."""
+NO_FEASIBLE_ARRIVAL; above SoC 0.98 it answers after SLOW_S (a slow optimizer). Every call is counted in the
+parameter ~calls."""
 import rospy
 from uam_msgs.srv import AssessArrival, AssessArrivalResponse
 
@@ -9,6 +10,8 @@ LATEST_PER_SOC_S = 3000.0
 MARGIN_PER_SOC_S = 1000.0
 SOC_EMPTY = 0.2
 SOC_NO_FEASIBLE = 0.25
+SOC_SLOW = 0.98
+SLOW_S = 2.0
 
 
 class FakeAssessArrival(object):
@@ -20,6 +23,8 @@ class FakeAssessArrival(object):
     def handle(self, req):
         self.calls += 1
         rospy.set_param("~calls", self.calls)
+        if req.state_of_charge > SOC_SLOW:
+            rospy.sleep(SLOW_S)
         res = AssessArrivalResponse()
         start = req.start_time if not req.start_time.is_zero() else rospy.Time.now()
         usable = req.state_of_charge - SOC_EMPTY

@@ -7,7 +7,10 @@ the fake AssessArrival service of fake_assess_arrival.py (latest = start + 3000 
   again; NaN SoC gives LATEST_NOMINAL; a small margin is a priority arrival; NO_FEASIBLE_ARRIVAL is LATE at
   once with ADVISORY_HOLD_OR_DIVERT and a message naming the battery;
 - service absent (a scheduler whose ~assess_service does not exist) and battery-blind: LATEST_NOMINAL,
-  battery_margin NaN, no call."""
+  battery_margin NaN, no call;
+- a call longer than ~assess_timeout_s (0.5 s; the fake answers SoC > 0.98 after 2 s): the request is answered
+  LATEST_NOMINAL and another aircraft's request sent after it is answered first (the scheduler does not wait
+  for the service); once the slow call has ended the battery is asked again."""
 import math
 import threading
 import time
@@ -15,6 +18,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from uam_msgs.msg import EtaRequest, RtaAssignment
 
 TOL = 1e-3
@@ -35,7 +39,9 @@ class SchedulerBatteryTest(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("test_scheduler_battery")
         cls.lock = threading.Lock()
-        cls.answers = {"/uam": [], "/absent": [], "/blind": []}
+        cls.answers = {"/uam": [], "/absent": [], "/blind": [], "/slow": []}
+        cls.diagnostics = {}
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics, queue_size=100)
         cls.pubs = {}
         for ns in cls.answers:
             rospy.Subscriber(ns + "/rta", RtaAssignment, cls.on_rta, callback_args=ns, queue_size=1000)
@@ -46,6 +52,12 @@ class SchedulerBatteryTest(unittest.TestCase):
             rospy.sleep(0.1)
         rospy.sleep(1.5)  # the schedulers' startup_collect_s (1 s)
         cls.t0 = rospy.Time.now()
+
+    @classmethod
+    def on_diagnostics(cls, msg):
+        with cls.lock:
+            for status in msg.status:
+                cls.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
 
     @classmethod
     def on_rta(cls, msg, ns):
@@ -112,7 +124,13 @@ class SchedulerBatteryTest(unittest.TestCase):
         c, _ = self.answer(changed)
         self.assertEqual(self.calls(), calls + 2)
         self.assertAlmostEqual(c.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
-        rospy.loginfo("answer with a service call %.3f s, from the cache %.3f s (wall)", cold_s, cached_s)
+        rospy.sleep(1.2)  # diagnostics once per wall second
+        with self.lock:
+            d = self.diagnostics.get("uam_scheduler: arrival manager", {})
+        rospy.loginfo("answer with a service call %.3f s, from the cache %.3f s (wall); diagnostics: calls %s, "
+                      "from cache %s, largest call %s s", cold_s, cached_s, d.get("battery assessments called"),
+                      d.get("battery assessments from cache"), d.get("largest battery assessment call [s]"))
+        self.assertEqual(d.get("battery assessments from cache"), "5")
 
     def test_unknown_soc_is_nominal(self):
         calls = self.calls()
@@ -137,6 +155,21 @@ class SchedulerBatteryTest(unittest.TestCase):
         self.assertEqual(b.latest_source, RtaAssignment.LATEST_BATTERY)
         self.assertAlmostEqual(b.battery_margin, fake_margin_s(0.2501), delta=TOL)
         self.assertIn("priority", b.message)
+
+    def test_slow_service_times_out_to_nominal(self):
+        with self.lock:
+            start = len(self.answers["/slow"])
+        slow = self.request("slowpoke", 600.0, 0.99)
+        self.pubs["/slow"].publish(slow)
+        other, _ = self.answer(self.request("other", 3000.0, float("nan")), ns="/slow")
+        a, _ = self.answer(slow, ns="/slow")
+        with self.lock:
+            order = [m.aircraft_id for m in self.answers["/slow"][start:] if m.requests_answered > 0]
+        self.assertLess(order.index("other"), order.index("slowpoke"), order)
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_NOMINAL, a.message)
+        rospy.sleep(2.5)  # the slow call ends
+        b, _ = self.answer(self.request("after", 6000.0, 0.8), ns="/slow")
+        self.assertEqual(b.latest_source, RtaAssignment.LATEST_BATTERY, b.message)
 
     def test_service_absent_is_nominal(self):
         calls = self.calls()
