@@ -94,7 +94,7 @@ LatestDecision decideLatest(const BatteryPolicy& policy, double given_latest_s, 
     d.latest_s = a.latest_arrival_s;
     d.source = LatestSource::Battery;
     d.battery_margin_s = margin_s;
-    if (given)
+    if (given && a.latest_arrival_s < given_latest_s)
       note = "latest: the battery's " + number(a.latest_arrival_s) + " s, earlier than the given " +
              number(given_latest_s) + " s";
   }

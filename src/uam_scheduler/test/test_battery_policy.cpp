@@ -137,6 +137,9 @@ TEST(BatteryPolicy, DecideLatestSources)
   EXPECT_EQ(d.source, LatestSource::Battery);
   EXPECT_EQ(d.latest_s, kNow_s + 1500.0);
   EXPECT_TRUE(contains(d.note, "battery's")) << d.note;
+  d = decideLatest(aware, kNow_s + 1500.0, nominal, assessment(kNow_s + 1500.0, 400.0));  // equal: the battery's
+  EXPECT_EQ(d.source, LatestSource::Battery);
+  EXPECT_EQ(d.note, "");
   d = decideLatest(aware, kNow_s + 1400.0, nominal, assessment(kNow_s + 1500.0, 400.0));
   EXPECT_EQ(d.source, LatestSource::Given);
   EXPECT_EQ(d.latest_s, kNow_s + 1400.0);
