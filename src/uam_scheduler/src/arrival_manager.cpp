@@ -101,7 +101,11 @@ bool ArrivalManager::requestWindow(const ArrivalRequest& r, double now_s, Window
   std::vector<Arrival> one{ a };
   computeMissingTimeWindows(one, windows);
   a = one.front();
-  const LatestDecision latest = decideLatest(params_.battery, r.latest_s, a.latest_s, r.battery);
+  LatestDecision latest = decideLatest(params_.battery, r.latest_s, a.latest_s, r.battery);
+  if (params_.battery.battery_aware && std::isfinite(r.state_of_charge) && r.state_of_charge != 0.0 &&
+      !hasKnownStateOfCharge(r.state_of_charge))
+    latest.note += std::string(latest.note.empty() ? "" : "; ") + "state_of_charge " + number(r.state_of_charge) +
+                   " outside (0, 1]: not assessed";
   if (!insideRosTimeRange(a.earliest_s))
   {
     *reason = "earliest (" + number(a.earliest_s) + " s) outside the ROS time range";
@@ -174,8 +178,8 @@ std::string ArrivalManager::validateRequest(const ArrivalRequest& r, double now_
     return reason;
   if (!std::isfinite(r.stamp_s) || !insideRosTimeRange(r.stamp_s))
     return "stamp (" + number(r.stamp_s) + " s) outside the ROS time range";
-  if (std::isinf(r.state_of_charge) || r.state_of_charge < 0.0 || r.state_of_charge > 1.0)
-    return "state_of_charge (" + number(r.state_of_charge) + ") must be in [0, 1] (NaN or 0: unknown)";
+  if (std::isinf(r.state_of_charge))
+    return "state_of_charge is infinite (NaN means unknown)";
   Window window;
   if (!requestWindow(r, now_s, &window, &reason))
     return reason;

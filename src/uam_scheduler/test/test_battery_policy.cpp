@@ -348,17 +348,32 @@ TEST(BatteryPolicy, BatteryBlindIgnoresStateOfCharge)
   EXPECT_EQ(b->message, "");
 }
 
-TEST(BatteryPolicy, StateOfChargeOutsideTheUnitIntervalIsRejected)
+TEST(BatteryPolicy, StateOfChargeOutsideTheUnitIntervalIsNotAssessed)
 {
+  // A pack past its end of discharge may report a SoC below 0: scheduled on the nominal latest, said so.
+  FakeBattery fake;
   ArrivalManager manager(params(), 1);
-  for (double bad : { 1.5, -0.2, std::numeric_limits<double>::infinity() })
+  const std::vector<AssignmentOutput> out =
+      schedule(manager, { update("below", kNow_s + 600.0, -0.2), update("above", kNow_s + 3000.0, 1.5) }, fake);
+  EXPECT_EQ(fake.calls, 0);
+  for (const char* id : { "below", "above" })
   {
-    const std::optional<AssignmentOutput> r = manager.submit(update("x", kNow_s + 600.0, bad), kNow_s);
-    ASSERT_TRUE(r) << bad;
-    EXPECT_EQ(r->status, AnswerStatus::Rejected);
-    EXPECT_TRUE(contains(r->message, "state_of_charge")) << r->message;
+    const AssignmentOutput* a = find(out, id);
+    ASSERT_TRUE(a) << id;
+    EXPECT_EQ(a->status, AnswerStatus::Scheduled) << id;
+    EXPECT_EQ(a->latest_source, LatestSource::Nominal) << id;
+    EXPECT_TRUE(contains(a->message, "outside (0, 1]: not assessed")) << a->message;
   }
-  EXPECT_FALSE(manager.submit(update("unknown", kNow_s + 600.0, 0.0), kNow_s)) << "0 = unknown";
+  const std::optional<AssignmentOutput> r =
+      manager.submit(update("x", kNow_s + 600.0, std::numeric_limits<double>::infinity()), kNow_s);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, AnswerStatus::Rejected);
+  EXPECT_TRUE(contains(r->message, "state_of_charge")) << r->message;
+  EXPECT_FALSE(manager.submit(update("unknown", kNow_s + 6000.0, 0.0), kNow_s)) << "0 = unknown";
+  const AssignmentOutput* u = find(manager.step(kNow_s).outputs, "unknown");
+  ASSERT_TRUE(u);
+  EXPECT_EQ(u->latest_source, LatestSource::Nominal);
+  EXPECT_EQ(u->message, "") << "0: unknown, nothing to say";
 }
 
 TEST(BatteryPolicy, CacheReusesAnAssessmentForALittleChangedState)
