@@ -124,9 +124,13 @@ class SchedulerBatteryTest(unittest.TestCase):
         c, _ = self.answer(changed)
         self.assertEqual(self.calls(), calls + 2)
         self.assertAlmostEqual(c.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
-        rospy.sleep(1.2)  # diagnostics once per wall second
-        with self.lock:
-            d = self.diagnostics.get("uam_scheduler: arrival manager", {})
+        deadline = time.time() + 10.0  # diagnostics come about once per wall second
+        while time.time() < deadline:
+            with self.lock:
+                d = self.diagnostics.get("uam_scheduler: arrival manager", {})
+            if d.get("battery assessments from cache") == "5":
+                break
+            rospy.sleep(0.2)
         rospy.loginfo("answer with a service call %.3f s, from the cache %.3f s (wall); diagnostics: calls %s, "
                       "from cache %s, largest call %s s", cold_s, cached_s, d.get("battery assessments called"),
                       d.get("battery assessments from cache"), d.get("largest battery assessment call [s]"))

@@ -466,13 +466,13 @@ SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
   const ArrivalManagerParams& p = params_.manager;
   ROS_INFO_NAMED(kLogger,
                  "uam_scheduler: epoch %llu, %s ops, %d pad(s), method %s k=%d, objective %s, freeze %.0f s, RTA "
-                 "hysteresis %.0f s, batch %.3f s, collecting re-announcements for %.1f s; battery %s",
+                 "hysteresis %.0f s, batch %.3f s, collecting re-announcements for %.1f s; battery %s%s, priority "
+                 "below a margin of %.0f s",
                  static_cast<unsigned long long>(epoch_ns_), toString(p.rules.mode).c_str(), p.rules.num_pads,
                  toString(p.solver.method).c_str(), p.solver.window_k, toString(p.solver.objective).c_str(),
                  p.freeze_horizon_s, p.hysteresis.threshold_s, params_.batch_period_s, params_.startup_collect_s,
-                 p.battery.battery_aware ? ("aware (" + params_.assess_service + ", priority below a margin of " +
-                                            std::to_string(p.battery.priority_margin_s) + " s)").c_str()
-                                         : "blind");
+                 p.battery.battery_aware ? "aware: " : "blind", p.battery.battery_aware ? params_.assess_service.c_str() : "",
+                 p.battery.priority_margin_s);
   if (p.battery.battery_aware)  // last: nothing after it throws (a joinable thread must not be destroyed)
     assess_thread_ = std::thread(&SchedulerNode::assessmentLoop, this);
 }
