@@ -21,6 +21,7 @@ add_library(uam_sim_core
   src/traffic.cpp
   src/profile.cpp
   src/simulator.cpp
+  src/aircraft_battery.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include)
 target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
@@ -45,6 +46,12 @@ target_link_libraries(uam_traffic uam_sim_core ${uam_vehicle_models_LIBRARIES} n
 target_include_directories(uam_traffic PRIVATE include ${catkin_INCLUDE_DIRS})
 target_compile_options(uam_traffic PRIVATE -Wall -Wextra)
 
+# ---- benchmark: rosrun uam_sim uam_sim_battery_bench --config-dir DIR (per-tick cost of the packs) ----
+add_executable(uam_sim_battery_bench src/tools/sim_battery_bench.cpp)
+target_link_libraries(uam_sim_battery_bench uam_sim_vehicles nlohmann_json::nlohmann_json)
+target_include_directories(uam_sim_battery_bench PRIVATE include ${catkin_INCLUDE_DIRS})
+target_compile_options(uam_sim_battery_bench PRIVATE -Wall -Wextra)
+
 # ---- analysis (Python, rosbag API): rosrun uam_sim analyze_bag BAG ----
 catkin_install_python(PROGRAMS scripts/analyze_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -55,6 +62,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_profile.cpp
     test/test_simulator.cpp
     test/test_vehicle_performance.cpp
+    test/test_battery_sim.cpp
   )
   target_link_libraries(${PROJECT_NAME}_core_test uam_sim_vehicles gtest_main)
   target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE

@@ -182,6 +182,7 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
   s.start_time_s = get<double>(y, "start_time_s", s.start_time_s, path);
   s.time_factor = get<double>(y, "time_factor", s.time_factor, path);
   s.max_duration_s = get<double>(y, "max_duration_s", s.max_duration_s, path);
+  s.battery_spread = get<bool>(y, "battery_spread", s.battery_spread, path);
   check(s.start_time_s > 0.0, path, "start_time_s must be > 0 (zero times mean 'unset' in the messages)");
   check(s.time_factor > 0.0, path, "time_factor must be > 0");
   check(s.max_duration_s > 0.0, path, "max_duration_s must be > 0");

@@ -21,6 +21,14 @@ TrafficSimulator::TrafficSimulator(const ScenarioConfig& scenario, std::vector<A
       throw ScenarioError("aircraft " + a.id + ": no performance data for vehicle type '" + a.vehicle_type + "'");
     AircraftRecord rec;
     rec.arrival = std::move(a);
+    const VehiclePerformance& veh = vehicles_.at(rec.arrival.vehicle_type);
+    if (veh.pack && std::isfinite(rec.arrival.initial_soc)) {
+      const CellSpread spread = scenario_.battery_spread
+                                    ? drawCellSpread(veh.pack->params().feasibility, scenario_.seed, rec.arrival.id)
+                                    : CellSpread{};
+      rec.battery.emplace(veh.pack, rec.arrival.initial_soc, spread,
+                          scenario_.start_time_s + rec.arrival.entry_time_s);
+    }
     records_.push_back(std::move(rec));
   }
 }
@@ -51,7 +59,11 @@ double TrafficSimulator::predictedEta(const AircraftRecord& rec, bool at_vmo) co
                                        scenario_.operations, scenario_.vertiport);
 }
 
-void TrafficSimulator::integrateTo(AircraftRecord* rec, double t) {
+void TrafficSimulator::integrateTo(AircraftRecord* rec, double t, bool exact) {
+  if (rec->battery) {
+    const FlightProfile& profile = rec->profile;
+    rec->battery->advance(t, [&profile](double time_s) { return profile.sample(time_s).power_W; }, exact);
+  }
   if (t <= rec->last_time_s) return;
   const ProfileSample next = rec->profile.sample(t);
   // Trapezoid over the profile's own breakpoints keeps energy exact for piecewise-linear power.
@@ -71,6 +83,7 @@ void TrafficSimulator::integrateTo(AircraftRecord* rec, double t) {
 }
 
 void TrafficSimulator::divert(AircraftRecord* rec, const std::string& reason, std::vector<SimEvent>* events) {
+  integrateTo(rec, rec->last_time_s, true);
   rec->status = AircraftStatus::Diverted;
   rec->divert_time_s = now_s_;
   rec->divert_reason = reason;
@@ -105,10 +118,12 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
 
     const bool landing_profile = rec.source != ProfileSource::Nominal;
     if (landing_profile && rec.profile.endTime() <= t) {
-      integrateTo(&rec, rec.profile.endTime());
+      integrateTo(&rec, rec.profile.endTime(), true);
       rec.status = AircraftStatus::Landed;
       rec.landing_time_s = rec.profile.endTime();
       rec.last_sample.phase = Phase::Landed;
+      batteryState(rec, &rec.soc_landing, &rec.voltage_landing_V);
+      rec.below_reserve = rec.soc_landing < veh.reserve_soc;
       events.push_back({SimEvent::Type::Landed, rec.arrival.id, rec.landing_time_s, 0.0, ""});
       continue;
     }
@@ -150,6 +165,14 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       }
     }
   }
+  for (AircraftRecord& rec : records_)
+    if (rec.battery && rec.battery->endOfDischarge() && !rec.end_of_discharge_reported) {
+      rec.end_of_discharge_reported = true;
+      SimEvent e{SimEvent::Type::EndOfDischarge, rec.arrival.id, rec.battery->endOfDischargeTime_s(), 0.0,
+                 "pack voltage below V_EOD"};
+      e.last_revision = rec.held_revision;
+      events.push_back(e);
+    }
   now_s_ = t;
   return events;
 }
@@ -170,7 +193,16 @@ nlohmann::json summaryToJson(const SimSummary& s) {
           {"late_ids", s.late_ids},
           {"diverted_ids", s.diverted_ids},
           {"optimized_ids", s.optimized_ids},
-          {"go_arounds", s.go_arounds}};
+          {"go_arounds", s.go_arounds},
+          {"landings_below_reserve", s.landings_below_reserve},
+          {"end_of_discharge", s.end_of_discharge},
+          {"priority_landings", s.priority_landings},
+          {"min_soc_landing", s.min_soc_landing},
+          {"below_reserve_ids", s.below_reserve_ids},
+          {"end_of_discharge_ids", s.end_of_discharge_ids},
+          {"priority_ids", s.priority_ids},
+          {"battery_reserve_soc", s.reserve_soc},
+          {"battery_model", s.battery_model}};
 }
 
 bool TrafficSimulator::isNewer(const std::string& id, const Assignment& a) const {
@@ -241,7 +273,7 @@ void TrafficSimulator::flyFallback(AircraftRecord* rec, const Assignment& a) {
   const VehiclePerformance& veh = vehicles_.at(rec->arrival.vehicle_type);
   double px, py;
   padPosition(a.pad, &px, &py);
-  integrateTo(rec, now_s_);
+  integrateTo(rec, now_s_, true);
   const FallbackStart start{now_s_, rec->last_sample.x_m, rec->last_sample.y_m, rec->last_sample.z_m};
   FallbackPlan plan = buildFallbackProfile(start, px, py, a.rta_s, a.landing_time_s,
                                            scenario_.vertiport.meter_fix_altitude_m, veh);
@@ -305,7 +337,7 @@ bool TrafficSimulator::setTrajectory(const std::string& id, const FlightProfile&
     return false;
   }
   ++rec->trajectories_received;
-  integrateTo(rec, now_s_);
+  integrateTo(rec, now_s_, true);
   rec->profile = traj;
   rec->source = ProfileSource::Optimized;
   rec->trajectory_rta_s = traj_rta;
@@ -329,10 +361,21 @@ AircraftSnapshot TrafficSimulator::snapshotAt(const AircraftRecord& r, double ti
   s.ground_speed_mps = std::hypot(s.sample.vx_mps, s.sample.vy_mps);
   s.vertical_speed_mps = s.sample.vz_mps;
   s.bearing_rad = s.distance_to_go_m > 1.0 ? std::atan2(s.sample.y_m, s.sample.x_m) : r.arrival.bearing_rad;
-  const double cap = vehicles_.at(r.arrival.vehicle_type).battery_capacity_J;
-  s.state_of_charge = cap > 0.0 && std::isfinite(r.arrival.initial_soc) ? r.arrival.initial_soc - r.energy_J / cap
-                                                                        : std::numeric_limits<double>::quiet_NaN();
+  batteryState(r, &s.state_of_charge, &s.battery_voltage_V);
+  s.state_of_charge_std = 0.0;
   return s;
+}
+
+void TrafficSimulator::batteryState(const AircraftRecord& r, double* soc, double* voltage_V) const {
+  if (r.battery) {
+    *soc = r.battery->stateOfCharge();
+    *voltage_V = r.battery->packVoltage_V();
+    return;
+  }
+  const double cap = vehicles_.at(r.arrival.vehicle_type).battery_capacity_J;
+  *soc = cap > 0.0 && std::isfinite(r.arrival.initial_soc) ? r.arrival.initial_soc - r.energy_J / cap
+                                                           : std::numeric_limits<double>::quiet_NaN();
+  *voltage_V = std::numeric_limits<double>::quiet_NaN();
 }
 
 std::vector<AircraftSnapshot> TrafficSimulator::flyingSnapshots() const {
@@ -349,8 +392,22 @@ SimSummary TrafficSimulator::summary() const {
   int assigned = 0;
   for (const AircraftRecord& r : records_) {
     s.total_energy_J += r.energy_J;
+    if (r.battery && r.battery->endOfDischarge()) {
+      ++s.end_of_discharge;
+      s.end_of_discharge_ids.push_back(r.arrival.id);
+    }
     if (r.status == AircraftStatus::Landed) {
       ++s.landed;
+      if (r.below_reserve) {
+        ++s.landings_below_reserve;
+        s.below_reserve_ids.push_back(r.arrival.id);
+      }
+      if (r.has_assignment && r.assignment.priority) {
+        ++s.priority_landings;
+        s.priority_ids.push_back(r.arrival.id);
+      }
+      if (std::isfinite(r.soc_landing))
+        s.min_soc_landing = std::isfinite(s.min_soc_landing) ? std::min(s.min_soc_landing, r.soc_landing) : r.soc_landing;
       s.makespan_s = std::max(s.makespan_s, r.landing_time_s - scenario_.start_time_s);
       if (r.source == ProfileSource::Optimized) {
         ++s.optimized;
@@ -377,6 +434,10 @@ SimSummary TrafficSimulator::summary() const {
     }
   }
   s.mean_delay_s = assigned ? delay_sum / assigned : 0.0;
+  for (const auto& [type, veh] : vehicles_) {
+    s.reserve_soc[type] = veh.reserve_soc;
+    s.battery_model[type] = veh.pack ? "pack" : veh.battery_capacity_J > 0.0 ? "energy" : "none";
+  }
   return s;
 }
 

@@ -29,7 +29,14 @@ VehiclePerformance performanceFromVehicleConfig(const vm::VehicleConfig& config,
     };
   }
   p.min_speed_mps = std::min(p.min_speed_mps, p.cruise_speed_mps);
-  if (config.battery) p.battery_capacity_J = vm::BatteryModel(*config.battery).nominalEnergy_J();
+  if (config.battery) {
+    p.battery_capacity_J = vm::BatteryModel(*config.battery).nominalEnergy_J();
+    p.reserve_soc = config.battery->reserve_soc;
+  }
+  if (config.pack) {
+    p.pack = std::make_shared<const vm::BatteryPack>(*config.pack);
+    p.reserve_soc = config.pack->feasibility.reserve_soc;
+  }
   return p;
 }
 

@@ -98,6 +98,19 @@ TEST(Scenario, DefaultsForOptionalFields) {
   EXPECT_GT(s.start_time_s, 0.0);
 }
 
+TEST(Scenario, BatterySpreadSwitchDefaultsOff) {
+  EXPECT_FALSE(loadScenarioFile(writeTemp("min.yaml", kMinimalScenario), kConfig).battery_spread);
+  const std::string on = std::string("battery_spread: true\n") + kMinimalScenario;
+  EXPECT_TRUE(loadScenarioFile(writeTemp("spread.yaml", on), kConfig).battery_spread);
+  const std::string bad = std::string("battery_spread: sometimes\n") + kMinimalScenario;
+  try {
+    loadScenarioFile(writeTemp("bad_spread.yaml", bad), kConfig);
+    FAIL() << "a non-boolean battery_spread must be an error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("battery_spread"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, ErrorsNameTheField) {
   auto expectError = [](const std::string& text, const std::string& needle) {
     try {

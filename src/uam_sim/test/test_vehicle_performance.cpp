@@ -28,3 +28,15 @@ TEST(VehiclePerformance, EhangAndVahanaFromConfig) {
   // Battery from the vehicle file (EHang 184: 100 cells x 3.7 V x 38.9 Ah = 14.4 kWh); 1 % tolerance.
   EXPECT_NEAR(e.battery_capacity_J / 3.6e6, 14.4, 0.144);
 }
+
+TEST(VehiclePerformance, PackAndReserveFromConfig) {
+  const std::string dir = UAM_SIM_TEST_CONFIG_DIR;
+  for (const char* name : {"ehang184", "vahana", "phantom4"}) {
+    const auto config = uam_vehicle_models::loadVehicleConfig(name, dir);
+    const auto p = performanceFromVehicleConfig(config, 500.0, 5.0, 0.5);
+    ASSERT_TRUE(config.pack.has_value()) << name;
+    ASSERT_TRUE(p.pack) << name;
+    EXPECT_EQ(p.pack->params().series_cells, config.pack->series_cells) << name;
+    EXPECT_DOUBLE_EQ(p.reserve_soc, config.pack->feasibility.reserve_soc) << name;
+  }
+}

@@ -5,8 +5,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include <uam_vehicle_models/battery_pack.h>
 
 #include "uam_sim/scenario.h"
 
@@ -56,6 +60,12 @@ struct VehiclePerformance {
   /// Level-flight power at a ground speed [W]; empty = hover_power_W.
   std::function<double(double speed_mps)> cruise_power_W;
   double battery_capacity_J = 0.0;   ///< nominal pack energy [J]; 0 = unknown (SoC reported NaN)
+  /// Cell-model pack (the vehicle file's pack_* block, docs/battery.md): each aircraft of this type carries
+  /// its own cell state, drained by the power it flies. Null: the SoC is energy counting against
+  /// battery_capacity_J (initial SoC - energy used / battery_capacity_J) and the voltage is unknown (NaN).
+  std::shared_ptr<const uam_vehicle_models::BatteryPack> pack;
+  /// SoC needed at landing [-] (pack_reserve_soc, else battery_reserve_soc); NaN = no reserve known.
+  double reserve_soc = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Time from now to MF1 at nominal cruise speed (docs/scheduling.md). Emergent: distance / V_cruise (MF1 is

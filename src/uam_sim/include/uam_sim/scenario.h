@@ -74,6 +74,10 @@ struct ScenarioConfig {
   double start_time_s = 1000.0;         ///< ROS time of the scenario start [s] (non-zero: zero means "unset" in messages)
   double time_factor = 50.0;            ///< simulated seconds per wall-clock second
   double max_duration_s = 14400.0;      ///< hard stop of the simulation after the start [s]
+  /// Each aircraft's cells get their own capacity and resistance scale, drawn from its vehicle's
+  /// pack_capacity_std_fraction / pack_resistance_std_fraction with (seed, aircraft id) (aircraft_battery.h
+  /// drawCellSpread); false: every pack is the vehicle file's nominal one. YAML key battery_spread.
+  bool battery_spread = false;
 };
 
 /// Places num_pads pads around the centroid: point (1 pad at the centroid), line (evenly spaced

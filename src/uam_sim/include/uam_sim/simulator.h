@@ -1,18 +1,22 @@
 /// @file simulator.h
 /// ROS-free arrival simulator: aircraft enter the planning horizon from the traffic list, fly
 /// nominal cruise until an RTA arrives, then the kinematic fallback to that RTA until an optimized
-/// trajectory replaces it, land or divert. Committed slots, assignment versions and the
+/// trajectory replaces it, land or divert. Each aircraft carries its own battery pack
+/// (aircraft_battery.h), drained by the power it flies. Committed slots, assignment versions and the
 /// re-announcement to a restarted scheduler follow docs/reliability.md. The node only converts
 /// messages and time.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "uam_sim/aircraft_battery.h"
 #include "uam_sim/profile.h"
 #include "uam_sim/traffic.h"
 
@@ -50,6 +54,7 @@ struct Assignment {
   std::uint64_t scheduler_epoch = 0;  ///< scheduler instance that issued it (newer instance: larger)
   std::uint32_t revision = 0;         ///< per-aircraft revision within that instance
   Advisory advisory = Advisory::None;
+  bool priority = false;              ///< scheduled as a priority arrival (uam_msgs/RtaAssignment priority)
 };
 
 /// True if assignment version (@p epoch, @p revision) is newer than (@p held_epoch, @p held_revision)
@@ -84,6 +89,12 @@ struct AircraftRecord {
   /// Version of the newest assignment received (applied, or refused while descending); 0/0 = none.
   std::uint64_t held_epoch = 0;
   std::uint32_t held_revision = 0;
+  /// Its own pack when its vehicle has a pack block and its initial SoC is known; empty: energy counting.
+  std::optional<AircraftBattery> battery;
+  bool end_of_discharge_reported = false;      ///< the EndOfDischarge event went out
+  double soc_landing = std::numeric_limits<double>::quiet_NaN();        ///< SoC at landing [-] (NaN: unknown / not landed)
+  double voltage_landing_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage at landing [V] (NaN: no pack)
+  bool below_reserve = false;                  ///< landed with soc_landing below its vehicle's reserve_soc
   // current flight
   FlightProfile profile;
   ProfileSample last_sample;
@@ -93,8 +104,9 @@ struct AircraftRecord {
 /// Event produced while advancing time (the node turns them into messages).
 struct SimEvent {
   /// EtaRequest: new or updated ETA. Commit: the aircraft keeps its slot (slot_rta_s, slot_pad).
-  /// Withdraw: it leaves the schedule. Landed / Diverted: it is done.
-  enum class Type { EtaRequest, Withdraw, Landed, Diverted, Commit };
+  /// Withdraw: it leaves the schedule. Landed / Diverted: it is done. EndOfDischarge: its pack's voltage
+  /// went below V_EOD at time_s (it keeps flying, drawing no more charge; once per aircraft).
+  enum class Type { EtaRequest, Withdraw, Landed, Diverted, Commit, EndOfDischarge };
   Type type;
   std::string aircraft_id;
   double time_s = 0.0;
@@ -115,7 +127,11 @@ struct AircraftSnapshot {
   double along_track_m = 0.0;      ///< entry distance minus distance to go [m]
   double ground_speed_mps = 0.0, vertical_speed_mps = 0.0;
   double bearing_rad = 0.0;        ///< direction vertiport -> aircraft [rad]
-  double state_of_charge = 0.0;    ///< NaN when the battery capacity is unknown
+  /// Pack: the cells' end-of-discharge event state as of the pack's last step (at most 1 s before
+  /// sample.time_s while flying). No pack: initial SoC - energy used / battery capacity. NaN when unknown.
+  double state_of_charge = 0.0;
+  double state_of_charge_std = 0.0;  ///< std of state_of_charge (0: the sim knows it exactly) [-]
+  double battery_voltage_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage [V]; NaN without a pack
 };
 
 /// Run summary numbers (times relative to the scenario start).
@@ -129,11 +145,21 @@ struct SimSummary {
   int go_arounds = 0;                    ///< descents left because the scheduler refused the commit
   std::vector<std::string> late_ids, diverted_ids;
   std::vector<std::string> optimized_ids;  ///< landed on an optimized trajectory
+  int landings_below_reserve = 0;        ///< landed with a SoC below the vehicle's reserve
+  int end_of_discharge = 0;              ///< aircraft whose pack reached the end of discharge
+  int priority_landings = 0;             ///< landed holding a priority assignment
+  double min_soc_landing = std::numeric_limits<double>::quiet_NaN();  ///< lowest SoC at landing (NaN: none known)
+  std::vector<std::string> below_reserve_ids, end_of_discharge_ids, priority_ids;
+  /// Per vehicle type: reserve SoC (NaN: none) and battery model ("pack", "energy" counting, or "none").
+  std::map<std::string, double> reserve_soc;
+  std::map<std::string, std::string> battery_model;
 };
 
 /// The run's results as the sim summary's JSON keys (aircraft, landed, diverted, late, not_finished,
 /// landed_on_optimized_trajectory, landed_on_fallback, flew_fallback, makespan_s, mean_delay_s,
-/// max_delay_s, total_energy_J, late_ids, diverted_ids, optimized_ids, go_arounds). The library escapes
+/// max_delay_s, total_energy_J, late_ids, diverted_ids, optimized_ids, go_arounds, landings_below_reserve,
+/// end_of_discharge, priority_landings, min_soc_landing, below_reserve_ids, end_of_discharge_ids,
+/// priority_ids, battery_reserve_soc and battery_model per vehicle type). The library escapes
 /// every string; NaN and Inf are written as null by dump().
 nlohmann::json summaryToJson(const SimSummary& summary);
 
@@ -183,7 +209,11 @@ class TrafficSimulator {
   AircraftRecord* findMutable(const std::string& id);
   void padPosition(int pad, double* x, double* y) const;
   void divert(AircraftRecord* rec, const std::string& reason, std::vector<SimEvent>* events);
-  void integrateTo(AircraftRecord* rec, double time_s);
+  /// Energy and pack up to @p time_s on the current profile; @p exact: the pack exactly to @p time_s (the
+  /// flight ends or its profile is about to change), else on its whole-step grid.
+  void integrateTo(AircraftRecord* rec, double time_s, bool exact = false);
+  /// SoC and pack voltage now (the snapshot's definition).
+  void batteryState(const AircraftRecord& rec, double* soc, double* voltage_V) const;
   double predictedEta(const AircraftRecord& rec, bool at_vmo = false) const;
   bool matchesAssignment(double trajectory_rta_s, const Assignment& a) const;
   /// The aircraft keeps its current slot (RTA at MF1 and pad).

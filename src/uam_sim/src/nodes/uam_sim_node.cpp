@@ -489,6 +489,8 @@ class UamSimNode {
     m.power = s.sample.power_W;
     m.energy_used = s.record->energy_J;
     m.state_of_charge = s.state_of_charge;
+    m.state_of_charge_std = s.state_of_charge_std;
+    m.battery_voltage = s.battery_voltage_V;
     return m;
   }
 
@@ -525,7 +527,12 @@ class UamSimNode {
           r.state = toState(sim_->snapshotAt(*rec, e.time_s));
           if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
             r.state.energy_used = 0.0;
-            if (std::isfinite(r.state.state_of_charge)) r.state.state_of_charge = rec->arrival.initial_soc;
+            if (rec->battery) {
+              r.state.state_of_charge = rec->battery->initialStateOfCharge();
+              r.state.battery_voltage = rec->battery->initialPackVoltage_V();
+            } else if (std::isfinite(r.state.state_of_charge)) {
+              r.state.state_of_charge = rec->arrival.initial_soc;
+            }
           }
           if (withdraw) withdrawn_.insert(rec->arrival.id);
           eta_pub_.publish(r);
@@ -549,6 +556,11 @@ class UamSimNode {
             ROS_WARN_NAMED(kLog, "%s diverted: %s", rec->arrival.id.c_str(), e.reason.c_str());
           break;
         }
+        case SimEvent::Type::EndOfDischarge:
+          ++count_end_of_discharge_;
+          ROS_WARN_NAMED(kLog, "%s: battery end of discharge at t = %.1f s (%s); it keeps flying, drawing no charge",
+                         rec->arrival.id.c_str(), e.time_s - scenario_.start_time_s, e.reason.c_str());
+          break;
       }
     }
   }
@@ -608,6 +620,7 @@ class UamSimNode {
     a->scheduler_epoch = m.scheduler_epoch;
     a->revision = m.revision;
     a->advisory = static_cast<Advisory>(m.advisory);
+    a->priority = m.priority;
     return "";
   }
 
@@ -810,6 +823,7 @@ class UamSimNode {
     stat.add("trajectories rejected", count_traj_rejected_);
     stat.add("scheduler epochs seen", epochs_seen_);
     stat.add("invalid messages", count_invalid_);
+    stat.add("battery end of discharge", count_end_of_discharge_);
     stat.add("callback errors", callback_errors_);
     stat.add("last error", last_error_);
   }
@@ -947,6 +961,9 @@ class UamSimNode {
          << " (flew fallback at some point: " << s.flew_fallback << "), go-arounds " << s.go_arounds << "\n"
          << "makespan " << s.makespan_s << " s, mean delay " << s.mean_delay_s << " s, max delay " << s.max_delay_s
          << " s, total energy " << s.total_energy_J / 3.6e6 << " kWh\n"
+         << "battery: landed below reserve " << s.landings_below_reserve << ", end of discharge " << s.end_of_discharge
+         << ", priority landings " << s.priority_landings << ", min SoC at landing "
+         << (std::isfinite(s.min_soc_landing) ? std::to_string(s.min_soc_landing) : std::string("n/a")) << "\n"
          << "simulated " << t - scenario_.start_time_s << " s in " << wall_s << " s wall (factor "
          << scenario_.time_factor << ")\n"
          << "messages: " << count_eta_ << " ETA requests (" << count_commits_ << " commits), " << count_rta_
@@ -986,6 +1003,7 @@ class UamSimNode {
   long count_eta_ = 0, count_states_ = 0, count_landings_ = 0, count_markers_ = 0, count_tf_ = 0, count_commits_ = 0;
   long count_rta_ = 0, count_traj_ = 0, count_traj_used_ = 0, count_traj_rejected_ = 0, count_schedules_ = 0;
   long count_stale_ = 0, count_invalid_ = 0, callback_errors_ = 0;
+  long count_end_of_discharge_ = 0;
   long epochs_seen_ = 0, reannouncements_ = 0, reannounced_ = 0, recovered_from_schedule_ = 0, revision_gaps_ = 0;
 };
 

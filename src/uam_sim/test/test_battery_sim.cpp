@@ -1,0 +1,355 @@
+// Each simulated aircraft's own battery pack: drained by the power it flies with the reference
+// integration convention (simulateCell), landing SoC and voltage, reserve, end of discharge, spread.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "uam_sim/simulator.h"
+
+using namespace uam_sim;
+namespace vm = uam_vehicle_models;
+
+namespace {
+constexpr double kStart_s = 1000.0;
+
+ScenarioConfig scenario(bool battery_spread = false, std::uint32_t seed = 42) {
+  ScenarioConfig s;
+  s.start_time_s = kStart_s;
+  s.seed = seed;
+  s.battery_spread = battery_spread;
+  layoutPads(&s.vertiport);
+  return s;
+}
+
+/// Default electrochemistry cells, @p series x @p parallel, drivetrain efficiency 0.9, reserve 0.2.
+vm::PackParams packParams(int series = 100, int parallel = 20) {
+  vm::PackParams p;
+  p.cell_model = "electrochem";
+  p.series_cells = series;
+  p.parallel_cells = parallel;
+  p.drivetrain_efficiency = 0.9;
+  p.feasibility.reserve_soc = 0.2;
+  return p;
+}
+
+/// A multirotor flying every phase at @p cruise_W (cruise) and @p hover_W (hold, hover, descent).
+VehiclePerformance vehicle(double cruise_W, double hover_W, const vm::PackParams* pack) {
+  VehiclePerformance v;
+  v.vehicle_type = "evtol";
+  v.cruise_speed_mps = 25.0;
+  v.vmo_mps = 33.0;
+  v.min_speed_mps = 12.5;
+  v.descent_time_s = 160.0;
+  v.hover_power_W = hover_W;
+  v.cruise_power_W = [cruise_W](double) { return cruise_W; };
+  v.battery_capacity_J = 400e6;
+  if (pack) {
+    v.pack = std::make_shared<const vm::BatteryPack>(*pack);
+    v.reserve_soc = pack->feasibility.reserve_soc;
+  }
+  return v;
+}
+
+Arrival arrival(const std::string& id, double distance_m, double initial_soc) {
+  Arrival a;
+  a.id = id;
+  a.vehicle_type = "evtol";
+  a.entry_time_s = 0.0;
+  a.distance_m = distance_m;
+  a.altitude_m = 500.0;
+  a.initial_soc = initial_soc;
+  return a;
+}
+
+TrafficSimulator make(std::vector<Arrival> arrivals, const VehiclePerformance& v, ScenarioConfig s = scenario()) {
+  return TrafficSimulator(s, std::move(arrivals), {{v.vehicle_type, v}}, SimSettings{});
+}
+
+Assignment assignment(double rta_s, double landing_s, std::uint32_t revision = 1) {
+  Assignment a;
+  a.rta_s = rta_s;
+  a.landing_time_s = landing_s;
+  a.revision = revision;
+  return a;
+}
+
+/// Advances in 1 s ticks from the current time to @p until_s; returns every event.
+std::vector<SimEvent> run(TrafficSimulator* sim, double until_s, double tick_s = 1.0) {
+  std::vector<SimEvent> all;
+  for (double t = sim->now() + tick_s; t <= until_s + 1e-9; t += tick_s)
+    for (const SimEvent& e : sim->advance(t)) all.push_back(e);
+  return all;
+}
+
+/// simulateCell() for one cell of @p pack from rest at @p charge under the constant profile power @p power_W,
+/// ending at @p duration_s (dt 1 s).
+vm::SimulationResult reference(const vm::BatteryPack& pack, double charge, double power_W, double duration_s) {
+  vm::SimulationOptions options;
+  options.dt_s = 1.0;
+  options.end_time_s = duration_s;
+  return vm::simulateCell(pack.cell(), pack.cell().restState(charge),
+                          vm::LoadProfile::constant(vm::LoadKind::Power, pack.cellPower_W(power_W)), options);
+}
+}  // namespace
+
+TEST(SimBattery, ConstantPowerHoverDrainsThePackAsSimulateCell) {
+  // 5 km at 25 m/s (200 s), then hovering at MF1 without an RTA: 12 kW throughout.
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  // Irregular ticks (0.37 s): the pack still steps on whole seconds from the entry.
+  for (double t = kStart_s; t <= kStart_s + 600.0; t += 0.37) sim.advance(t);
+  const AircraftRecord& a = *sim.find("a");
+  ASSERT_TRUE(a.battery.has_value());
+  const double last_tick_s = sim.now();
+  EXPECT_DOUBLE_EQ(a.battery->time_s(), kStart_s + std::floor(last_tick_s - kStart_s));
+  const vm::SimulationResult ref = reference(*v.pack, 0.9, 12000.0, a.battery->time_s() - kStart_s);
+  ASSERT_EQ(ref.reason, vm::StopReason::End);
+  EXPECT_NEAR(a.battery->stateOfCharge(), ref.soc_end, 1e-9);
+  EXPECT_NEAR(a.battery->cellVoltage_V(), ref.v_end_V, 1e-9);
+  EXPECT_NEAR(a.battery->packVoltage_V(), 100.0 * ref.v_end_V, 1e-7);
+  EXPECT_LT(a.battery->stateOfCharge(), 0.9 - 0.1);  // 12 kW for 599 s on 2000 cells: about 0.13 of the charge
+  EXPECT_FALSE(a.battery->endOfDischarge());
+
+  // The snapshot (and so every VehicleState) carries the pack's SoC, std 0 and the pack voltage.
+  const AircraftSnapshot s = sim.flyingSnapshots().at(0);
+  EXPECT_DOUBLE_EQ(s.state_of_charge, a.battery->stateOfCharge());
+  EXPECT_DOUBLE_EQ(s.state_of_charge_std, 0.0);
+  EXPECT_DOUBLE_EQ(s.battery_voltage_V, a.battery->packVoltage_V());
+}
+
+TEST(SimBattery, LandingStepsExactlyToTheLandingTime) {
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  run(&sim, 1010.0);
+  std::vector<SimEvent> ev;
+  ASSERT_TRUE(sim.assign("a", assignment(1300.4, 1460.7), &ev, nullptr));
+  run(&sim, 1500.0);
+  const AircraftRecord& a = *sim.find("a");
+  ASSERT_EQ(a.status, AircraftStatus::Landed);
+  EXPECT_NEAR(a.landing_time_s, 1460.7, 1e-9);
+  const vm::SimulationResult ref = reference(*v.pack, 0.9, 12000.0, a.landing_time_s - kStart_s);
+  EXPECT_NEAR(a.battery->time_s(), a.landing_time_s, 1e-9);
+  EXPECT_NEAR(a.soc_landing, ref.soc_end, 1e-9);
+  EXPECT_NEAR(a.voltage_landing_V, 100.0 * ref.v_end_V, 1e-7);
+  // Landed: nothing drains it any more.
+  run(&sim, 1600.0);
+  EXPECT_DOUBLE_EQ(sim.find("a")->battery->stateOfCharge(), a.soc_landing);
+}
+
+TEST(SimBattery, TickRateDoesNotChangeTheLandingSoc) {
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(10000.0, 14000.0, &params);
+  double soc[2];
+  for (int k = 0; k < 2; ++k) {
+    TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+    run(&sim, 1010.0, k == 0 ? 1.0 : 0.5);
+    std::vector<SimEvent> ev;
+    sim.assign("a", assignment(1400.0, 1560.0), &ev, nullptr);
+    run(&sim, 1600.0, k == 0 ? 0.7 : 1.3);
+    ASSERT_EQ(sim.find("a")->status, AircraftStatus::Landed);
+    soc[k] = sim.find("a")->soc_landing;
+  }
+  EXPECT_NEAR(soc[0], soc[1], 1e-12);
+}
+
+TEST(SimBattery, LongerDelayLandsWithLowerSoc) {
+  // Hovering (18 kW) costs more than cruising (15 kW): the later RTA holds longer before it cruises in.
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(15000.0, 18000.0, &params);
+  TrafficSimulator sim = make({arrival("early", 5000.0, 0.9), arrival("delayed", 5000.0, 0.9)}, v);
+  run(&sim, 1010.0);
+  std::vector<SimEvent> ev;
+  ASSERT_TRUE(sim.assign("early", assignment(1300.0, 1460.0), &ev, nullptr));
+  ASSERT_TRUE(sim.assign("delayed", assignment(1700.0, 1860.0), &ev, nullptr));
+  run(&sim, 1900.0);
+  const AircraftRecord& early = *sim.find("early");
+  const AircraftRecord& delayed = *sim.find("delayed");
+  ASSERT_EQ(early.status, AircraftStatus::Landed);
+  ASSERT_EQ(delayed.status, AircraftStatus::Landed);
+  EXPECT_GT(delayed.energy_J, early.energy_J);
+  // 400 s more in the air at 15..18 kW on a 2000-cell pack (56 MJ nominal): about 7 MJ more, at least 0.1 less SoC.
+  EXPECT_LT(delayed.soc_landing, early.soc_landing - 0.1);
+  EXPECT_LT(delayed.voltage_landing_V, early.voltage_landing_V);
+  EXPECT_GT(delayed.soc_landing, 0.0);
+  const SimSummary s = sim.summary();
+  EXPECT_DOUBLE_EQ(s.min_soc_landing, delayed.soc_landing);
+  EXPECT_EQ(s.battery_model.at("evtol"), "pack");
+}
+
+TEST(SimBattery, VehicleWithoutPackFallsBackToEnergyCounting) {
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, nullptr);
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  run(&sim, 1010.0);
+  EXPECT_FALSE(sim.find("a")->battery.has_value());
+  const AircraftSnapshot s = sim.flyingSnapshots().at(0);
+  EXPECT_NEAR(s.state_of_charge, 0.9 - s.record->energy_J / 400e6, 1e-15);
+  EXPECT_TRUE(std::isnan(s.battery_voltage_V));
+  std::vector<SimEvent> ev;
+  sim.assign("a", assignment(1300.0, 1460.0), &ev, nullptr);
+  run(&sim, 1500.0);
+  const AircraftRecord& a = *sim.find("a");
+  ASSERT_EQ(a.status, AircraftStatus::Landed);
+  EXPECT_NEAR(a.soc_landing, 0.9 - a.energy_J / 400e6, 1e-15);
+  EXPECT_TRUE(std::isnan(a.voltage_landing_V));
+  EXPECT_FALSE(a.below_reserve);  // no reserve known
+  const SimSummary sum = sim.summary();
+  EXPECT_EQ(sum.battery_model.at("evtol"), "energy");
+  EXPECT_TRUE(std::isnan(sum.reserve_soc.at("evtol")));
+  EXPECT_EQ(sum.end_of_discharge, 0);
+
+  // A pack vehicle whose aircraft has no known initial SoC: no pack state, SoC and voltage unknown.
+  const vm::PackParams params = packParams();
+  TrafficSimulator unknown = make({arrival("u", 5000.0, std::numeric_limits<double>::quiet_NaN())},
+                                  vehicle(12000.0, 12000.0, &params));
+  run(&unknown, 1010.0);
+  EXPECT_FALSE(unknown.find("u")->battery.has_value());
+  EXPECT_TRUE(std::isnan(unknown.flyingSnapshots().at(0).state_of_charge));
+  EXPECT_TRUE(std::isnan(unknown.flyingSnapshots().at(0).battery_voltage_V));
+}
+
+TEST(SimBattery, LandingBelowReserveIsFlagged) {
+  // 12 kW for 460 s on 2000 cells (about 1.8 A per cell) uses about 0.11 of the charge: 0.25 lands below 0.2.
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  TrafficSimulator sim = make({arrival("low", 5000.0, 0.25), arrival("full", 5000.0, 0.9)}, v);
+  sim.advance(kStart_s);
+  std::vector<SimEvent> ev;
+  sim.assign("low", assignment(1300.0, 1460.0), &ev, nullptr);
+  sim.assign("full", assignment(1300.0, 1460.0), &ev, nullptr);
+  run(&sim, 1500.0);
+  const AircraftRecord& low = *sim.find("low");
+  const AircraftRecord& full = *sim.find("full");
+  ASSERT_EQ(low.status, AircraftStatus::Landed);
+  EXPECT_LT(low.soc_landing, 0.2);
+  EXPECT_GT(low.soc_landing, 0.1);
+  EXPECT_TRUE(low.below_reserve);
+  EXPECT_GT(full.soc_landing, 0.2);
+  EXPECT_FALSE(full.below_reserve);
+  EXPECT_FALSE(low.battery->endOfDischarge());
+  const SimSummary s = sim.summary();
+  EXPECT_EQ(s.landings_below_reserve, 1);
+  EXPECT_EQ(s.below_reserve_ids, std::vector<std::string>{"low"});
+  EXPECT_DOUBLE_EQ(s.min_soc_landing, low.soc_landing);
+  EXPECT_DOUBLE_EQ(s.reserve_soc.at("evtol"), 0.2);
+  const nlohmann::json j = summaryToJson(s);
+  EXPECT_EQ(j.at("landings_below_reserve"), 1);
+  EXPECT_DOUBLE_EQ(j.at("min_soc_landing").get<double>(), low.soc_landing);
+  EXPECT_DOUBLE_EQ(j.at("battery_reserve_soc").at("evtol").get<double>(), 0.2);
+  EXPECT_EQ(j.at("battery_model").at("evtol"), "pack");
+}
+
+TEST(SimBattery, EndOfDischargeIsRecordedAndTheAircraftKeepsFlying) {
+  // 12 kW on 100s2p default cells (about 18 A per cell, 8.6C): the voltage falls below V_EOD within minutes.
+  const vm::PackParams params = packParams(100, 2);
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  const std::vector<SimEvent> ev = run(&sim, 1400.0);
+  std::vector<SimEvent> eod;
+  for (const SimEvent& e : ev)
+    if (e.type == SimEvent::Type::EndOfDischarge) eod.push_back(e);
+  ASSERT_EQ(eod.size(), 1u);
+  const AircraftRecord& a = *sim.find("a");
+  EXPECT_TRUE(a.battery->endOfDischarge());
+  EXPECT_DOUBLE_EQ(eod[0].time_s, a.battery->endOfDischargeTime_s());
+  // simulateCell stops at the same step (dt 1 s), with the same voltage.
+  const vm::SimulationResult ref = reference(*v.pack, 0.9, 12000.0, 1e6);
+  ASSERT_EQ(ref.reason, vm::StopReason::EndOfDischarge);
+  EXPECT_NEAR(a.battery->endOfDischargeTime_s() - kStart_s, ref.t_end_s, 1e-9);
+  EXPECT_EQ(a.status, AircraftStatus::Flying);
+  EXPECT_DOUBLE_EQ(a.battery->stateOfCharge(), 0.0);
+  const double voltage = a.battery->packVoltage_V();
+  std::vector<SimEvent> none;
+  sim.assign("a", assignment(1600.0, 1760.0), &none, nullptr);
+  const std::vector<SimEvent> later = run(&sim, 1800.0);
+  for (const SimEvent& e : later) EXPECT_NE(e.type, SimEvent::Type::EndOfDischarge);
+  EXPECT_EQ(sim.find("a")->status, AircraftStatus::Landed);
+  EXPECT_DOUBLE_EQ(sim.find("a")->soc_landing, 0.0);
+  EXPECT_DOUBLE_EQ(sim.find("a")->voltage_landing_V, voltage);  // no more current drawn
+  const SimSummary s = sim.summary();
+  EXPECT_EQ(s.end_of_discharge, 1);
+  EXPECT_EQ(s.end_of_discharge_ids, std::vector<std::string>{"a"});
+  EXPECT_EQ(s.landings_below_reserve, 1);
+}
+
+TEST(SimBattery, PriorityLandingsCountTheLastAssignment) {
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, nullptr);
+  TrafficSimulator sim = make({arrival("p", 5000.0, 0.9), arrival("n", 5000.0, 0.9)}, v);
+  run(&sim, 1010.0);
+  std::vector<SimEvent> ev;
+  Assignment first = assignment(1300.0, 1460.0, 1);
+  sim.assign("p", first, &ev, nullptr);
+  Assignment priority = assignment(1300.0, 1460.0, 2);
+  priority.priority = true;
+  sim.assign("p", priority, &ev, nullptr);
+  Assignment was_priority = assignment(1300.0, 1460.0, 1);
+  was_priority.priority = true;
+  sim.assign("n", was_priority, &ev, nullptr);
+  sim.assign("n", assignment(1300.0, 1460.0, 2), &ev, nullptr);
+  run(&sim, 1500.0);
+  const SimSummary s = sim.summary();
+  EXPECT_EQ(s.priority_landings, 1);
+  EXPECT_EQ(s.priority_ids, std::vector<std::string>{"p"});
+}
+
+TEST(SimBattery, CellSpreadIsDeterministicPerSeedAndAircraft) {
+  vm::FeasibilityParams f;
+  f.capacity_std_fraction = 0.03;
+  f.resistance_std_fraction = 0.1;
+  const CellSpread a = drawCellSpread(f, 42, "UAM001");
+  const CellSpread again = drawCellSpread(f, 42, "UAM001");
+  EXPECT_EQ(a.capacity_scale, again.capacity_scale);
+  EXPECT_EQ(a.resistance_scale, again.resistance_scale);
+  EXPECT_NE(a.capacity_scale, drawCellSpread(f, 42, "UAM002").capacity_scale);
+  EXPECT_NE(a.capacity_scale, drawCellSpread(f, 43, "UAM001").capacity_scale);
+  EXPECT_NE(a.capacity_scale, 1.0);
+  EXPECT_GT(a.capacity_scale, 1.0 - 6 * 0.03);  // within 6 sigma
+  EXPECT_LT(a.capacity_scale, 1.0 + 6 * 0.03);
+  f.capacity_std_fraction = 0.0;
+  f.resistance_std_fraction = 0.0;
+  EXPECT_EQ(drawCellSpread(f, 42, "UAM001").capacity_scale, 1.0);
+  EXPECT_EQ(drawCellSpread(f, 42, "UAM001").resistance_scale, 1.0);
+
+  // In the sim: the switch gives each aircraft its own cells, the same for a seed and id whatever the
+  // other traffic, and changes the landing SoC; off, every pack is nominal.
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  const auto landing = [&](std::vector<Arrival> arrivals, bool spread, std::uint32_t seed, CellSpread* cells) {
+    TrafficSimulator sim = make(std::move(arrivals), v, scenario(spread, seed));
+    sim.advance(kStart_s);
+    std::vector<SimEvent> ev;
+    for (const AircraftRecord& r : sim.records()) sim.assign(r.arrival.id, assignment(1300.0, 1460.0), &ev, nullptr);
+    run(&sim, 1500.0);
+    *cells = sim.find("b")->battery->spread();
+    return sim.find("b")->soc_landing;
+  };
+  CellSpread with_a, alone, other_seed, off;
+  const double soc_with_a = landing({arrival("a", 5000.0, 0.9), arrival("b", 5000.0, 0.9)}, true, 42, &with_a);
+  const double soc_alone = landing({arrival("b", 5000.0, 0.9)}, true, 42, &alone);
+  const double soc_other_seed = landing({arrival("b", 5000.0, 0.9)}, true, 7, &other_seed);
+  const double soc_off = landing({arrival("b", 5000.0, 0.9)}, false, 42, &off);
+  EXPECT_EQ(with_a.capacity_scale, alone.capacity_scale);
+  EXPECT_EQ(with_a.resistance_scale, alone.resistance_scale);
+  EXPECT_EQ(soc_with_a, soc_alone);
+  EXPECT_NE(alone.capacity_scale, other_seed.capacity_scale);
+  EXPECT_NE(soc_alone, soc_other_seed);
+  EXPECT_EQ(off.capacity_scale, 1.0);
+  EXPECT_EQ(off.resistance_scale, 1.0);
+  const CellSpread expected = drawCellSpread(params.feasibility, 42, "b");
+  EXPECT_EQ(alone.capacity_scale, expected.capacity_scale);
+  EXPECT_NE(soc_alone, soc_off);
+}
+
+TEST(SimBattery, SummaryJsonHasTheBatteryKeys) {
+  const nlohmann::json j = summaryToJson(SimSummary{});
+  for (const char* key : {"landings_below_reserve", "end_of_discharge", "priority_landings", "min_soc_landing",
+                          "below_reserve_ids", "end_of_discharge_ids", "priority_ids", "battery_reserve_soc",
+                          "battery_model", "diverted"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j.at("min_soc_landing").is_number());  // NaN until dumped (then null)
+  EXPECT_NE(j.dump().find("\"min_soc_landing\":null"), std::string::npos);
+}
