@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -75,6 +76,7 @@ void AircraftBattery::advance(double time_s, const PowerAt& power_W, bool exact)
       eod_ = true;
       eod_time_s_ = time_s_;
       soc_ = 0.0;  // the EOD event state below V_EOD (also when the voltage is no longer finite)
+      if (!std::isfinite(v_prev_)) v_prev_ = std::numeric_limits<double>::quiet_NaN();
     }
   }
 }

@@ -232,6 +232,7 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
   ++rec->assignments_received;
   rec->held_epoch = a.scheduler_epoch;
   rec->held_revision = a.revision;
+  rec->priority = a.priority;
   const bool descending = rec->has_assignment && rec->last_sample.phase == Phase::Descent;
   const bool moved = std::fabs(a.rta_s - rec->assignment.rta_s) > settings_.rta_match_tolerance_s;
   const bool go_around = descending && !a.withdrawn && moved && a.advisory == Advisory::CommitRefused;
@@ -402,7 +403,7 @@ SimSummary TrafficSimulator::summary() const {
         ++s.landings_below_reserve;
         s.below_reserve_ids.push_back(r.arrival.id);
       }
-      if (r.has_assignment && r.assignment.priority) {
+      if (r.priority) {
         ++s.priority_landings;
         s.priority_ids.push_back(r.arrival.id);
       }

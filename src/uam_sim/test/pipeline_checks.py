@@ -8,6 +8,7 @@ again under the same name), and the bag analysis finds no separation violation.
 import importlib.machinery
 import importlib.util
 import json
+import math
 import os
 import time
 
@@ -149,6 +150,28 @@ def check_upstream_instances(test, summary, bag_path):
         sums = sum(c['received'] for runs in reported.get(topic, {}).values() for c in runs)
         test.assertEqual(sums, summary['received'][topic], topic)
     return out
+
+
+def check_battery(test, summary, analysis, landings):
+    """The battery keys: the analysis of the bag and the sim agree on the landings below reserve and the
+    lowest landing SoC; every landing of an aircraft with a pack (known initial SoC) carries a SoC in
+    [0, 1] and, unless its pack reached the end of discharge, a positive pack voltage."""
+    for key in ('landings_below_reserve', 'end_of_discharge', 'priority_landings', 'min_soc_landing',
+                'diverted'):
+        test.assertIn(key, summary)
+        test.assertIn(key, analysis)
+    test.assertEqual(analysis['landings_below_reserve'], summary['landings_below_reserve'])
+    test.assertEqual(analysis['end_of_discharge'], summary['end_of_discharge'])
+    test.assertEqual(analysis['min_soc_landing'], summary['min_soc_landing'])
+    models = summary['battery_model']
+    for m in landings:
+        if models.get(m.vehicle_type) != 'pack' or math.isnan(m.state_of_charge):
+            continue
+        test.assertGreaterEqual(m.state_of_charge, 0.0, m.aircraft_id)
+        test.assertLessEqual(m.state_of_charge, 1.0, m.aircraft_id)
+        test.assertEqual(m.state_of_charge_std, 0.0, m.aircraft_id)
+        if m.aircraft_id not in summary['end_of_discharge_ids']:
+            test.assertGreater(m.battery_voltage, 0.0, m.aircraft_id)
 
 
 def check_no_violations(test, bag_path):

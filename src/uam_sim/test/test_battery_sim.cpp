@@ -276,9 +276,9 @@ TEST(SimBattery, EndOfDischargeIsRecordedAndTheAircraftKeepsFlying) {
   EXPECT_EQ(s.landings_below_reserve, 1);
 }
 
-TEST(SimBattery, PriorityLandingsCountTheLastAssignment) {
+TEST(SimBattery, PriorityLandingsCountTheNewestAssignment) {
   const VehiclePerformance v = vehicle(12000.0, 12000.0, nullptr);
-  TrafficSimulator sim = make({arrival("p", 5000.0, 0.9), arrival("n", 5000.0, 0.9)}, v);
+  TrafficSimulator sim = make({arrival("p", 5000.0, 0.9), arrival("n", 5000.0, 0.9), arrival("d", 5000.0, 0.9)}, v);
   run(&sim, 1010.0);
   std::vector<SimEvent> ev;
   Assignment first = assignment(1300.0, 1460.0, 1);
@@ -290,10 +290,24 @@ TEST(SimBattery, PriorityLandingsCountTheLastAssignment) {
   was_priority.priority = true;
   sim.assign("n", was_priority, &ev, nullptr);
   sim.assign("n", assignment(1300.0, 1460.0, 2), &ev, nullptr);
+  // "d" descends on an optimized trajectory from 1020 s: a moved priority RTA is refused (it keeps its
+  // slot), yet it is the newest assignment, so its priority counts.
+  sim.assign("d", assignment(1300.0, 1460.0, 1), &ev, nullptr);
+  ProfileSample top, descending, pad;
+  top.time_s = 1010.0, top.x_m = 4750.0, top.z_m = 500.0, top.power_W = 12000.0;
+  descending = top, descending.time_s = 1020.0, descending.x_m = 4650.0, descending.phase = Phase::Descent;
+  pad = descending, pad.time_s = 1460.0, pad.x_m = 0.0, pad.z_m = 5.0;
+  ASSERT_TRUE(sim.setTrajectory("d", FlightProfile({top, descending, pad}, "opt"), 1460.0, nullptr));
+  run(&sim, 1030.0);
+  Assignment moved = assignment(1450.0, 1610.0, 2);
+  moved.priority = true;
+  ASSERT_TRUE(sim.assign("d", moved, &ev, nullptr));
+  EXPECT_DOUBLE_EQ(sim.find("d")->assignment.rta_s, 1300.0);
   run(&sim, 1500.0);
+  ASSERT_EQ(sim.find("d")->status, AircraftStatus::Landed);
   const SimSummary s = sim.summary();
-  EXPECT_EQ(s.priority_landings, 1);
-  EXPECT_EQ(s.priority_ids, std::vector<std::string>{"p"});
+  EXPECT_EQ(s.priority_landings, 2);
+  EXPECT_EQ(s.priority_ids, (std::vector<std::string>{"p", "d"}));
 }
 
 TEST(SimBattery, CellSpreadIsDeterministicPerSeedAndAircraft) {

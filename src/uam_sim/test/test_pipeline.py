@@ -14,7 +14,8 @@ then checks:
     scheduler and the optimizer were stopped by the sim's end-of-run handshake before it counted, and
     per publisher of /uam/rta and /uam/trajectories the node's own count (header.seq + 1), what the sim
     received and what the bag holds agree (analyze_bag also checks the bag has every seq 0..n-1 once);
-  - analyze_bag on the bag finds zero separation violations;
+  - analyze_bag on the bag finds zero separation violations, and agrees with the sim on the battery counts
+    (pipeline_checks.check_battery);
   - expect_late: the impossible demand reports LATE aircraft and still ends.
 Private params: ~bag (path the recorder writes), ~with_scheduler (false: the sim-only checks),
 ~traffic_file (the replayed traffic CSV, compared with the one analyze_bag writes), ~timeout_s (wall), ~expect_late (bool),
@@ -143,6 +144,7 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(a['landed'], s['landed'])
         self.assertEqual(a['landed_on_optimized_trajectory'], s['landed_on_optimized_trajectory'])
         self.assertEqual(sorted(a['late_ids']), sorted(s['late_ids']))
+        checks.check_battery(self, s, a, self.landings)
         if self.expect_late:
             self.assertGreater(s['late'], 0, 'impossible demand but no LATE aircraft: %s' % s)
         else:
@@ -166,6 +168,9 @@ class PipelineTest(unittest.TestCase):
         a, files = analysis.analyze(self.bag, plots=True)
         self.assertTrue(a['counts_match'], a['count_mismatches'])
         self.assertEqual(a['diverted'], s['aircraft'])
+        checks.check_battery(self, s, a, self.landings)
+        self.assertTrue(any(f.endswith('_soc_trace.csv') for f in files), files)
+        self.assertTrue(any(f.endswith('_soc.png') for f in files), files)
         for f in files:
             self.assertTrue(os.path.getsize(f) > 0, f)
         replayed = rospy.get_param('~traffic_file', '')

@@ -31,7 +31,8 @@ CellSpread drawCellSpread(const uam_vehicle_models::FeasibilityParams& spreads, 
 /// last exact time (entry, or the last profile change): explicit Euler, the profile power at the step's
 /// midpoint, the cell current P_cell / v_prev through the previous step's voltage (v_0 the rest voltage),
 /// which is simulateCell() on the same load. At the end of discharge (v < V_EOD) the pack stops drawing
-/// current: its state, voltage and SoC (0) stay as they were after that step.
+/// current: its state, voltage and SoC (0) stay as they were after that step (the voltage NaN if that
+/// step left no finite voltage).
 class AircraftBattery {
  public:
   /// Profile power (rotor / propeller side, before the drivetrain) at an absolute time [W].

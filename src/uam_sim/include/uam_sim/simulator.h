@@ -95,6 +95,8 @@ struct AircraftRecord {
   double soc_landing = std::numeric_limits<double>::quiet_NaN();        ///< SoC at landing [-] (NaN: unknown / not landed)
   double voltage_landing_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage at landing [V] (NaN: no pack)
   bool below_reserve = false;                  ///< landed with soc_landing below its vehicle's reserve_soc
+  /// Priority of the newest assignment received (also one refused while descending).
+  bool priority = false;
   // current flight
   FlightProfile profile;
   ProfileSample last_sample;
@@ -147,7 +149,7 @@ struct SimSummary {
   std::vector<std::string> optimized_ids;  ///< landed on an optimized trajectory
   int landings_below_reserve = 0;        ///< landed with a SoC below the vehicle's reserve
   int end_of_discharge = 0;              ///< aircraft whose pack reached the end of discharge
-  int priority_landings = 0;             ///< landed holding a priority assignment
+  int priority_landings = 0;             ///< landed with its newest assignment a priority one
   double min_soc_landing = std::numeric_limits<double>::quiet_NaN();  ///< lowest SoC at landing (NaN: none known)
   std::vector<std::string> below_reserve_ids, end_of_discharge_ids, priority_ids;
   /// Per vehicle type: reserve SoC (NaN: none) and battery model ("pack", "energy" counting, or "none").

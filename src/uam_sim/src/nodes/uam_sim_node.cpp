@@ -891,6 +891,7 @@ class UamSimNode {
       m.color.g = winged ? 0.4 : 0.6;
       m.color.b = winged ? 1.0 : 0.1;
       if (s.record->has_assignment && s.record->assignment.late) m.color.r = 1.0, m.color.g = 0.0, m.color.b = 0.0;
+      if (s.record->battery && s.record->battery->endOfDischarge()) m.color.r = 1.0, m.color.g = 0.0, m.color.b = 1.0;
       arr.markers.push_back(m);
       auto label = base("labels", id, visualization_msgs::Marker::TEXT_VIEW_FACING);
       label.pose.position = m.pose.position;
