@@ -166,7 +166,8 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
     }
   }
   for (AircraftRecord& rec : records_)
-    if (rec.battery && rec.battery->endOfDischarge() && !rec.end_of_discharge_reported) {
+    if (rec.status != AircraftStatus::Pending && rec.battery && rec.battery->endOfDischarge() &&
+        !rec.end_of_discharge_reported) {
       rec.end_of_discharge_reported = true;
       SimEvent e{SimEvent::Type::EndOfDischarge, rec.arrival.id, rec.battery->endOfDischargeTime_s(), 0.0,
                  "pack voltage below V_EOD"};
@@ -393,7 +394,7 @@ SimSummary TrafficSimulator::summary() const {
   int assigned = 0;
   for (const AircraftRecord& r : records_) {
     s.total_energy_J += r.energy_J;
-    if (r.battery && r.battery->endOfDischarge()) {
+    if (r.status != AircraftStatus::Pending && r.battery && r.battery->endOfDischarge()) {
       ++s.end_of_discharge;
       s.end_of_discharge_ids.push_back(r.arrival.id);
     }
