@@ -6,6 +6,9 @@ one line on stderr that names the file (and, for an unindexed bag, the `rosbag r
 AnalyzeBagBattery analyses a small hand-written bag and checks the battery columns, counts and the SoC
 trace against the numbers written into it.
 """
+import csv
+import json
+import math
 import os
 import shutil
 import subprocess
@@ -13,17 +16,14 @@ import sys
 import tempfile
 import unittest
 
-import csv
-import importlib.machinery
-import importlib.util
-import json
-import math
-
 import rosbag
 import rospy
 import rostest
 from std_msgs.msg import String
 from uam_msgs.msg import EtaRequest, RtaAssignment, VehicleState
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pipeline_checks import load_analysis  # noqa: E402
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'scripts', 'analyze_bag')
 
@@ -77,14 +77,6 @@ class AnalyzeBagErrors(unittest.TestCase):
         shutil.copy(open_path, path)
         bag.close()
         self.assert_one_line_error(path, 'not indexed', 'run `rosbag reindex %s`' % path)
-
-
-def load_analysis():
-    loader = importlib.machinery.SourceFileLoader('uam_analyze_bag', SCRIPT)
-    spec = importlib.util.spec_from_loader('uam_analyze_bag', loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
 
 
 def state(aircraft_id, vehicle_type, t, soc, voltage, phase=VehicleState.PHASE_CRUISE):
