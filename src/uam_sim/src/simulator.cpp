@@ -368,6 +368,17 @@ AircraftSnapshot TrafficSimulator::snapshotAt(const AircraftRecord& r, double ti
   return s;
 }
 
+void TrafficSimulator::entryBatteryState(const AircraftRecord& r, double* soc, double* voltage_V) const {
+  if (r.battery) {
+    *soc = r.battery->initialStateOfCharge();
+    *voltage_V = r.battery->initialPackVoltage_V();
+    return;
+  }
+  const bool known = vehicles_.at(r.arrival.vehicle_type).battery_capacity_J > 0.0 && std::isfinite(r.arrival.initial_soc);
+  *soc = known ? r.arrival.initial_soc : std::numeric_limits<double>::quiet_NaN();
+  *voltage_V = std::numeric_limits<double>::quiet_NaN();
+}
+
 void TrafficSimulator::batteryState(const AircraftRecord& r, double* soc, double* voltage_V) const {
   if (r.battery) {
     *soc = r.battery->stateOfCharge();

@@ -114,6 +114,13 @@ TEST(SimBattery, ConstantPowerHoverDrainsThePackAsSimulateCell) {
   EXPECT_LT(a.battery->stateOfCharge(), 0.9 - 0.1);  // 12 kW for 599 s on 2000 cells: about 0.13 of the charge
   EXPECT_FALSE(a.battery->endOfDischarge());
 
+  // The entry request carries the rest state it entered with.
+  double soc0 = 0.0, v0 = 0.0;
+  sim.entryBatteryState(a, &soc0, &v0);
+  const vm::CellState rest = v.pack->cell().restState(0.9);
+  EXPECT_NEAR(soc0, 0.9, 1e-12);
+  EXPECT_DOUBLE_EQ(v0, 100.0 * v.pack->cell().voltage_V(rest));
+  EXPECT_GT(v0, a.battery->packVoltage_V());
   // The snapshot (and so every VehicleState) carries the pack's SoC, std 0 and the pack voltage.
   const AircraftSnapshot s = sim.flyingSnapshots().at(0);
   EXPECT_DOUBLE_EQ(s.state_of_charge, a.battery->stateOfCharge());
@@ -189,6 +196,10 @@ TEST(SimBattery, VehicleWithoutPackFallsBackToEnergyCounting) {
   const AircraftSnapshot s = sim.flyingSnapshots().at(0);
   EXPECT_NEAR(s.state_of_charge, 0.9 - s.record->energy_J / 400e6, 1e-15);
   EXPECT_TRUE(std::isnan(s.battery_voltage_V));
+  double soc0 = 0.0, v0 = 0.0;
+  sim.entryBatteryState(*s.record, &soc0, &v0);
+  EXPECT_DOUBLE_EQ(soc0, 0.9);
+  EXPECT_TRUE(std::isnan(v0));
   std::vector<SimEvent> ev;
   sim.assign("a", assignment(1300.0, 1460.0), &ev, nullptr);
   run(&sim, 1500.0);

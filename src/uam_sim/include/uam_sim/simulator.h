@@ -201,6 +201,9 @@ class TrafficSimulator {
   std::vector<AircraftSnapshot> flyingSnapshots() const;
   /// State of one aircraft at @p time_s on its current profile (energy as of the last advance).
   AircraftSnapshot snapshotAt(const AircraftRecord& record, double time_s) const;
+  /// SoC and pack voltage [V] the aircraft entered with (its pack at rest; no pack: initial_soc and NaN),
+  /// for the entry request, which the record may already have flown past by a tick.
+  void entryBatteryState(const AircraftRecord& record, double* soc, double* voltage_V) const;
   const std::vector<AircraftRecord>& records() const { return records_; }
   const AircraftRecord* find(const std::string& id) const;
   const VehiclePerformance& vehicle(const std::string& type) const { return vehicles_.at(type); }

@@ -527,12 +527,7 @@ class UamSimNode {
           r.state = toState(sim_->snapshotAt(*rec, e.time_s));
           if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
             r.state.energy_used = 0.0;
-            if (rec->battery) {
-              r.state.state_of_charge = rec->battery->initialStateOfCharge();
-              r.state.battery_voltage = rec->battery->initialPackVoltage_V();
-            } else if (std::isfinite(r.state.state_of_charge)) {
-              r.state.state_of_charge = rec->arrival.initial_soc;
-            }
+            sim_->entryBatteryState(*rec, &r.state.state_of_charge, &r.state.battery_voltage);
           }
           if (withdraw) withdrawn_.insert(rec->arrival.id);
           eta_pub_.publish(r);
