@@ -52,8 +52,18 @@ echo "[run] bag:       ${bag}   (runs/latest.bag -> $(basename "${bag}"))"
 echo "[run] aircraft:  ${prefix}_aircraft.csv"
 echo "[run] summary:   ${prefix}_summary.json   (sim's own: ${summary})"
 echo "[run] traffic:   ${prefix}_traffic.csv   (re-run: make run SCENARIO=${scenario} ... or roslaunch launch/scenario.launch scenario:=${scenario} traffic_file:=${prefix}_traffic.csv)"
-echo "[run] plots:     ${prefix}_altitude_speed.png ${prefix}_landing_timeline.png ${prefix}_energy.png"
+echo "[run] plots:     ${prefix}_altitude_speed.png ${prefix}_landing_timeline.png ${prefix}_energy.png ${prefix}_soc.png"
 echo "[run] log:       ${launch_log}"
+/usr/bin/python3 - "${prefix}" <<'PY'
+import json, sys
+prefix = sys.argv[1]
+s = json.load(open(prefix + "_summary.json"))
+soc = s.get("min_soc_landing")
+print("[run] battery:   %d landed below reserve, %s reached end of discharge, %d priority landings, %d diverted, "
+      "lowest SoC at landing %s; SoC per aircraft %s_soc.png, %s_soc_trace.csv"
+      % (s["landings_below_reserve"], s["end_of_discharge"], s["priority_landings"], s["diverted"],
+         "n/a" if soc is None else "%.3f" % soc, prefix, prefix))
+PY
 # A node that crashed (not the sim, whose end stops the launch) makes the run a failure, although
 # the sim's fallback trajectories still landed every aircraft.
 crashed=$(grep -a '\] process has died \[pid' "${launch_log}" | sed 's/\x1b\[[0-9;]*m//g' || true)
