@@ -46,7 +46,8 @@ battery_initial_soc_std: 0.02
 battery_capacity_std_fraction: 0.03
 battery_resistance_std_fraction: 0.1
 battery_monte_carlo_samples: 1000
-# Cell-model pack (docs/battery.md): Daigle & Kulkarni 18650 cells (7600 C, 3.7 V nominal: 7.81 Wh each);
+# Cell-model pack (docs/battery.md): Daigle & Kulkarni 18650-size cells (7600 C, 3.7 V nominal: 7.81 Wh each) with
+# the power-cell parameters below;
 # 97s19p = 14.40 kWh nominal. Layout, drivetrain efficiency and uncertainties are assumed.
 pack_cell_model: electrochem
 pack_series_cells: 97               # assumed
@@ -62,3 +63,38 @@ pack_capacity_std_fraction: 0.03    # assumed
 pack_resistance_std_fraction: 0.1   # assumed
 pack_power_error_std: 0.05          # assumed
 pack_monte_carlo_samples: 500       # Taye & Wei
+# Power cell (docs/battery.md "Power-cell packs"): the cell block (every scalar cell_ key, or none; the Redlich-Kister
+# arrays cell_A_p, cell_A_n are optional and stay Daigle & Kulkarni's here). The default
+# 18650-size cell of Daigle & Kulkarni 2013 is an energy cell calibrated up to about 2C; the six values marked
+# "assumed" make it a power cell of the same charge (7600 C) and voltage curve: R_o / 5.86 (0.02 ohm, a
+# high-power 18650), electrode areas S_n, S_p and rate constants k_n, k_p x 5, diffusion time constant / 10.
+# The other values are Daigle & Kulkarni's.
+cell_q_Mobile_C: 7600.0
+cell_x_nMax: 0.6
+cell_x_nMin: 0.0
+cell_x_pMax: 1.0
+cell_x_pMin: 0.4
+cell_R_o_ohm: 0.02                  # assumed (Daigle & Kulkarni: 0.117215)
+cell_alpha: 0.5
+cell_S_n_m2: 0.002187725            # assumed (5 x 0.000437545)
+cell_S_p_m2: 0.0015481              # assumed (5 x 0.00030962)
+cell_k_n: 10604.8                   # assumed (5 x 2120.96) [A/m^2]
+cell_k_p: 1244490.0                 # assumed (5 x 248898) [A/m^2]
+cell_Vol_m3: 2.0e-5
+cell_VolS_fraction: 0.1
+cell_t_Diffusion_s: 7.0e5           # assumed (Daigle & Kulkarni: 7e6 s)
+cell_t_o_s: 6.08671
+cell_t_sn_s: 1001.38
+cell_t_sp_s: 46.4311
+cell_U0_p_V: 4.03
+cell_U0_n_V: 0.01
+cell_V_EOD_V: 3.0
+cell_V_dropoff_V: 0.1
+cell_t_b0_K: 292.1
+cell_m_C: 37.04
+cell_tau_s: 100.0
+cell_aging: false
+cell_w_q: -1.0e-2
+cell_w_d: 1.0e-2
+cell_w_r: 1.0e-6
+cell_q_Mobile_EOL_C: 5320.0

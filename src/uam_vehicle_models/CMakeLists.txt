@@ -69,6 +69,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_multirotor.cpp
     test/test_tiltwing.cpp
     test/test_vehicle_config.cpp
+    test/test_pack_cell_keys.cpp
     test/test_ros_loader.cpp
     test/test_battery.cpp
     test/test_cell_model.cpp

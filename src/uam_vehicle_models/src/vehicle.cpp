@@ -2,6 +2,8 @@
 #include <uam_vehicle_models/vehicle.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -157,6 +159,50 @@ const std::vector<FieldSpec<FeasibilityParams>>& packFeasibilityFields() {
   return fields;
 }
 
+// Optional cell block (docs/battery.md "Power-cell packs"): the scalar cell_<field> keys of the pack's cell model,
+// all required as soon as one cell_ key is present; the Redlich-Kister arrays (sequences of 13 numbers) are optional.
+const char* const kCellKeyPrefix = "cell_";
+
+const std::vector<FieldSpec<ElectrochemCellParams>>& electrochemCellFields() {
+  using P = ElectrochemCellParams;
+  static const std::vector<FieldSpec<P>> fields = {
+      {"cell_q_Mobile_C", &P::q_Mobile_C, true},       {"cell_x_nMax", &P::x_nMax, true},
+      {"cell_x_nMin", &P::x_nMin, true},               {"cell_x_pMax", &P::x_pMax, true},
+      {"cell_x_pMin", &P::x_pMin, true},               {"cell_R_o_ohm", &P::R_o_ohm, true},
+      {"cell_alpha", &P::alpha, true},                 {"cell_S_n_m2", &P::S_n_m2, true},
+      {"cell_S_p_m2", &P::S_p_m2, true},               {"cell_k_n", &P::k_n, true},
+      {"cell_k_p", &P::k_p, true},                     {"cell_Vol_m3", &P::Vol_m3, true},
+      {"cell_VolS_fraction", &P::VolS_fraction, true}, {"cell_t_Diffusion_s", &P::t_Diffusion_s, true},
+      {"cell_t_o_s", &P::t_o_s, true},                 {"cell_t_sn_s", &P::t_sn_s, true},
+      {"cell_t_sp_s", &P::t_sp_s, true},               {"cell_U0_p_V", &P::U0_p_V, true},
+      {"cell_U0_n_V", &P::U0_n_V, true},               {"cell_V_EOD_V", &P::V_EOD_V, true},
+      {"cell_V_dropoff_V", &P::V_dropoff_V, true},     {"cell_t_b0_K", &P::t_b0_K, true},
+      {"cell_m_C", &P::m_C, true},                     {"cell_tau_s", &P::tau_s, true},
+      {"cell_aging", &P::aging, true},                 {"cell_w_q", &P::w_q, true},
+      {"cell_w_d", &P::w_d, true},                     {"cell_w_r", &P::w_r, true},
+      {"cell_q_Mobile_EOL_C", &P::q_Mobile_EOL_C, true},
+  };
+  return fields;
+}
+
+const std::vector<std::pair<const char*, std::array<double, 13> ElectrochemCellParams::*>>& electrochemCellArrays() {
+  using P = ElectrochemCellParams;
+  static const std::vector<std::pair<const char*, std::array<double, 13> P::*>> arrays = {{"cell_A_p", &P::A_p},
+                                                                                         {"cell_A_n", &P::A_n}};
+  return arrays;
+}
+
+const std::vector<FieldSpec<ResistanceCellParams>>& resistanceCellFields() {
+  using P = ResistanceCellParams;
+  static const std::vector<FieldSpec<P>> fields = {
+      {"cell_capacity_Ah", &P::capacity_Ah, true},
+      {"cell_resistance_ohm", &P::resistance_ohm, true},
+      {"cell_V_EOD_V", &P::V_EOD_V, true},
+      {"cell_V_dropoff_V", &P::V_dropoff_V, true},
+  };
+  return fields;
+}
+
 // Keys every vehicle file has besides the parameters; "description" is free text.
 const std::set<std::string> kHeaderKeys = {"name", "type", "vehicle_class", "description"};
 
@@ -171,11 +217,14 @@ void addKeys(std::set<std::string>& keys, const std::vector<FieldSpec<Params>>& 
   for (const auto& field : fields) keys.insert(field.key);
 }
 
+bool isCellKey(const std::string& key) { return key.rfind(kCellKeyPrefix, 0) == 0; }
+
+/// Rejects unknown keys; cell_ keys are checked as the cell block (parseCellBlock).
 void rejectUnknownKeys(const YAML::Node& node, const std::set<std::string>& known, const std::string& source,
                        const std::string& type) {
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
-    if (!known.count(key)) fail(source, "unknown parameter '" + key + "' for type " + type + " (typo?)");
+    if (!known.count(key) && !isCellKey(key)) fail(source, "unknown parameter '" + key + "' for type " + type + " (typo?)");
   }
 }
 
@@ -243,6 +292,73 @@ double withModel(const VehicleConfig& config, Function f) {
   return config.isMultirotor() ? f(MultirotorModel(config.multirotor())) : f(TiltWingModel(config.tiltWing()));
 }
 
+std::vector<std::string> cellKeys(const YAML::Node& node) {
+  std::vector<std::string> keys;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    if (isCellKey(key)) keys.push_back(key);
+  }
+  return keys;
+}
+
+/// The cell model a cell block describes: pack_cell_model, or without a pack block the model whose keys it uses.
+std::string cellBlockModel(const YAML::Node& node, const std::vector<std::string>& keys) {
+  const YAML::Node model = node[kPackCellModelKey];
+  if (model && model.IsScalar()) return model.Scalar();
+  for (const auto& key : keys) {
+    if (key == "cell_capacity_Ah" || key == "cell_resistance_ohm") return "resistance";
+  }
+  return "electrochem";
+}
+
+/// The cell block (all cell_ keys of @p cell_model, or none): sets @p electrochem or @p resistance. An unknown
+/// cell_ key (for that model) fails naming it and the known ones, a missing one naming it.
+void parseCellBlock(const YAML::Node& node, const std::string& cell_model, ElectrochemCellParams& electrochem,
+                    ResistanceCellParams& resistance, const std::string& source) {
+  const std::vector<std::string> keys = cellKeys(node);
+  if (keys.empty()) return;
+  std::set<std::string> known;
+  if (cell_model == "electrochem") {
+    addKeys(known, electrochemCellFields());
+    for (const auto& array : electrochemCellArrays()) known.insert(array.first);
+  } else {
+    addKeys(known, resistanceCellFields());
+  }
+  for (const std::string& key : keys) {
+    if (known.count(key)) continue;
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    fail(source, "unknown cell parameter '" + key + "' for pack_cell_model " + cell_model + " (known: " + list + ")");
+  }
+  if (cell_model != "electrochem") {
+    resistance = parseParams(node, resistanceCellFields(), source);
+    validateResistanceCellParams(resistance);
+    return;
+  }
+  electrochem = parseParams(node, electrochemCellFields(), source);
+  for (const auto& [key, member] : electrochemCellArrays()) {
+    const YAML::Node value = node[key];
+    if (!value || value.IsNull()) continue;  // optional: Daigle & Kulkarni's coefficients
+    auto& coefficients = electrochem.*member;
+    if (!value.IsSequence() || value.size() != coefficients.size()) {
+      fail(source, "parameter '" + std::string(key) + "' must be a sequence of " + std::to_string(coefficients.size()) +
+                       " numbers");
+    }
+    for (std::size_t k = 0; k < coefficients.size(); ++k) {
+      bool finite = false;
+      try {
+        coefficients[k] = value[k].as<double>();
+        finite = std::isfinite(coefficients[k]);
+      } catch (const YAML::Exception&) {
+      }
+      if (!finite) {
+        fail(source, "parameter '" + std::string(key) + "' entry " + std::to_string(k) + " must be a finite number");
+      }
+    }
+  }
+  validateElectrochemCellParams(electrochem);
+}
+
 std::string requiredString(const YAML::Node& node, const std::string& key, const std::string& source) {
   const YAML::Node value = node[key];
   if (!value || value.IsNull()) fail(source, "missing required parameter '" + key + "'");
@@ -308,8 +424,14 @@ VehicleConfig vehicleConfigFromYaml(const YAML::Node& node, const std::string& s
       PackParams pack = parseParams(node, packFields(), source);
       pack.cell_model = requiredString(node, kPackCellModelKey, source);
       pack.feasibility = parseParams(node, packFeasibilityFields(), source);
+      parseCellBlock(node, pack.cell_model, pack.electrochem, pack.resistance, source);
       validatePackParams(pack);
       config.pack = pack;
+    } else {
+      // a cell block without a pack block describes no pack: checked like one, unused
+      ElectrochemCellParams electrochem;
+      ResistanceCellParams resistance;
+      parseCellBlock(node, cellBlockModel(node, cellKeys(node)), electrochem, resistance, source);
     }
   } catch (const std::invalid_argument& e) {
     fail(source, std::string("non-physical parameter: ") + e.what());
