@@ -53,6 +53,7 @@ add_library(uam_trajopt_core
   src/multifrontal_ldl.cpp
   src/ipopt_linear_solver.cpp
   src/worker_pool.cpp
+  src/arrival_assessment.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -92,6 +93,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_worker_pool_test)
     target_link_libraries(${PROJECT_NAME}_worker_pool_test uam_trajopt_core gtest_main)
   endif()
+  catkin_add_gtest(${PROJECT_NAME}_assessment_test test/test_arrival_assessment.cpp)
+  if(TARGET ${PROJECT_NAME}_assessment_test)
+    target_link_libraries(${PROJECT_NAME}_assessment_test uam_trajopt_core gtest_main)
+  endif()
   catkin_add_gtest(${PROJECT_NAME}_ros_conversions_test test/test_ros_conversions.cpp)
   if(TARGET ${PROJECT_NAME}_ros_conversions_test)
     target_link_libraries(${PROJECT_NAME}_ros_conversions_test uam_trajopt_ros gtest_main)
@@ -99,4 +104,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/trajopt_service.test DEPENDENCIES uam_trajopt_node)
   add_rostest(test/trajopt_workers.test DEPENDENCIES uam_trajopt_node)
+  add_rostest(test/trajopt_battery.test DEPENDENCIES uam_trajopt_node)
 endif()

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace uam_trajopt
 {
@@ -144,6 +145,71 @@ void fillResponse(const TrajectoryResult& r, uam_msgs::OptimizeTrajectory::Respo
   res.max_defect = r.max_defect;
   res.reintegration_error_distance = r.reintegration_error_distance_m;
   res.reintegration_error_altitude = r.reintegration_error_altitude_m;
+  res.p_success = std::numeric_limits<double>::quiet_NaN();
+  res.soc_landing_mean = std::numeric_limits<double>::quiet_NaN();
+}
+
+AssessmentRequest batteryRequestFromService(const uam_msgs::OptimizeTrajectory::Request& req,
+                                            const TrajectoryRequest& trajectory)
+{
+  AssessmentRequest a;
+  a.trajectory = trajectory;
+  a.state_of_charge = req.state_of_charge;
+  a.state_of_charge_std = req.state_of_charge_std;
+  return a;
+}
+
+void fillBatteryResponse(const BatteryCheck& check, uam_msgs::OptimizeTrajectory::Response& res)
+{
+  res.p_success = check.checked ? check.p_success : std::numeric_limits<double>::quiet_NaN();
+  res.soc_landing_mean = check.checked ? check.soc_landing_mean : std::numeric_limits<double>::quiet_NaN();
+}
+
+AssessmentRequest requestFromService(const uam_msgs::AssessArrival::Request& req, const ros::Time& now)
+{
+  AssessmentRequest a;
+  TrajectoryRequest& r = a.trajectory;
+  r.start_time_s = req.start_time.isZero() ? now.toSec() : req.start_time.toSec();
+  r.vehicle_type = req.vehicle_type;
+  r.conop = req.conop;
+  r.distance_m = req.distance_to_go;
+  r.initial_altitude_m = req.initial_altitude;
+  r.initial_speed_mps = req.initial_speed;
+  r.final_altitude_m = req.final_altitude;
+  r.time_to_arrival_s = req.time_to_arrival;
+  r.fixed_pitch = req.fixed_pitch;
+  r.cruise_mode = req.cruise_mode;
+  r.cruise_speed_mps = req.cruise_speed;
+  a.state_of_charge = req.state_of_charge;
+  a.state_of_charge_std = req.state_of_charge_std;
+  a.reserve_soc = req.reserve_soc;
+  a.required_probability = req.required_probability;
+  a.seed = req.seed;
+  return a;
+}
+
+void fillResponse(const ArrivalAssessment& a, const ros::Time& start_time, uam_msgs::AssessArrival::Response& res)
+{
+  res.status = static_cast<uint8_t>(a.status);
+  res.message = a.message;
+  res.time_to_arrival_grid = a.time_to_arrival_grid_s;
+  res.energy_grid = a.energy_grid_J;
+  res.p_success_grid = a.p_success_grid;
+  res.earliest_feasible_arrival = a.earliest_feasible_arrival_s;
+  res.latest_feasible_arrival = a.latest_feasible_arrival_s;
+  res.latest_battery_arrival = a.latest_battery_arrival_s;
+  res.latest_arrival = std::isfinite(a.latest_battery_arrival_s)
+                           ? addSecondsClamped(start_time, a.latest_battery_arrival_s)
+                           : ros::Time(0, 0);
+  res.p_success = a.p_success;
+  res.go = a.go;
+  res.margin = a.margin_s;
+  res.soc_landing_mean = a.soc_landing_mean;
+  res.soc_landing_p05 = a.soc_landing_p05;
+  res.reserve_soc = a.reserve_soc;
+  res.required_probability = a.required_probability;
+  res.solve_time = a.solve_time_s;
+  res.cached_profiles = a.cached_profiles;
 }
 
 }  // namespace uam_trajopt

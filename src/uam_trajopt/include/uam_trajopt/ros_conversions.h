@@ -4,9 +4,11 @@
 /// on an out-of-range time: the requests carry the times, validateRequest() judges them.
 #pragma once
 
+#include <uam_msgs/AssessArrival.h>
 #include <uam_msgs/OptimizeTrajectory.h>
 #include <uam_msgs/RtaAssignment.h>
 #include <uam_msgs/Trajectory4D.h>
+#include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <nav_msgs/Path.h>
@@ -43,7 +45,24 @@ uam_msgs::Trajectory4D toTrajectory4D(const TrajectoryResult& result, const Traj
 /// nav_msgs/Path of a Trajectory4D (rviz).
 nav_msgs::Path toPath(const uam_msgs::Trajectory4D& trajectory);
 
-/// Fill the service response from a planner result.
+/// Fill the service response from a planner result (p_success and soc_landing_mean NaN: not checked).
 void fillResponse(const TrajectoryResult& result, uam_msgs::OptimizeTrajectory::Response& res);
+
+/// Battery fields of an OptimizeTrajectory request (SoC, its std; reserve and probability at the pack defaults)
+/// around the planner request @p trajectory.
+AssessmentRequest batteryRequestFromService(const uam_msgs::OptimizeTrajectory::Request& req,
+                                            const TrajectoryRequest& trajectory);
+
+/// p_success and soc_landing_mean of a battery check (NaN when unchecked).
+void fillBatteryResponse(const BatteryCheck& check, uam_msgs::OptimizeTrajectory::Response& res);
+
+/// AssessArrival request -> assessment request (field by field, same units); start_time_s is
+/// req.start_time, or `now` when that is zero. Never throws (assess() validates).
+AssessmentRequest requestFromService(const uam_msgs::AssessArrival::Request& req, const ros::Time& now);
+
+/// Fill the AssessArrival response; latest_arrival = start_time + latest_battery_arrival (zero when none,
+/// clamped to the ROS time range, never throws).
+void fillResponse(const ArrivalAssessment& assessment, const ros::Time& start_time,
+                  uam_msgs::AssessArrival::Response& res);
 
 }  // namespace uam_trajopt

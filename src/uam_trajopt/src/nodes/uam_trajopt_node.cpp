@@ -3,7 +3,9 @@
 // aircraft this worker owns (uam_trajopt::WorkerPool over the heartbeats on /uam/trajopt_workers,
 // docs/reliability.md). Owned RTAs go to a latest-wins mailbox per aircraft served by num_threads
 // planning threads (an RTA replaced before its solve started is never solved); parameters:
-// config/solver/trajopt.yaml.
+// config/solver/trajopt.yaml. Service ~assess_arrival (battery feasibility against the time to arrival,
+// uam_trajopt::ArrivalAssessor) runs on its own callback queue and thread.
+#include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/ros_conversions.h>
 #include <uam_trajopt/trajectory_planner.h>
 #include <uam_trajopt/worker_pool.h>
@@ -66,6 +68,7 @@ public:
       pool_(worker_id_, workerParams(nh_private)), diagnostics_(nh, nh_private)
   {
     planner_ = std::make_unique<TrajectoryPlanner>(plannerOptions());
+    assessor_ = std::make_unique<ArrivalAssessor>(*planner_, assessorParams());
     nh_private_.param("default_conop", default_conop_, kDefaultConop);
     nh_private_.param("fixed_pitch", fixed_pitch_, false);
     nh_private_.param("frame_id", frame_id_, std::string("vertiport"));
@@ -97,6 +100,13 @@ public:
     diagnostics_.add("trajectory worker", this, &TrajoptNode::diagnose);
     intake_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &intake_queue_);
     intake_spinner_->start();
+    // Battery assessments on their own queue and thread: a busy optimizer never blocks them, and they
+    // never block optimize_trajectory.
+    ros::NodeHandle assess(nh_private_);
+    assess.setCallbackQueue(&assess_queue_);
+    assess_service_ = assess.advertiseService("assess_arrival", &TrajoptNode::onAssess, this);
+    assess_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &assess_queue_);
+    assess_spinner_->start();
     ROS_INFO_NAMED("uam_trajopt", "%s ready (conop %d, frame %s, heartbeat %.2f s, worker timeout %.2f s)",
                    worker_id_.c_str(), default_conop_, frame_id_.c_str(), pool_.params().heartbeat_period_s,
                    pool_.params().worker_timeout_s);
@@ -104,6 +114,7 @@ public:
 
   ~TrajoptNode()
   {
+    assess_spinner_->stop();
     intake_spinner_->stop();
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
@@ -174,6 +185,30 @@ private:
     return o;
   }
 
+  /// ArrivalAssessor parameters from ~battery_* (defaults: ArrivalAssessorParams); bad values throw naming them.
+  ArrivalAssessorParams assessorParams() const
+  {
+    ArrivalAssessorParams p;
+    nh_private_.param("battery_grid_step_s", p.grid_step_s, p.grid_step_s);
+    nh_private_.param("battery_latest_tolerance_s", p.latest_tolerance_s, p.latest_tolerance_s);
+    nh_private_.param("battery_stop_at_zero_probability", p.stop_at_zero_probability, p.stop_at_zero_probability);
+    nh_private_.param("battery_max_grid_points", p.max_grid_points, p.max_grid_points);
+    int seed = static_cast<int>(p.default_seed);
+    nh_private_.param("battery_seed", seed, seed);
+    if (seed < 1)
+      throw std::invalid_argument("~battery_seed must be >= 1, got " + std::to_string(seed));
+    p.default_seed = static_cast<std::uint64_t>(seed);
+    try
+    {
+      p.validate();
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument(std::string("~battery_* parameter: ") + e.what());
+    }
+    return p;
+  }
+
   /// Runs f; an exception is caught, counted and logged (named, throttled). False if f threw.
   template <class F>
   bool guarded(const char* where, F&& f)
@@ -210,8 +245,32 @@ private:
       const ros::Time now = ros::Time::now();
       const ros::Time start = req.start_time.isZero() ? now : req.start_time;
       const TrajectoryRequest r = requestFromService(req, now);
-      const TrajectoryResult result = planner_->plan(r, warmStart(req.aircraft_id));
+      TrajectoryResult result = planner_->plan(r, warmStart(req.aircraft_id));
+      const AssessmentRequest battery_request = batteryRequestFromService(req, r);
+      const std::string bad_battery = ArrivalAssessor::validateBatteryInput(battery_request, false);
+      BatteryCheck check;
+      if (!bad_battery.empty())
+      {
+        result = TrajectoryResult();
+        result.status = PlanStatus::BadRequest;
+        result.message = bad_battery;
+      }
+      else
+      {
+        try
+        {
+          check = assessor_->checkPlanned(battery_request, result);
+          ArrivalAssessor::applyBatteryCheck(check, result);
+        }
+        catch (const std::invalid_argument& e)
+        {
+          result = TrajectoryResult();
+          result.status = PlanStatus::BadRequest;
+          result.message = e.what();
+        }
+      }
       fillResponse(result, res);
+      fillBatteryResponse(check, res);
       countSolve(result);
       if (result.status == PlanStatus::Optimal)
       {
@@ -227,6 +286,32 @@ private:
     {
       res = uam_msgs::OptimizeTrajectory::Response();
       res.status = uam_msgs::OptimizeTrajectory::Response::SOLVER_FAILED;
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      res.message = "internal error: " + last_error_;
+    }
+    return true;  // the status field carries failures
+  }
+
+  bool onAssess(uam_msgs::AssessArrival::Request& req, uam_msgs::AssessArrival::Response& res)
+  {
+    const bool answered = guarded("assess_arrival", [&] {
+      const ros::Time now = ros::Time::now();
+      const ros::Time start = req.start_time.isZero() ? now : req.start_time;
+      const ArrivalAssessment a = assessor_->assess(requestFromService(req, now));
+      fillResponse(a, start, res);
+      {
+        std::lock_guard<std::mutex> lock(stats_mutex_);
+        ++assessments_;
+        last_assess_s_ = a.solve_time_s;
+      }
+      ROS_INFO_NAMED("uam_trajopt", "assess %s %s conop %d soc %.3f: %s (%s) in %.3f s%s", req.aircraft_id.c_str(),
+                     req.vehicle_type.c_str(), req.conop, req.state_of_charge, toString(a.status), a.message.c_str(),
+                     a.solve_time_s, a.cached_profiles ? " (cached trajectories)" : "");
+    });
+    if (!answered)
+    {
+      res = uam_msgs::AssessArrival::Response();
+      res.status = uam_msgs::AssessArrival::Response::SOLVER_FAILED;
       std::lock_guard<std::mutex> lock(stats_mutex_);
       res.message = "internal error: " + last_error_;
     }
@@ -487,6 +572,8 @@ private:
     stat.add("trajectories published", planned_count_);
     stat.add("last solve time [s]", last_solve_s_);
     stat.add("largest solve time [s]", max_solve_s_);
+    stat.add("battery assessments", assessments_);
+    stat.add("last assessment time [s]", last_assess_s_);
     stat.add("callback errors", callback_errors_);
     stat.add("last error", last_error_);
   }
@@ -536,10 +623,14 @@ private:
   const std::string worker_id_;  ///< node name: the hashing key and Trajectory4D.planner
   const double start_wall_s_ = wallNow();  ///< [s, wall clock]
   std::unique_ptr<TrajectoryPlanner> planner_;
+  std::unique_ptr<ArrivalAssessor> assessor_;  ///< references *planner_
   ros::Publisher trajectory_pub_, path_pub_, heartbeat_pub_;
   ros::ServiceServer service_;
   ros::CallbackQueue intake_queue_;
   std::unique_ptr<ros::AsyncSpinner> intake_spinner_;
+  ros::CallbackQueue assess_queue_;  ///< before its server: destroyed after it
+  ros::ServiceServer assess_service_;
+  std::unique_ptr<ros::AsyncSpinner> assess_spinner_;
   ros::Subscriber rta_sub_, schedule_sub_, trajectory_sub_, worker_sub_;
   ros::WallTimer heartbeat_timer_;
   /// CONOP 1 (nominal level cruise, delay absorbed by the descent): the conventional arrival
@@ -569,8 +660,8 @@ private:
   static thread_local std::shared_ptr<const TrajectoryResult> held_;
 
   std::mutex stats_mutex_;  ///< guards the counters below
-  std::uint64_t solves_ok_ = 0, solves_failed_ = 0, planned_count_ = 0, callback_errors_ = 0;
-  double last_solve_s_ = 0.0, max_solve_s_ = 0.0;
+  std::uint64_t solves_ok_ = 0, solves_failed_ = 0, planned_count_ = 0, callback_errors_ = 0, assessments_ = 0;
+  double last_solve_s_ = 0.0, max_solve_s_ = 0.0, last_assess_s_ = 0.0;
   std::string last_error_;
 
   diagnostic_updater::Updater diagnostics_;

@@ -4,10 +4,15 @@
 //               [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]
 //               [--linear-solver multifrontal|mumps]
 //   [--mission] [--optimize-speed] [--max-refinements N] [--refine-split F]
+//   battery: [--state-of-charge S [--state-of-charge-std S] [--reserve SOC] [--required-probability P]
+//             [--seed N] [--assess [--grid-step S]]]
 // OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object. Exit 0 optimal,
-// 1 not optimal, 2 bad input (one line on stderr). Limits: times in [0, 86400] s, distance in
+// 1 not optimal, 2 bad input (one line on stderr). --state-of-charge checks the trajectory against the
+// vehicle's pack (README "Battery in the optimizer"); --assess adds the assessment over the feasible times
+// to arrival as the last JSON line (exit 0 when its status is OK). Limits: times in [0, 86400] s, distance in
 // [0, 500000] m, altitudes in [0, 20000] m, speeds in [0, 200] m/s, --conop a registered CONOP
 // (uam_trajopt::builtinConops(): 0..5).
+#include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/cli_util.h>
@@ -29,16 +34,68 @@ constexpr double kMaxDistance_m = 500000.0;
 constexpr double kMaxAltitude_m = 20000.0;
 constexpr double kMaxSpeed_mps = 200.0;
 
+/// The battery options (state_of_charge 0: no battery check).
+struct BatteryOptions
+{
+  uam_trajopt::AssessmentRequest request;  ///< battery fields (the trajectory is filled in by run())
+  bool assess = false;
+  int assess_repeat = 1;  ///< answers in a row (the first plans, the others use the cache)
+  double grid_step_s = uam_trajopt::ArrivalAssessorParams().grid_step_s;
+};
+
+/// JSON of an assessment (the AssessArrival response fields).
+uam_vehicle_models::json::Object assessmentJson(const uam_trajopt::ArrivalAssessment& a)
+{
+  namespace json = uam_vehicle_models::json;
+  json::Object o;
+  o["assessment_status"] = uam_trajopt::toString(a.status);
+  o["message"] = a.message;
+  o["earliest_feasible_arrival_s"] = json::number(a.earliest_feasible_arrival_s);
+  o["latest_feasible_arrival_s"] = json::number(a.latest_feasible_arrival_s);
+  o["latest_battery_arrival_s"] = json::number(a.latest_battery_arrival_s);
+  o["time_to_arrival_s"] = json::number(a.evaluated_time_to_arrival_s);
+  o["p_success"] = json::number(a.p_success);
+  o["go"] = a.go;
+  o["margin_s"] = json::number(a.margin_s);
+  o["soc_landing_mean"] = json::number(a.soc_landing_mean);
+  o["soc_landing_p05"] = json::number(a.soc_landing_p05);
+  o["reserve_soc"] = json::number(a.reserve_soc);
+  o["required_probability"] = json::number(a.required_probability);
+  o["solve_time_s"] = json::number(a.solve_time_s);
+  o["optimizer_calls"] = a.optimizer_calls;
+  json::Object grid = json::Object::array();
+  for (std::size_t k = 0; k < a.time_to_arrival_grid_s.size(); ++k)
+    grid.push_back(json::Object{ { "time_to_arrival_s", json::number(a.time_to_arrival_grid_s[k]) },
+                                 { "energy_J", json::number(a.energy_grid_J[k]) },
+                                 { "p_success", json::number(a.p_success_grid[k]) } });
+  o["grid"] = std::move(grid);
+  return o;
+}
+
 /// Plans, prints the phases, writes OUT.csv and the JSON line; 0 if optimal, 1 if not, 2 if OUT.csv fails.
 int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& options, const std::string& output,
-        bool mesh_check, bool optimize_speed, double warm_resolve_dt)
+        bool mesh_check, bool optimize_speed, double warm_resolve_dt, BatteryOptions battery)
 {
   const uam_trajopt::TrajectoryPlanner planner(options);
   double optimal_speed = std::nan("");
-  const uam_trajopt::TrajectoryResult res =
+  uam_trajopt::TrajectoryResult res =
       optimize_speed ? planner.optimalMissionSpeed(req, optimal_speed) : planner.plan(req);
   if (optimize_speed)
     req.cruise_speed_mps = optimal_speed;
+  uam_trajopt::ArrivalAssessorParams assessor_params;
+  assessor_params.grid_step_s = battery.grid_step_s;
+  const uam_trajopt::ArrivalAssessor assessor(planner, assessor_params);
+  battery.request.trajectory = req;
+  // the assessment first: its first answer starts from an empty profile cache
+  uam_trajopt::ArrivalAssessment a;
+  uam_vehicle_models::json::Object answer_times = uam_vehicle_models::json::Object::array();
+  for (int k = 0; battery.assess && k < battery.assess_repeat; ++k)
+  {
+    a = assessor.assess(battery.request);
+    answer_times.push_back(uam_vehicle_models::json::number(a.solve_time_s));
+  }
+  const uam_trajopt::BatteryCheck check = assessor.checkPlanned(battery.request, res);
+  uam_trajopt::ArrivalAssessor::applyBatteryCheck(check, res);
   for (const auto& p : res.phases)
     std::printf("phase %-10s start %8.2f s  duration %8.2f s  energy %10.4f MJ\n", uam_trajopt::phaseName(p.phase),
                 p.start_time_s, p.duration_s, p.energy_J * 1e-6);
@@ -114,7 +171,28 @@ int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& o
                                    { "duration_s", json::number(p.duration_s) },
                                    { "energy_J", json::number(p.energy_J) } });
   summary["phases"] = std::move(phases);
+  if (check.checked)
+  {
+    summary["state_of_charge"] = json::number(battery.request.state_of_charge);
+    summary["p_success"] = json::number(check.p_success);
+    summary["soc_landing_mean"] = json::number(check.soc_landing_mean);
+    summary["reserve_soc"] = json::number(check.reserve_soc);
+    summary["required_probability"] = json::number(check.required_probability);
+    summary["latest_battery_arrival_s"] = json::number(check.latest_battery_arrival_s);
+  }
   std::cout << json::line(summary) << std::endl;
+  if (battery.assess)
+  {
+    std::printf("assessment %s: %s\n", uam_trajopt::toString(a.status), a.message.c_str());
+    for (std::size_t k = 0; k < a.time_to_arrival_grid_s.size(); ++k)
+      std::printf("  time to arrival %7.1f s  energy %8.3f MJ  P_success %.3f\n", a.time_to_arrival_grid_s[k],
+                  a.energy_grid_J[k] * 1e-6, a.p_success_grid[k]);
+    json::Object line = assessmentJson(a);
+    line["answer_times_s"] = std::move(answer_times);
+    line["cached_profiles"] = a.cached_profiles;
+    std::cout << json::line(line) << std::endl;
+    return a.status == uam_trajopt::AssessmentStatus::Ok ? 0 : 1;
+  }
   return res.status == uam_trajopt::PlanStatus::Optimal ? 0 : 1;
 }
 }  // namespace
@@ -129,6 +207,7 @@ int main(int argc, char** argv)
   std::vector<std::string> ipopt_options;
   bool mesh_check = false, optimize_speed = false, verbose = false;
   double warm_resolve_dt = 0.0;
+  BatteryOptions battery;
 
   CLI::App app("Plans one arrival trajectory (Ipopt). OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. "
                "The last stdout line is one JSON object; exit 0 if optimal, 1 if not, 2 on bad input.",
@@ -191,6 +270,32 @@ int main(int argc, char** argv)
   app.add_option("--warm-resolve", warm_resolve_dt, "warm re-solve with the RTA moved by this much [s]")
       ->check(cli::finiteRange(-kMaxTime_s, kMaxTime_s, "s"));
   app.add_option("--output", output, "write the trajectory CSV here");
+  auto* soc = app.add_option("--state-of-charge", battery.request.state_of_charge,
+                             "battery state of charge at the start [-]: check the trajectory against the pack")
+                  ->check(cli::finiteRange(1e-9, 1.0));
+  app.add_option("--state-of-charge-std", battery.request.state_of_charge_std, "its std [-] (0: pack default)")
+      ->check(cli::finiteRange(0.0, 0.49))
+      ->needs(soc);
+  app.add_option("--reserve", battery.request.reserve_soc, "SoC needed at the fix [-] (0: pack default)")
+      ->check(cli::finiteRange(0.0, 0.99))
+      ->needs(soc);
+  app.add_option("--required-probability", battery.request.required_probability,
+                 "P_success needed for go [-] (0: pack default)")
+      ->check(cli::finiteRange(0.0, 1.0))
+      ->needs(soc);
+  app.add_option("--seed", battery.request.seed, "Monte Carlo seed (0: default)")->needs(soc);
+  auto* assess = app.add_flag("--assess", battery.assess,
+                              "assess P_success over the feasible times to arrival (last JSON line)")
+                     ->needs(soc);
+  app.add_option("--assess-repeat", battery.assess_repeat,
+                 "answer the assessment this many times (the first plans, the others use the cache) [count]")
+      ->check(cli::integerRange(1, 100))
+      ->needs(assess)
+      ->capture_default_str();
+  app.add_option("--grid-step", battery.grid_step_s, "assessment grid step [s]")
+      ->check(cli::finiteRange(1.0, 3600.0, "s"))
+      ->needs(assess)
+      ->capture_default_str();
   const int parsed = cli::parse(app, argc, argv);
   if (parsed >= 0)
     return parsed;
@@ -223,7 +328,7 @@ int main(int argc, char** argv)
   }
   try
   {
-    return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt);
+    return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt, battery);
   }
   catch (const std::exception& e)
   {
