@@ -26,7 +26,7 @@ class TrajoptBatteryTest(unittest.TestCase):
         r.vehicle_type = "ehang184"
         r.conop = 1
         r.state_of_charge = 0.95
-        r.seed = 7
+        r.seed = 0  # the node's default seed, the one optimize_trajectory's battery check uses
         r.aircraft_id = "B1"
         for k, v in fields.items():
             setattr(r, k, v)
