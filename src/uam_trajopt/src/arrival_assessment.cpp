@@ -5,10 +5,12 @@
 #include <uam_vehicle_models/vehicle.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace uam_trajopt
 {
@@ -88,6 +90,7 @@ void ArrivalAssessorParams::validate() const
   require(std::isfinite(monte_carlo_dt_s) && monte_carlo_dt_s > 0.0 && monte_carlo_dt_s <= 1.0, "monte_carlo_dt_s",
           "in (0, 1] s", monte_carlo_dt_s);
   require(positiveFinite(max_margin_s), "max_margin_s", "positive and finite", max_margin_s);
+  require(threads >= 1 && threads <= 64, "threads", "in [1, 64]", threads);
 }
 
 /// Per-request state: the pack, the Monte Carlo parameters and the optimizer calls made.
@@ -96,7 +99,7 @@ struct ArrivalAssessor::Context
   std::shared_ptr<const um::BatteryPack> pack;
   um::FeasibilityParams feasibility;
   std::uint64_t seed = 1;
-  int optimizer_calls = 0;
+  std::atomic<int> optimizer_calls{0};
 };
 
 ArrivalAssessor::ArrivalAssessor(const TrajectoryPlanner& planner, ArrivalAssessorParams params)
@@ -370,29 +373,61 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   const double step = params_.time_rounding_s;
   const double first = std::ceil(w.earliest_s / step - 1e-9) * step;
   const double last = std::max(first, std::floor(w.latest_s / step + 1e-9) * step);
-  std::vector<Point> grid;
+  std::vector<double> times;
   for (double t = first;; t = std::min(last, roundTo(t + params_.grid_step_s, step)))
   {
-    Point p = evaluate_at(t);
-    if (grid.empty() && !std::isfinite(p.energy_J))
+    times.push_back(t);
+    if (t >= last || static_cast<int>(times.size()) >= params_.max_grid_points)
+      break;
+  }
+  std::vector<Point> grid;
+  Point earliest_point = evaluate_at(first);
+  if (!std::isfinite(earliest_point.energy_J))
+  {
+    // the earliest itself may sit on the boundary the solver cannot reach: one step later
+    const double retry = std::min(last, first + step);
+    if (retry > first)
+      earliest_point = evaluate_at(retry);
+    if (!std::isfinite(earliest_point.energy_J))
     {
-      // the earliest itself may sit on the boundary the solver cannot reach: one step later
-      const double retry = std::min(last, first + step);
-      if (retry > first)
-        p = evaluate_at(retry);
-      if (!std::isfinite(p.energy_J))
-      {
-        out.optimizer_calls = context.optimizer_calls;
-        return finish(AssessmentStatus::SolverFailed, "the optimizer failed at the earliest time to arrival (" +
-                                                          fixed(first, 1) + " s): " +
-                                                          planned(geometry, first, context)->message);
-      }
+      out.optimizer_calls = context.optimizer_calls;
+      return finish(AssessmentStatus::SolverFailed, "the optimizer failed at the earliest time to arrival (" +
+                                                        fixed(first, 1) + " s): " +
+                                                        planned(geometry, first, context)->message);
     }
-    grid.push_back(p);
-    if (t >= last || static_cast<int>(grid.size()) >= params_.max_grid_points)
-      break;
-    if (params_.stop_at_zero_probability && p.p_success <= 0.0 && std::isfinite(p.energy_J))
-      break;
+  }
+  grid.push_back(earliest_point);
+  // the rest in batches of `threads` points; the grid ends at its first point without a surviving sample
+  bool stopped = params_.stop_at_zero_probability && earliest_point.p_success <= 0.0;
+  for (std::size_t next = 1; next < times.size() && !stopped;)
+  {
+    const std::size_t count = std::min<std::size_t>(params_.threads, times.size() - next);
+    std::vector<Point> batch(count);
+    std::vector<std::string> errors(count);
+    auto work = [&](std::size_t k) {
+      try
+      {
+        batch[k] = evaluate_at(times[next + k]);
+      }
+      catch (const std::exception& e)
+      {
+        errors[k] = e.what();
+      }
+    };
+    std::vector<std::thread> workers;
+    for (std::size_t k = 1; k < count; ++k)
+      workers.emplace_back(work, k);
+    work(0);
+    for (auto& w : workers)
+      w.join();
+    for (std::size_t k = 0; k < count && !stopped; ++k)
+    {
+      if (!errors[k].empty())
+        throw std::runtime_error(errors[k]);
+      grid.push_back(batch[k]);
+      stopped = params_.stop_at_zero_probability && batch[k].p_success <= 0.0 && std::isfinite(batch[k].energy_J);
+    }
+    next += count;
   }
   for (const Point& p : grid)
   {

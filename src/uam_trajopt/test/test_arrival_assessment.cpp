@@ -142,6 +142,21 @@ TEST(ArrivalAssessment, CacheHitGivesIdenticalNumbersWithoutTheOptimizer)
   EXPECT_EQ(other.p_success_grid, cold.p_success_grid);
 }
 
+TEST(ArrivalAssessment, TwoThreadsGiveTheSameAnswer)
+{
+  ut::ArrivalAssessorParams p = shared().assessor->params();
+  p.threads = 2;
+  const ut::ArrivalAssessor parallel(shared().planner, p);
+  const ut::ArrivalAssessment& one = fullPack();
+  const ut::ArrivalAssessment two = parallel.assess(ehangRequest(0.95));
+  ASSERT_EQ(two.status, ut::AssessmentStatus::Ok) << two.message;
+  EXPECT_EQ(two.time_to_arrival_grid_s, one.time_to_arrival_grid_s);
+  EXPECT_EQ(two.energy_grid_J, one.energy_grid_J);
+  EXPECT_EQ(two.p_success_grid, one.p_success_grid);
+  EXPECT_EQ(two.latest_battery_arrival_s, one.latest_battery_arrival_s);
+  EXPECT_EQ(two.p_success, one.p_success);
+}
+
 TEST(ArrivalAssessment, LowChargeAtALongRtaIsHold)
 {
   const ut::ArrivalAssessment a = shared().assessor->assess(ehangRequest(0.3, 1800.0));
@@ -284,6 +299,9 @@ TEST(ArrivalAssessment, ParametersAreValidatedNamingTheField)
   p = {};
   p.max_cached_trajectories = 0;
   expectBad(p, "max_cached_trajectories");
+  p = {};
+  p.threads = 0;
+  expectBad(p, "threads");
 }
 
 }  // namespace

@@ -52,6 +52,8 @@ struct ArrivalAssessorParams
   std::uint64_t default_seed = 1;     ///< Monte Carlo seed when a request gives 0 [-]
   double monte_carlo_dt_s = 1.0;      ///< Euler step of the Monte Carlo, (0, 1] s
   double max_margin_s = 3600.0;       ///< the hover-margin search stops here [s], > 0
+  /// Grid points planned and assessed at once (one thread each, started per request) [-], in [1, 64].
+  int threads = 1;
 
   /// @throws std::invalid_argument naming the first bad field.
   void validate() const;

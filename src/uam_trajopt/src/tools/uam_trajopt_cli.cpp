@@ -5,7 +5,7 @@
 //               [--linear-solver multifrontal|mumps]
 //   [--mission] [--optimize-speed] [--max-refinements N] [--refine-split F]
 //   battery: [--state-of-charge S [--state-of-charge-std S] [--reserve SOC] [--required-probability P]
-//             [--seed N] [--assess [--grid-step S]]]
+//             [--seed N] [--assess [--grid-step S] [--assess-repeat N] [--assess-threads N]]]
 // OUT.csv: t,x,h,vx,vh,theta,thrust,power,phase. Last stdout line: one JSON object. Exit 0 optimal,
 // 1 not optimal, 2 bad input (one line on stderr). --state-of-charge checks the trajectory against the
 // vehicle's pack (README "Battery in the optimizer"); --assess adds the assessment over the feasible times
@@ -40,6 +40,7 @@ struct BatteryOptions
   uam_trajopt::AssessmentRequest request;  ///< battery fields (the trajectory is filled in by run())
   bool assess = false;
   int assess_repeat = 1;  ///< answers in a row (the first plans, the others use the cache)
+  int threads = uam_trajopt::ArrivalAssessorParams().threads;
   double grid_step_s = uam_trajopt::ArrivalAssessorParams().grid_step_s;
 };
 
@@ -84,6 +85,7 @@ int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& o
     req.cruise_speed_mps = optimal_speed;
   uam_trajopt::ArrivalAssessorParams assessor_params;
   assessor_params.grid_step_s = battery.grid_step_s;
+  assessor_params.threads = battery.threads;
   const uam_trajopt::ArrivalAssessor assessor(planner, assessor_params);
   battery.request.trajectory = req;
   // the assessment first: its first answer starts from an empty profile cache
@@ -290,6 +292,10 @@ int main(int argc, char** argv)
   app.add_option("--assess-repeat", battery.assess_repeat,
                  "answer the assessment this many times (the first plans, the others use the cache) [count]")
       ->check(cli::integerRange(1, 100))
+      ->needs(assess)
+      ->capture_default_str();
+  app.add_option("--assess-threads", battery.threads, "grid points planned and assessed at once [count]")
+      ->check(cli::integerRange(1, 64))
       ->needs(assess)
       ->capture_default_str();
   app.add_option("--grid-step", battery.grid_step_s, "assessment grid step [s]")
