@@ -398,7 +398,9 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   }
   grid.push_back(earliest_point);
   // the rest in batches of `threads` points; the grid ends at its first point without a surviving sample
-  bool stopped = params_.stop_at_zero_probability && earliest_point.p_success <= 0.0;
+  // Stop only past the energy minimum: from the earliest (faster than nominal: CONOP 0 and 3 cruise faster)
+  // the energy first falls, and P_success may rise, until the nominal time.
+  bool stopped = false;
   for (std::size_t next = 1; next < times.size() && !stopped;)
   {
     const std::size_t count = std::min<std::size_t>(params_.threads, times.size() - next);
@@ -424,8 +426,10 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
     {
       if (!errors[k].empty())
         throw std::runtime_error(errors[k]);
+      const Point& before = grid.back();
+      stopped = params_.stop_at_zero_probability && batch[k].p_success <= 0.0 && std::isfinite(batch[k].energy_J) &&
+                std::isfinite(before.energy_J) && batch[k].energy_J > before.energy_J;
       grid.push_back(batch[k]);
-      stopped = params_.stop_at_zero_probability && batch[k].p_success <= 0.0 && std::isfinite(batch[k].energy_J);
     }
     next += count;
   }
@@ -436,22 +440,26 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
     out.p_success_grid.push_back(p.p_success);
   }
 
-  // Latest battery arrival: the first grid point below the required probability brackets it with the one
-  // before; bisection with re-planning on multiples of time_rounding_s down to latest_tolerance_s.
-  std::size_t first_hold = 0;
-  while (first_hold < grid.size() && grid[first_hold].p_success >= required)
-    ++first_hold;
-  if (first_hold == 0)
+  // Latest battery arrival: the last grid point with P_success >= required brackets it with the next one;
+  // bisection with re-planning on multiples of time_rounding_s down to latest_tolerance_s.
+  std::size_t go_points = 0, last_go = 0;
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    if (grid[k].p_success >= required)
+    {
+      ++go_points;
+      last_go = k;
+    }
+  if (go_points == 0)
   {
     out.latest_battery_arrival_s = std::numeric_limits<double>::quiet_NaN();
   }
-  else if (first_hold == grid.size())
+  else if (last_go + 1 == grid.size())
   {
     out.latest_battery_arrival_s = grid.back().t_s;  // go up to the end of the grid
   }
   else
   {
-    double go_s = grid[first_hold - 1].t_s, hold_s = grid[first_hold].t_s;
+    double go_s = grid[last_go].t_s, hold_s = grid[last_go + 1].t_s;
     const double tolerance = std::max(params_.latest_tolerance_s, step);
     while (hold_s - go_s > tolerance)
     {
@@ -461,6 +469,14 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
       (evaluate_at(mid).p_success >= required ? go_s : hold_s) = mid;
     }
     out.latest_battery_arrival_s = go_s;
+  }
+  std::string first_go_note;
+  if (go_points > 0 && grid.front().p_success < required)
+  {
+    std::size_t first_go = 0;
+    while (grid[first_go].p_success < required)
+      ++first_go;
+    first_go_note = "; hold before " + fixed(grid[first_go].t_s, 1) + " s (faster than nominal costs more energy)";
   }
 
   // go / margin / SoC at the requested time (at the earliest when none)
@@ -499,14 +515,19 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   }
   out.optimizer_calls = context.optimizer_calls;
   out.cached_profiles = context.optimizer_calls == 0;
-  if (first_hold == 0)
+  if (go_points == 0)
+  {
+    double best = 0.0;
+    for (const Point& p : grid)
+      best = std::max(best, p.p_success);
     return finish(AssessmentStatus::NoFeasibleArrival,
-                  "P_success " + fixed(grid.front().p_success, 3) + " < required " + fixed(required, 3) +
-                      " already at the earliest time to arrival " + fixed(grid.front().t_s, 1) + " s (reserve SoC " +
+                  "P_success below the required " + fixed(required, 3) + " at every time to arrival from " +
+                      fixed(grid.front().t_s, 1) + " s (at most " + fixed(best, 3) + ", reserve SoC " +
                       fixed(out.reserve_soc, 2) + ")" + note);
+  }
   return finish(AssessmentStatus::Ok, "latest battery arrival " + fixed(out.latest_battery_arrival_s, 1) +
                                           " s (P_success >= " + fixed(required, 3) + ", reserve SoC " +
-                                          fixed(out.reserve_soc, 2) + ")" + note);
+                                          fixed(out.reserve_soc, 2) + ")" + first_go_note + note);
 }
 
 BatteryCheck ArrivalAssessor::checkPlanned(const AssessmentRequest& request, const TrajectoryResult& result) const

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -95,9 +96,9 @@ TEST(ArrivalAssessment, LatestBatteryArrivalLiesBetweenTheLastGoAndTheFirstHold)
   const ut::ArrivalAssessment& a = fullPack();
   ASSERT_EQ(a.status, ut::AssessmentStatus::Ok) << a.message;
   const double required = a.required_probability;
-  std::size_t first_hold = 0;
-  while (first_hold < a.p_success_grid.size() && a.p_success_grid[first_hold] >= required)
-    ++first_hold;
+  std::size_t first_hold = a.p_success_grid.size();  // the first hold after the last go
+  while (first_hold > 0 && a.p_success_grid[first_hold - 1] < required)
+    --first_hold;
   ASSERT_GT(first_hold, 0u);
   ASSERT_LT(first_hold, a.p_success_grid.size());
   const double last_go = a.time_to_arrival_grid_s[first_hold - 1], hold = a.time_to_arrival_grid_s[first_hold];
@@ -140,6 +141,32 @@ TEST(ArrivalAssessment, CacheHitGivesIdenticalNumbersWithoutTheOptimizer)
   const ut::ArrivalAssessment other = shared().assessor->assess(nearby);
   EXPECT_EQ(other.optimizer_calls, 0);
   EXPECT_EQ(other.p_success_grid, cold.p_success_grid);
+}
+
+// CONOP 3 (cruise absorbs the delay): its earliest arrival cruises faster than nominal and costs more energy,
+// so P_success rises up to the energy minimum and does not rise after it; a hold at the earliest is no
+// NO_FEASIBLE_ARRIVAL when a later time is a go.
+TEST(ArrivalAssessment, Conop3RisesToTheEnergyMinimumThenFalls)
+{
+  ut::AssessmentRequest r = ehangRequest(0.95);
+  r.trajectory.conop = 3;
+  const ut::ArrivalAssessment a = shared().assessor->assess(r);
+  ASSERT_EQ(a.status, ut::AssessmentStatus::Ok) << a.message;
+  const auto& e = a.energy_grid_J;
+  const auto& p = a.p_success_grid;
+  ASSERT_GE(e.size(), 4u);
+  const std::size_t minimum = std::min_element(e.begin(), e.end()) - e.begin();
+  ASSERT_GT(minimum, 0u);  // the energy falls from the earliest first
+  EXPECT_LT(p.front(), a.required_probability);
+  EXPECT_FALSE(a.go);  // evaluated at the earliest
+  EXPECT_GE(p[minimum], a.required_probability);
+  for (std::size_t k = minimum + 1; k < p.size(); ++k)
+  {
+    EXPECT_GT(e[k], e[k - 1]);
+    EXPECT_LE(p[k], p[k - 1]) << a.time_to_arrival_grid_s[k];
+  }
+  EXPECT_GE(a.latest_battery_arrival_s, a.time_to_arrival_grid_s[minimum]);
+  EXPECT_NE(a.message.find("hold before"), std::string::npos) << a.message;
 }
 
 TEST(ArrivalAssessment, TwoThreadsGiveTheSameAnswer)

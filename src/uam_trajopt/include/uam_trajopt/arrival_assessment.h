@@ -39,9 +39,9 @@ struct ArrivalAssessorParams
 {
   double grid_step_s = 60.0;          ///< spacing of the time-to-arrival grid [s], > 0
   double latest_tolerance_s = 5.0;    ///< bisection stops when the go/hold bracket is this narrow [s], > 0
-  /// The grid ends at its first point where no Monte Carlo sample succeeds (P_success = 0): for the
-  /// multirotor CONOPs more delay costs more energy, so later points cannot succeed either. false: the grid
-  /// runs to the latest feasible arrival.
+  /// The grid ends at its first point past the energy minimum (energy above the previous point's) where no
+  /// Monte Carlo sample succeeds (P_success = 0): from there more delay costs more energy for the multirotor
+  /// CONOPs, so later points cannot succeed either. false: the grid runs to the latest feasible arrival.
   bool stop_at_zero_probability = true;
   int max_grid_points = 200;          ///< the grid holds at most this many points [-], >= 2
   double distance_rounding_m = 10.0;  ///< start distance rounded to this for planning and the cache [m], > 0
