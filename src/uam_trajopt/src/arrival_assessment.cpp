@@ -100,6 +100,7 @@ struct ArrivalAssessor::Context
   um::FeasibilityParams feasibility;
   std::uint64_t seed = 1;
   std::atomic<int> optimizer_calls{0};
+  std::atomic<int> monte_carlo_runs{0};
 };
 
 ArrivalAssessor::ArrivalAssessor(const TrajectoryPlanner& planner, ArrivalAssessorParams params)
@@ -366,6 +367,7 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
       return Point{t_s, std::numeric_limits<double>::quiet_NaN(), 0.0};
     const um::FeasibilityResult f =
         um::assessFeasibility(*context.pack, profile->load, context.feasibility, context.seed, grid_options);
+    ++context.monte_carlo_runs;
     return Point{t_s, profile->energy_J, f.p_success};
   };
 
@@ -501,6 +503,7 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
         options.max_margin_s = params_.max_margin_s;
         const um::FeasibilityResult f =
             um::assessFeasibility(*context.pack, profile->load, context.feasibility, context.seed, options);
+        ++context.monte_carlo_runs;
         out.p_success = f.p_success;
         out.go = f.go;
         out.margin_s = f.margin_s;
@@ -514,6 +517,7 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
     }
   }
   out.optimizer_calls = context.optimizer_calls;
+  out.monte_carlo_runs = context.monte_carlo_runs;
   out.cached_profiles = context.optimizer_calls == 0;
   if (go_points == 0)
   {

@@ -93,6 +93,7 @@ struct ArrivalAssessment
   double solve_time_s = 0.0;      ///< wall clock of the answer [s]
   bool cached_profiles = false;   ///< every trajectory came from the cache (no optimizer call)
   int optimizer_calls = 0;        ///< planner calls this answer made [-]
+  int monte_carlo_runs = 0;       ///< feasibility assessments this answer ran (grid, bisection, evaluation) [-]
 };
 
 /// Battery outcome of one planned trajectory (the OptimizeTrajectory check).

@@ -64,6 +64,7 @@ uam_vehicle_models::json::Object assessmentJson(const uam_trajopt::ArrivalAssess
   o["required_probability"] = json::number(a.required_probability);
   o["solve_time_s"] = json::number(a.solve_time_s);
   o["optimizer_calls"] = a.optimizer_calls;
+  o["monte_carlo_runs"] = a.monte_carlo_runs;
   json::Object grid = json::Object::array();
   for (std::size_t k = 0; k < a.time_to_arrival_grid_s.size(); ++k)
     grid.push_back(json::Object{ { "time_to_arrival_s", json::number(a.time_to_arrival_grid_s[k]) },
