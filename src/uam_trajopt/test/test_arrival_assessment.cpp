@@ -9,8 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "ehang_request.h"
 
@@ -292,6 +295,32 @@ TEST(ArrivalAssessment, BadInputsAreRejectedNamingTheField)
   ut::TrajectoryResult optimal;
   optimal.status = ut::PlanStatus::Optimal;
   EXPECT_THROW(shared().assessor->checkPlanned(ehangRequest(1.2), optimal), std::invalid_argument);
+}
+
+TEST(ArrivalAssessment, AVehicleWithoutAPackIsNoPack)
+{
+  // a config directory whose EHang file has neither the pack_ nor the cell_ keys
+  const std::string dir = ::testing::TempDir() + "/uam_no_pack_config";
+  std::filesystem::create_directories(dir + "/vehicles");
+  {
+    std::ifstream in(uam_vehicle_models::defaultConfigDir() + "/vehicles/ehang184.yaml");
+    std::ofstream out(dir + "/vehicles/ehang184.yaml");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("pack_", 0) != 0 && line.rfind("cell_", 0) != 0)
+        out << line << '\n';
+  }
+  ut::PlannerOptions options;
+  options.config_dir = dir;
+  const ut::TrajectoryPlanner planner(options);
+  const ut::ArrivalAssessor assessor(planner);
+  const ut::ArrivalAssessment a = assessor.assess(ehangRequest(0.9));
+  EXPECT_EQ(a.status, ut::AssessmentStatus::NoPack) << a.message;
+  EXPECT_NE(a.message.find("pack_"), std::string::npos) << a.message;
+  EXPECT_EQ(a.optimizer_calls, 0);
+  ut::TrajectoryResult optimal;
+  optimal.status = ut::PlanStatus::Optimal;
+  EXPECT_THROW(assessor.checkPlanned(ehangRequest(0.9), optimal), std::invalid_argument);
 }
 
 TEST(ArrivalAssessment, ParametersAreValidatedNamingTheField)
