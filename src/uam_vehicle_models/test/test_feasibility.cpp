@@ -140,8 +140,11 @@ TEST(Feasibility, ClearGoAndClearHold) {
 }
 
 // The EHang 184 default mission (20 km cruise at 27.78 m/s, then the 500 -> 5 m descent at hover power) on its
-// 97s19p pack: the decision and the SoC at landing are consistent with the single nominal-pack run. The pack
-// draws about 2.8C, far above the default cell's calibrated 1-4 A, so the mission is a hold (docs/battery.md).
+// 97s19p power-cell pack (docs/battery.md "Power-cell packs"): the decision and the SoC at landing are
+// consistent with the single nominal-pack run. The nominal pack stays above V_EOD and lands just above the
+// 20 % reserve; its SoC drop is the mission's battery energy over the nominal energy within 0.05 (the cell
+// voltage is not the nominal 3.7 V throughout); with the spread of the initial charge, capacity, resistance
+// and power fewer than 95 % of the samples keep the reserve, so the mission is a hold.
 TEST(Feasibility, EhangDefaultMission) {
   const uvm::VehicleConfig config = uvm_test::loadTestVehicle("ehang184");
   ASSERT_TRUE(config.pack.has_value());
@@ -165,5 +168,10 @@ TEST(Feasibility, EhangDefaultMission) {
   EXPECT_LE(r.soc_p05, r.soc_mean);
   EXPECT_EQ(r.go, r.p_success >= 0.95);
   EXPECT_FALSE(r.go);
-  EXPECT_TRUE(nominal.below_eod);
+  EXPECT_FALSE(nominal.below_eod);
+  EXPECT_GT(nominal.soc_end, config.pack->feasibility.reserve_soc);
+  const double battery_energy_J =
+      (mission.value[0] * cruise_s + mission.value[1] * descent_s) / config.pack->drivetrain_efficiency;
+  EXPECT_NEAR(nominal.soc_end, config.pack->feasibility.initial_charge_mean - battery_energy_J / pack.nominalEnergy_J(),
+              0.05);
 }
