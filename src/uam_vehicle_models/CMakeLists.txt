@@ -26,6 +26,7 @@ add_library(uam_vehicle_models
   src/vehicle.cpp
   src/battery.cpp
   src/cell_model.cpp
+  src/electrochem_kernel.cpp
   src/battery_pack.cpp
   src/feasibility.cpp
   src/text_input.cpp
@@ -72,6 +73,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_ros_loader.cpp
     test/test_battery.cpp
     test/test_cell_model.cpp
+    test/test_electrochem_kernel.cpp
     test/test_feasibility.cpp
     test/test_battery_cli.cpp
     test/test_yaml_util.cpp

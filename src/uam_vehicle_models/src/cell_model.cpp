@@ -1,8 +1,9 @@
-// Cell models (docs/battery.md): one set of dynamics per model, written once for a scalar (one cell)
-// and for Eigen arrays (many cells advancing together).
+// Cell models (docs/battery.md): one set of dynamics per model, written once for one cell and for many
+// cells advancing together (the electrochemistry cell through the SIMD kernels of electrochem_kernel.cpp).
 #include <uam_vehicle_models/cell_model.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,9 +12,22 @@
 
 #include <uam_vehicle_models/battery.h>
 
+#include "electrochem_kernel.h"
 #include "model_util.h"
 
 namespace uam_vehicle_models {
+namespace detail {
+namespace {
+namespace scalar {  // the electrochemistry equations for one cell, with the C library's sqrt, log and pow
+inline double sqrtOf(double x) { return std::sqrt(x); }
+inline double logOf(double x) { return std::log(x); }
+inline double powOf(double x, double exponent) { return exponent == 0.5 ? std::sqrt(x) : std::pow(x, exponent); }
+inline double loadOf(const double* p) { return *p; }
+inline void storeOf(double* p, double x) { *p = x; }
+#include "electrochem_equations.inc"
+}  // namespace scalar
+}  // namespace
+}  // namespace detail
 
 using detail::require;
 using detail::requireNonNegative;
@@ -22,30 +36,10 @@ using Eigen::ArrayXd;
 
 namespace {
 
-// ---- elementwise math for double and Eigen arrays (dynamic, or fixed-size chunks) ----
+// ---- elementwise helpers for double and Eigen arrays (rest states, SoC, the resistance cell) ----
 template <class D>
 using Plain = typename D::PlainObject;
 
-inline double sqrtOf(double x) { return std::sqrt(x); }
-template <class D>
-Plain<D> sqrtOf(const Eigen::ArrayBase<D>& x) { return x.sqrt(); }
-inline double logOf(double x) { return std::log(x); }
-template <class D>
-Plain<D> logOf(const Eigen::ArrayBase<D>& x) { return x.log(); }
-// asinh(x) = sign(x) ln(|x| + sqrt(x^2 + 1)), the same formula for scalars and arrays (Eigen's array asinh
-// is not vectorized).
-inline double asinhOf(double x) { return std::copysign(std::log(std::fabs(x) + std::sqrt(x * x + 1.0)), x); }
-template <class D>
-Plain<D> asinhOf(const Eigen::ArrayBase<D>& x) {
-  const Plain<D> magnitude = (x.abs() + (x.square() + 1.0).sqrt()).log();
-  return (x < 0.0).select(-magnitude, magnitude);
-}
-inline double powOf(double x, double e) { return e == 0.5 ? std::sqrt(x) : std::pow(x, e); }
-template <class D>
-Plain<D> powOf(const Eigen::ArrayBase<D>& x, double e) { return e == 0.5 ? Plain<D>(x.sqrt()) : Plain<D>(x.pow(e)); }
-inline double absOf(double x) { return std::fabs(x); }
-template <class D>
-Plain<D> absOf(const Eigen::ArrayBase<D>& x) { return x.abs(); }
 inline void clampNonNegative(double& x) { x = std::max(x, 0.0); }
 template <class D>
 void clampNonNegative(Eigen::ArrayBase<D>& x) { x.derived() = x.max(0.0); }
@@ -55,7 +49,6 @@ Plain<D> minOf(const Eigen::ArrayBase<D>& a, const Eigen::ArrayBase<D>& b) { ret
 inline double clip01(double x) { return std::clamp(x, 0.0, 1.0); }
 template <class D>
 Plain<D> clip01(const Eigen::ArrayBase<D>& x) { return x.max(0.0).min(1.0); }
-inline double openCircuitOf(double charge_fraction) { return cellOpenCircuitVoltage(charge_fraction); }
 template <class D>
 Plain<D> openCircuitOf(const Eigen::ArrayBase<D>& charge_fraction) {
   return charge_fraction.unaryExpr([](double c) { return cellOpenCircuitVoltage(c); });
@@ -64,31 +57,18 @@ inline double filled(double value, const double&) { return value; }
 template <class D>
 Plain<D> filled(double value, const Eigen::ArrayBase<D>& like) { return Plain<D>::Constant(like.size(), value); }
 
-/// Element type of a state container (std::vector or std::array of double or arrays).
-template <class State>
-using ElementOf = std::decay_t<decltype(std::declval<State&>()[0])>;
-
-/// Cells per chunk of a batch step: fixed-size arrays without heap temporaries.
-constexpr int kChunk = 16;
-using Chunk = Eigen::Array<double, kChunk, 1>;
-
 constexpr double kGasConstant = 8.3144621;  // R [J/(mol K)]
 constexpr double kFaraday = 96487.0;        // F [C/mol]
 
-/// Lumped electrochemistry cell (Daigle & Kulkarni 2013; ageing: Daigle & Kulkarni 2016).
+/// Lumped electrochemistry cell (Daigle & Kulkarni 2013; ageing: Daigle & Kulkarni 2016). The equations are
+/// electrochem_equations.inc: here for one cell, in electrochem_kernel.cpp for SIMD lanes of cells.
 class ElectrochemDynamics {
  public:
-  enum Index { qnB, qnS, qpB, qpS, Vo, Vsn, Vsp, tb, qMobile, tDiffusion, Ro, kCount };
+  static constexpr int kCount = detail::kElectrochemStates;
   static constexpr const char* kKind = "electrochem";
 
   explicit ElectrochemDynamics(const ElectrochemCellParams& p)
-      : p_(p), rk_p_(redlichKisterPolynomial(p.A_p)), rk_n_(redlichKisterPolynomial(p.A_n)) {
-    validateElectrochemCellParams(p_);
-    const double vol_s = p_.VolS_fraction * p_.Vol_m3;
-    inv_vol_s_ = 1.0 / vol_s;
-    inv_vol_b_ = 1.0 / (p_.Vol_m3 - vol_s);
-    surface_share_ = p_.VolS_fraction / (p_.x_nMax - p_.x_nMin);
-  }
+      : p_(p), c_(detail::electrochemConstants(p)), simd_(detail::fastestSimdPath()) {}
 
   static std::vector<std::string> names() {
     return {"q_nB_C", "q_nS_C", "q_pB_C", "q_pS_C", "V_o_V", "V_sn_V", "V_sp_V", "t_b_K",
@@ -100,6 +80,7 @@ class ElectrochemDynamics {
 
   template <class T>
   void rest(std::vector<T>& s, const T& charge_fraction, const T& capacity_scale, const T& resistance_scale) const {
+    using namespace detail;
     s.assign(kCount, T());
     s[qMobile] = p_.q_Mobile_C * capacity_scale;
     const T q_max = s[qMobile] / (p_.x_nMax - p_.x_nMin);
@@ -117,65 +98,32 @@ class ElectrochemDynamics {
     s[Ro] = p_.R_o_ohm * resistance_scale;
   }
 
-  template <class State, class T = ElementOf<State>>
-  T voltage(const State& s) const {
-    const T inv_q_surface_max = 1.0 / (s[qMobile] * surface_share_);
-    const T x_n = s[qnS] * inv_q_surface_max;
-    const T x_p = s[qpS] * inv_q_surface_max;
-    const T thermal = s[tb] * (kGasConstant / kFaraday);
-    // V_ep - V_en with the two Nernst terms in one logarithm: ln((1 - x_p) x_n / (x_p (1 - x_n))).
-    const T nernst = thermal * logOf(T(((1.0 - x_p) * x_n) / (x_p * (1.0 - x_n))));
-    return (p_.U0_p_V - p_.U0_n_V) + nernst + horner(rk_p_, T(2.0 * x_p - 1.0)) - horner(rk_n_, T(2.0 * x_n - 1.0)) -
-           s[Vo] - s[Vsn] - s[Vsp];
+  double voltage(const CellState& s) const { return detail::scalar::electrochemVoltage(c_, s.data()); }
+  void voltages(const CellStateBatch& s, ArrayXd& v) const {
+    std::array<const double*, kCount> arrays;
+    for (int j = 0; j < kCount; ++j) arrays[j] = s[j].data();
+    detail::electrochemVoltageBatch(c_, arrays.data(), v.data(), v.size(), simd_);
   }
 
   template <class T>
   T stateOfCharge(const std::vector<T>& s, const T& v) const {
-    const T q_n_max = s[qMobile] * (p_.x_nMax / (p_.x_nMax - p_.x_nMin));
-    return clip01(minOf(T((s[qnS] + s[qnB]) / q_n_max), T((v - p_.V_EOD_V) / p_.V_dropoff_V)));
+    const T q_n_max = s[detail::qMobile] * (p_.x_nMax / (p_.x_nMax - p_.x_nMin));
+    return clip01(minOf(T((s[detail::qnS] + s[detail::qnB]) / q_n_max), T((v - p_.V_EOD_V) / p_.V_dropoff_V)));
   }
 
   template <class T>
   T endOfLife(const std::vector<T>& s) const {
-    return clip01(T((s[qMobile] - p_.q_Mobile_EOL_C) / (p_.q_Mobile_C - p_.q_Mobile_EOL_C)));
+    return clip01(T((s[detail::qMobile] - p_.q_Mobile_EOL_C) / (p_.q_Mobile_C - p_.q_Mobile_EOL_C)));
   }
 
-  template <class State, class T = ElementOf<State>>
-  void step(State& s, const T& i, double dt) const {
-    const T inv_t_diffusion = 1.0 / s[tDiffusion];
-    const T qdot_n = (s[qnB] * inv_vol_b_ - s[qnS] * inv_vol_s_) * inv_t_diffusion;
-    const T qdot_p = (s[qpB] * inv_vol_b_ - s[qpS] * inv_vol_s_) * inv_t_diffusion;
-    const T inv_q_surface_max = 1.0 / (s[qMobile] * surface_share_);
-    const T x_n = s[qnS] * inv_q_surface_max;
-    const T x_p = s[qpS] * inv_q_surface_max;
-    const T v_part = s[tb] * (kGasConstant / (kFaraday * p_.alpha));
-    const T j_n0 = p_.k_n * powOf(T((1.0 - x_n) * x_n), p_.alpha);
-    const T j_p0 = p_.k_p * powOf(T((1.0 - x_p) * x_p), p_.alpha);
-    const T d_vsn = (v_part * asinhOf(T(i / ((2.0 * p_.S_n_m2) * j_n0))) - s[Vsn]) * (1.0 / p_.t_sn_s);
-    const T d_vsp = (v_part * asinhOf(T(i / ((2.0 * p_.S_p_m2) * j_p0))) - s[Vsp]) * (1.0 / p_.t_sp_s);
-    const T d_vo = (i * s[Ro] - s[Vo]) * (1.0 / p_.t_o_s);
-    const T d_tb = (s[Vo] + s[Vsn] + s[Vsp]) * i * (1.0 / p_.m_C) + (p_.t_b0_K - s[tb]) * (1.0 / p_.tau_s);
-
-    s[qnB] -= dt * qdot_n;
-    s[qnS] += dt * (qdot_n - i);
-    s[qpB] -= dt * qdot_p;
-    s[qpS] += dt * (qdot_p + i);
-    s[Vo] += dt * d_vo;
-    s[Vsn] += dt * d_vsn;
-    s[Vsp] += dt * d_vsp;
-    s[tb] += dt * d_tb;
-    if (p_.aging) {
-      const T throughput = dt * absOf(i);
-      s[qMobile] += p_.w_q * throughput;
-      s[tDiffusion] += p_.w_d * throughput;
-      s[Ro] += p_.w_r * throughput;
-      for (int k : {qMobile, tDiffusion, Ro}) clampNonNegative(s[k]);
-    }
-    for (int k : {qnB, qnS, qpB, qpS, tb}) clampNonNegative(s[k]);
+  void step(CellState& s, double i, double dt) const { detail::scalar::electrochemStep(c_, s.data(), i, dt); }
+  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const {
+    std::array<double*, kCount> arrays;
+    for (int j = 0; j < kCount; ++j) arrays[j] = s[j].data();
+    detail::electrochemStepBatch(c_, arrays.data(), i.data(), dt, i.size(), simd_);
   }
 
- private:
-  /// Coefficients b_m (m = 0..13, of y^m, y = 2x - 1) of the Redlich-Kister expansion
+ /// Coefficients b_m (m = 0..13, of y^m, y = 2x - 1) of the Redlich-Kister expansion
   /// RK(A, x) = sum_k (A_k / F) [(2x - 1)^(k+1) - 2 x k (1 - x) (2x - 1)^(k-1)]: with x (1 - x) = (1 - y^2) / 4,
   /// term k is c_k [(1 + k/2) y^(k+1) - (k/2) y^(k-1)], c_k = A_k / F (term 0: c_0 y).
   static std::array<double, 14> redlichKisterPolynomial(const std::array<double, 13>& a) {
@@ -188,19 +136,17 @@ class ElectrochemDynamics {
     }
     return b;
   }
-  /// sum_m b_m y^m (Horner, from the highest non-zero coefficient).
-  template <class T>
-  static T horner(const std::array<double, 14>& b, const T& y) {
+  /// Highest non-zero coefficient (0 for the zero polynomial).
+  static int degree(const std::array<double, 14>& b) {
     int top = 13;
     while (top > 0 && b[top] == 0.0) --top;
-    T sum = filled(b[top], y);
-    for (int m = top - 1; m >= 0; --m) sum = sum * y + b[m];
-    return sum;
+    return top;
   }
 
+ private:
   ElectrochemCellParams p_;
-  std::array<double, 14> rk_p_, rk_n_;          // Redlich-Kister polynomials in y = 2x - 1
-  double inv_vol_s_, inv_vol_b_, surface_share_;  // 1 / Vol_S, 1 / Vol_B, VolS_fraction / (x_nMax - x_nMin)
+  detail::ElectrochemConstants c_;
+  detail::SimdPath simd_;  // batch kernel: AVX2 + FMA when the CPU has them, else SSE2
 };
 
 /// Resistance cell: v = OCV(charge fraction) - i R, the drop i R held from the last step.
@@ -224,10 +170,8 @@ class ResistanceDynamics {
     s[capacity] = (p_.capacity_Ah * 3600.0) * capacity_scale;
     s[resistance] = p_.resistance_ohm * resistance_scale;
   }
-  template <class State, class T = ElementOf<State>>
-  T voltage(const State& s) const {
-    return openCircuitOf(s[charge]) - s[drop];
-  }
+  double voltage(const CellState& s) const { return cellOpenCircuitVoltage(s[charge]) - s[drop]; }
+  void voltages(const CellStateBatch& s, ArrayXd& v) const { v = openCircuitOf(s[charge]) - s[drop]; }
   template <class T>
   T stateOfCharge(const std::vector<T>& s, const T& v) const {
     return clip01(minOf(s[charge], T((v - p_.V_EOD_V) / p_.V_dropoff_V)));
@@ -236,12 +180,13 @@ class ResistanceDynamics {
   T endOfLife(const std::vector<T>& s) const {
     return filled(1.0, s[charge]);
   }
-  template <class State, class T = ElementOf<State>>
-  void step(State& s, const T& i, double dt) const {
+  template <class T>
+  void step(std::vector<T>& s, const T& i, double dt) const {
     s[charge] -= dt * i / s[capacity];
     s[drop] = i * s[resistance];
     clampNonNegative(s[charge]);
   }
+  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const { step(s, i, dt); }
 
  private:
   ResistanceCellParams p_;
@@ -270,7 +215,7 @@ class DynamicsCellModel final : public CellModel {
   double temperature_K(const CellState& s) const override {
     checked(s);
     if constexpr (std::is_same_v<Dynamics, ElectrochemDynamics>) {
-      return s[ElectrochemDynamics::tb];
+      return s[detail::tb];
     } else {
       return std::numeric_limits<double>::quiet_NaN();
     }
@@ -287,45 +232,27 @@ class DynamicsCellModel final : public CellModel {
     return s;
   }
   ArrayXd voltages_V(const CellStateBatch& s) const override {
-    checked(s);
-    const Eigen::Index n = s[0].size();
-    ArrayXd v(n);
-    std::array<Chunk, Dynamics::kCount> chunk;
-    Eigen::Index c = 0;
-    for (; c + kChunk <= n; c += kChunk) {
-      for (int j = 0; j < Dynamics::kCount; ++j) chunk[j] = s[j].template segment<kChunk>(c);
-      v.template segment<kChunk>(c) = d_.voltage(chunk);
-    }
-    if (c < n) v.segment(c, n - c) = d_.voltage(tail(s, c));
+    ArrayXd v(checkedBatch(s));
+    d_.voltages(s, v);
     return v;
   }
   ArrayXd statesOfCharge(const CellStateBatch& s, const ArrayXd& v) const override {
-    return d_.stateOfCharge(checked(s), v);
+    if (checkedBatch(s) != v.size()) throw std::invalid_argument("statesOfCharge: as many voltages as cells needed");
+    return d_.stateOfCharge(s, v);
   }
   void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const override {
-    checked(s);
-    const Eigen::Index n = i.size();
-    if (s[0].size() != n) throw std::invalid_argument("stepBatch: as many currents as cells needed");
-    std::array<Chunk, Dynamics::kCount> chunk;
-    Eigen::Index c = 0;
-    for (; c + kChunk <= n; c += kChunk) {
-      for (int j = 0; j < Dynamics::kCount; ++j) chunk[j] = s[j].template segment<kChunk>(c);
-      d_.step(chunk, Chunk(i.template segment<kChunk>(c)), dt);
-      for (int j = 0; j < Dynamics::kCount; ++j) s[j].template segment<kChunk>(c) = chunk[j];
-    }
-    if (c < n) {
-      CellStateBatch rest = tail(s, c);
-      d_.step(rest, ArrayXd(i.segment(c, n - c)), dt);
-      for (int j = 0; j < Dynamics::kCount; ++j) s[j].segment(c, n - c) = rest[j];
-    }
+    if (checkedBatch(s) != i.size()) throw std::invalid_argument("stepBatch: as many currents as cells needed");
+    d_.stepBatch(s, i, dt);
   }
 
  private:
-  /// Cells from @p first on (the part of a batch that does not fill a chunk).
-  static CellStateBatch tail(const CellStateBatch& s, Eigen::Index first) {
-    CellStateBatch out(s.size());
-    for (std::size_t j = 0; j < s.size(); ++j) out[j] = s[j].segment(first, s[j].size() - first);
-    return out;
+  /// Number of cells of a batch whose arrays all have the same size.
+  static Eigen::Index checkedBatch(const CellStateBatch& s) {
+    checked(s);
+    for (const ArrayXd& a : s) {
+      if (a.size() != s[0].size()) throw std::invalid_argument(std::string(Dynamics::kKind) + " cell: the state arrays differ in size");
+    }
+    return s[0].size();
   }
   template <class State>
   static State& checked(State& s) {
@@ -374,6 +301,36 @@ void validateElectrochemCellParams(const ElectrochemCellParams& p) {
   detail::requireFinite("cell_w_r", p.w_r);
   require(std::isfinite(p.q_Mobile_EOL_C) && p.q_Mobile_EOL_C >= 0.0 && p.q_Mobile_EOL_C < p.q_Mobile_C,
           "cell_q_Mobile_EOL_C", "in [0, q_Mobile_C)", p.q_Mobile_EOL_C);
+}
+
+detail::ElectrochemConstants detail::electrochemConstants(const ElectrochemCellParams& p) {
+  validateElectrochemCellParams(p);
+  detail::ElectrochemConstants c;
+  const double vol_s = p.VolS_fraction * p.Vol_m3;
+  c.inv_vol_s = 1.0 / vol_s;
+  c.inv_vol_b = 1.0 / (p.Vol_m3 - vol_s);
+  c.surface_share = p.VolS_fraction / (p.x_nMax - p.x_nMin);
+  c.thermal_V_per_K = kGasConstant / kFaraday;
+  c.surface_V_per_K = kGasConstant / (kFaraday * p.alpha);
+  c.alpha = p.alpha;
+  c.asinh_n_per_A = 1.0 / (2.0 * p.S_n_m2 * p.k_n);
+  c.asinh_p_per_A = 1.0 / (2.0 * p.S_p_m2 * p.k_p);
+  c.inv_t_o = 1.0 / p.t_o_s;
+  c.inv_t_sn = 1.0 / p.t_sn_s;
+  c.inv_t_sp = 1.0 / p.t_sp_s;
+  c.heating_K_per_J = 1.0 / p.m_C;
+  c.inv_tau = 1.0 / p.tau_s;
+  c.t_b0_K = p.t_b0_K;
+  c.U0_V = p.U0_p_V - p.U0_n_V;
+  c.rk_p = ElectrochemDynamics::redlichKisterPolynomial(p.A_p);
+  c.rk_n = ElectrochemDynamics::redlichKisterPolynomial(p.A_n);
+  c.rk_p_degree = ElectrochemDynamics::degree(c.rk_p);
+  c.rk_n_degree = ElectrochemDynamics::degree(c.rk_n);
+  c.aging = p.aging;
+  c.w_q = p.w_q;
+  c.w_d = p.w_d;
+  c.w_r = p.w_r;
+  return c;
 }
 
 void validateResistanceCellParams(const ResistanceCellParams& p) {

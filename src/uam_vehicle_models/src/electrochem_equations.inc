@@ -1,0 +1,176 @@
+// Lumped electrochemistry cell equations (Daigle & Kulkarni 2013; docs/battery.md), written once for a
+// lane type V: double (one cell) or a GCC vector of doubles (SIMD lanes of cells). Included inside an
+// anonymous namespace; the includer declares, before including, for its V:
+//   V sqrtOf(V), V logOf(V), V powOf(V, double), V loadOf(const double*), void storeOf(double*, V)
+// and has included electrochem_kernel.h and <cmath>. This file includes nothing: under a "#pragma GCC target" region
+// every function defined here belongs to that region's instruction set.
+
+/// x^exponent per lane (lane types without a pow instruction).
+template <class V>
+inline V powPerLane(V x, double exponent) {
+  V out = x;
+  for (int k = 0; k < static_cast<int>(sizeof(V) / sizeof(double)); ++k) out[k] = std::pow(x[k], exponent);
+  return out;
+}
+
+template <class V>
+inline V splat(double value) {
+  return V{} + value;
+}
+
+/// max(x, 0) with std::max's NaN behaviour (a NaN stays NaN).
+template <class V>
+inline V nonNegative(V x) {
+  const V zero = splat<V>(0.0);
+  return x < zero ? zero : x;
+}
+
+template <class V>
+inline V absOf(V x) {
+  return x < splat<V>(0.0) ? -x : x;
+}
+
+/// asinh(z) = sign(z) ln(|z| + sqrt(z^2 + 1)) (odd symmetry keeps the logarithm's argument >= 1).
+template <class V>
+inline V asinhOf(V z) {
+  const V a = absOf(z);
+  const V magnitude = logOf(V(a + sqrtOf(V(a * a + 1.0))));
+  return z < splat<V>(0.0) ? -magnitude : magnitude;
+}
+
+/// sum_m b_m y^m, m = 0..degree (Horner).
+template <class V>
+inline V horner(const std::array<double, 14>& b, int degree, V y) {
+  V sum = splat<V>(b[degree]);
+  for (int m = degree - 1; m >= 0; --m) sum = sum * y + b[m];
+  return sum;
+}
+
+/// Natural logarithm of each lane (Cephes log: x = m 2^e with m in [sqrt(1/2), sqrt(2)),
+/// ln(1 + f) = f - f^2 / 2 + f^3 P(f) / Q(f), f = m - 1; e ln 2 added in two parts). U: unsigned 64-bit
+/// lanes of V's width. Zero gives -inf, +inf gives +inf, negative and NaN give NaN.
+template <class V, class U>
+inline V logLanes(V x) {
+  const V min_normal = splat<V>(0x1p-1022);
+  const auto subnormal = x < min_normal;
+  const V scaled = subnormal ? x * 0x1p54 : x;
+  const U bits = (U)scaled;
+  V e = (V)((bits >> 52) | 0x4330000000000000ULL) - 0x1p52 - 1022.0;  // exponent of m in [0.5, 1)
+  e = subnormal ? e - 54.0 : e;
+  const V m = (V)((bits & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL);
+  const auto low = m < splat<V>(0.70710678118654752440);
+  e = low ? e - 1.0 : e;
+  const V f = low ? (m + m) - 1.0 : m - 1.0;
+  const V p = ((((1.01875663804580931796e-4 * f + 4.97494994976747001425e-1) * f + 4.70579119878881725854e0) * f +
+                1.44989225341610930846e1) * f + 1.79368678507819816313e1) * f + 7.70838733755885391666e0;
+  const V q = ((((f + 1.12873587189167450590e1) * f + 4.52279145837532221105e1) * f + 8.29875266912776603211e1) * f +
+               7.11544750618563894466e1) * f + 2.31251620126765340583e1;
+  const V z = f * f;
+  V y = f * z * p / q;
+  y = y + e * -2.121944400546905827679e-4;
+  y = y - 0.5 * z;
+  V r = f + y;
+  r = r + e * 0.693359375;
+  const V inf = splat<V>(__builtin_inf());
+  r = x > splat<V>(0.0) ? r : (x == splat<V>(0.0) ? -inf : splat<V>(__builtin_nan("")));
+  return x == inf ? inf : r;
+}
+
+/// Terminal voltage [V] of the cell(s) in lanes s[0..kElectrochemStates).
+template <class V>
+inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
+  const V inv_q_surface_max = 1.0 / (s[qMobile] * c.surface_share);
+  const V x_n = s[qnS] * inv_q_surface_max;
+  const V x_p = s[qpS] * inv_q_surface_max;
+  const V thermal = s[tb] * c.thermal_V_per_K;
+  // V_ep - V_en with the two Nernst terms in one logarithm: ln((1 - x_p) x_n / (x_p (1 - x_n))).
+  const V nernst = thermal * logOf(V(((1.0 - x_p) * x_n) / (x_p * (1.0 - x_n))));
+  return c.U0_V + nernst + horner(c.rk_p, c.rk_p_degree, V(2.0 * x_p - 1.0)) -
+         horner(c.rk_n, c.rk_n_degree, V(2.0 * x_n - 1.0)) - s[Vo] - s[Vsn] - s[Vsp];
+}
+
+/// One explicit Euler step of @p dt [s] at current @p i [A] of the cell(s) in lanes s[0..kElectrochemStates).
+template <class V>
+inline void electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
+  const V inv_t_diffusion = 1.0 / s[tDiffusion];
+  const V qdot_n = (s[qnB] * c.inv_vol_b - s[qnS] * c.inv_vol_s) * inv_t_diffusion;
+  const V qdot_p = (s[qpB] * c.inv_vol_b - s[qpS] * c.inv_vol_s) * inv_t_diffusion;
+  const V inv_q_surface_max = 1.0 / (s[qMobile] * c.surface_share);
+  const V x_n = s[qnS] * inv_q_surface_max;
+  const V x_p = s[qpS] * inv_q_surface_max;
+  const V v_part = s[tb] * c.surface_V_per_K;
+  // Butler-Volmer: asinh(i / (2 S j0)), j0 = k (x (1 - x))^alpha.
+  const V z_n = i * c.asinh_n_per_A / powOf(V((1.0 - x_n) * x_n), c.alpha);
+  const V z_p = i * c.asinh_p_per_A / powOf(V((1.0 - x_p) * x_p), c.alpha);
+  const V d_vsn = (v_part * asinhOf(z_n) - s[Vsn]) * c.inv_t_sn;
+  const V d_vsp = (v_part * asinhOf(z_p) - s[Vsp]) * c.inv_t_sp;
+  const V d_vo = (i * s[Ro] - s[Vo]) * c.inv_t_o;
+  const V d_tb = (s[Vo] + s[Vsn] + s[Vsp]) * i * c.heating_K_per_J + (c.t_b0_K - s[tb]) * c.inv_tau;
+
+  s[qnB] = nonNegative(V(s[qnB] - dt * qdot_n));
+  s[qnS] = nonNegative(V(s[qnS] + dt * (qdot_n - i)));
+  s[qpB] = nonNegative(V(s[qpB] - dt * qdot_p));
+  s[qpS] = nonNegative(V(s[qpS] + dt * (qdot_p + i)));
+  s[Vo] = s[Vo] + dt * d_vo;
+  s[Vsn] = s[Vsn] + dt * d_vsn;
+  s[Vsp] = s[Vsp] + dt * d_vsp;
+  s[tb] = nonNegative(V(s[tb] + dt * d_tb));
+  if (c.aging) {
+    const V throughput = dt * absOf(i);
+    s[qMobile] = nonNegative(V(s[qMobile] + c.w_q * throughput));
+    s[tDiffusion] = nonNegative(V(s[tDiffusion] + c.w_d * throughput));
+    s[Ro] = nonNegative(V(s[Ro] + c.w_r * throughput));
+  }
+}
+
+/// Cells [first, first + lanes) of arrays[j] into the lanes of out[j]; lanes past @p n repeat cell n - 1.
+template <class V>
+inline void loadLanes(const double* const* arrays, int count, std::ptrdiff_t first, std::ptrdiff_t n, V* out) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  for (int j = 0; j < count; ++j) {
+    if (first + kLanes <= n) {
+      out[j] = loadOf(arrays[j] + first);
+    } else {
+      for (int k = 0; k < kLanes; ++k) out[j][k] = arrays[j][first + k < n ? first + k : n - 1];
+    }
+  }
+}
+
+/// The lanes of in[j] that are cells (index < n) back into arrays[j].
+template <class V>
+inline void storeLanes(const V* in, int count, std::ptrdiff_t first, std::ptrdiff_t n, double* const* arrays) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  for (int j = 0; j < count; ++j) {
+    if (first + kLanes <= n) {
+      storeOf(arrays[j] + first, in[j]);
+    } else {
+      for (int k = 0; first + k < n; ++k) arrays[j][first + k] = in[j][k];
+    }
+  }
+}
+
+template <class V>
+inline void stepCells(const ElectrochemConstants& c, double* const* states, const double* current_A, double dt,
+                      std::ptrdiff_t n) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  V lanes[kElectrochemStates] = {};
+  V current[1] = {};
+  for (std::ptrdiff_t first = 0; first < n; first += kLanes) {
+    loadLanes(states, kElectrochemStates, first, n, lanes);
+    loadLanes(&current_A, 1, first, n, current);
+    electrochemStep(c, lanes, current[0], dt);
+    storeLanes(lanes, kElectrochemStates, first, n, states);
+  }
+}
+
+template <class V>
+inline void voltageCells(const ElectrochemConstants& c, const double* const* states, double* voltage_V,
+                         std::ptrdiff_t n) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  V lanes[kElectrochemStates] = {};
+  for (std::ptrdiff_t first = 0; first < n; first += kLanes) {
+    loadLanes(states, kElectrochemStates, first, n, lanes);
+    const V v[1] = {electrochemVoltage(c, lanes)};
+    storeLanes(v, 1, first, n, &voltage_V);
+  }
+}
