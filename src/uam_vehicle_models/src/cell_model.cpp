@@ -117,10 +117,11 @@ class ElectrochemDynamics {
   }
 
   void step(CellState& s, double i, double dt) const { detail::scalar::electrochemStep(c_, s.data(), i, dt); }
-  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const {
+  /// With @p v (not null) also the voltages after the step, in the same pass.
+  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt, ArrayXd* v = nullptr) const {
     std::array<double*, kCount> arrays;
     for (int j = 0; j < kCount; ++j) arrays[j] = s[j].data();
-    detail::electrochemStepBatch(c_, arrays.data(), i.data(), dt, i.size(), simd_);
+    detail::electrochemStepBatch(c_, arrays.data(), i.data(), dt, i.size(), simd_, v ? v->data() : nullptr);
   }
 
  /// Coefficients b_m (m = 0..13, of y^m, y = 2x - 1) of the Redlich-Kister expansion
@@ -186,7 +187,10 @@ class ResistanceDynamics {
     s[drop] = i * s[resistance];
     clampNonNegative(s[charge]);
   }
-  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const { step(s, i, dt); }
+  void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt, ArrayXd* v = nullptr) const {
+    step(s, i, dt);
+    if (v) voltages(s, *v);
+  }
 
  private:
   ResistanceCellParams p_;
@@ -243,6 +247,11 @@ class DynamicsCellModel final : public CellModel {
   void stepBatch(CellStateBatch& s, const ArrayXd& i, double dt) const override {
     if (checkedBatch(s) != i.size()) throw std::invalid_argument("stepBatch: as many currents as cells needed");
     d_.stepBatch(s, i, dt);
+  }
+  void stepBatchWithVoltages(CellStateBatch& s, const ArrayXd& i, double dt, ArrayXd& v) const override {
+    if (checkedBatch(s) != i.size()) throw std::invalid_argument("stepBatch: as many currents as cells needed");
+    v.resize(i.size());
+    d_.stepBatch(s, i, dt, &v);
   }
 
  private:

@@ -92,16 +92,22 @@ inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
 /// One explicit Euler step of @p dt [s] at current @p i [A] of the cell(s) in lanes s[0..kElectrochemStates).
 template <class V>
 inline void electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
-  const V inv_t_diffusion = 1.0 / s[tDiffusion];
+  // Two reciprocals from one division: 1 / t_D and 1 / q_S,max from 1 / (t_D q_S,max).
+  const V q_surface_max = s[qMobile] * c.surface_share;
+  const V inv_product = 1.0 / (s[tDiffusion] * q_surface_max);
+  const V inv_t_diffusion = q_surface_max * inv_product;
+  const V inv_q_surface_max = s[tDiffusion] * inv_product;
   const V qdot_n = (s[qnB] * c.inv_vol_b - s[qnS] * c.inv_vol_s) * inv_t_diffusion;
   const V qdot_p = (s[qpB] * c.inv_vol_b - s[qpS] * c.inv_vol_s) * inv_t_diffusion;
-  const V inv_q_surface_max = 1.0 / (s[qMobile] * c.surface_share);
   const V x_n = s[qnS] * inv_q_surface_max;
   const V x_p = s[qpS] * inv_q_surface_max;
   const V v_part = s[tb] * c.surface_V_per_K;
-  // Butler-Volmer: asinh(i / (2 S j0)), j0 = k (x (1 - x))^alpha.
-  const V z_n = i * c.asinh_n_per_A / powOf(V((1.0 - x_n) * x_n), c.alpha);
-  const V z_p = i * c.asinh_p_per_A / powOf(V((1.0 - x_p) * x_p), c.alpha);
+  // Butler-Volmer: asinh(i / (2 S j0)), j0 = k (x (1 - x))^alpha; both 1 / (x (1 - x))^alpha from one division.
+  const V j_n = powOf(V((1.0 - x_n) * x_n), c.alpha);
+  const V j_p = powOf(V((1.0 - x_p) * x_p), c.alpha);
+  const V i_per_j_n_j_p = i / (j_n * j_p);
+  const V z_n = (c.asinh_n_per_A * j_p) * i_per_j_n_j_p;
+  const V z_p = (c.asinh_p_per_A * j_n) * i_per_j_n_j_p;
   const V d_vsn = (v_part * asinhOf(z_n) - s[Vsn]) * c.inv_t_sn;
   const V d_vsp = (v_part * asinhOf(z_p) - s[Vsp]) * c.inv_t_sp;
   const V d_vo = (i * s[Ro] - s[Vo]) * c.inv_t_o;
@@ -149,9 +155,10 @@ inline void storeLanes(const V* in, int count, std::ptrdiff_t first, std::ptrdif
   }
 }
 
+/// One step of cells [0, n); with @p voltage_V (not null) the voltages after it in the same pass.
 template <class V>
 inline void stepCells(const ElectrochemConstants& c, double* const* states, const double* current_A, double dt,
-                      std::ptrdiff_t n) {
+                      std::ptrdiff_t n, double* voltage_V) {
   constexpr int kLanes = sizeof(V) / sizeof(double);
   V lanes[kElectrochemStates] = {};
   V current[1] = {};
@@ -160,6 +167,10 @@ inline void stepCells(const ElectrochemConstants& c, double* const* states, cons
     loadLanes(&current_A, 1, first, n, current);
     electrochemStep(c, lanes, current[0], dt);
     storeLanes(lanes, kElectrochemStates, first, n, states);
+    if (voltage_V != nullptr) {
+      const V v[1] = {electrochemVoltage(c, lanes)};
+      storeLanes(v, 1, first, n, &voltage_V);
+    }
   }
 }
 

@@ -25,8 +25,8 @@ inline V logOf(V x);
 inline V powOf(V x, double exponent) { return exponent == 0.5 ? sqrtOf(x) : powPerLane(x, exponent); }
 inline V logOf(V x) { return logLanes<V, U>(x); }
 
-void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n) {
-  stepCells<V>(c, s, i, dt, n);
+void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
+  stepCells<V>(c, s, i, dt, n, v);
 }
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
   voltageCells<V>(c, s, v, n);
@@ -47,8 +47,8 @@ inline V logOf(V x);
 inline V powOf(V x, double exponent) { return exponent == 0.5 ? sqrtOf(x) : powPerLane(x, exponent); }
 inline V logOf(V x) { return logLanes<V, U>(x); }
 
-void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n) {
-  stepCells<V>(c, s, i, dt, n);
+void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
+  stepCells<V>(c, s, i, dt, n, v);
 }
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
   voltageCells<V>(c, s, v, n);
@@ -71,12 +71,12 @@ SimdPath fastestSimdPath() {
 }
 
 void electrochemStepBatch(const ElectrochemConstants& c, double* const* states, const double* current_A, double dt_s,
-                          std::ptrdiff_t n, SimdPath path) {
+                          std::ptrdiff_t n, SimdPath path, double* voltage_V) {
   requireSupported(path);
   if (path == SimdPath::Avx2Fma) {
-    avx2::step(c, states, current_A, dt_s, n);
+    avx2::step(c, states, current_A, dt_s, n, voltage_V);
   } else {
-    baseline::step(c, states, current_A, dt_s, n);
+    baseline::step(c, states, current_A, dt_s, n, voltage_V);
   }
 }
 

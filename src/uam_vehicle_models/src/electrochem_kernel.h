@@ -46,9 +46,10 @@ SimdPath fastestSimdPath();
 /// True when @p path runs on this CPU.
 bool simdPathSupported(SimdPath path);
 
-/// One explicit Euler step of @p n cells: states[j][k] is state j of cell k, current_A[k] its current [A].
+/// One explicit Euler step of @p n cells: states[j][k] is state j of cell k, current_A[k] its current [A];
+/// with @p voltage_V (not null) also the terminal voltages after the step [V], in the same pass.
 void electrochemStepBatch(const ElectrochemConstants& c, double* const* states, const double* current_A, double dt_s,
-                          std::ptrdiff_t n, SimdPath path);
+                          std::ptrdiff_t n, SimdPath path, double* voltage_V = nullptr);
 /// Terminal voltages [V] of @p n cells into voltage_V[k].
 void electrochemVoltageBatch(const ElectrochemConstants& c, const double* const* states, double* voltage_V,
                              std::ptrdiff_t n, SimdPath path);

@@ -96,9 +96,9 @@ FeasibilityResult assessFeasibility(const BatteryPack& pack, const LoadProfile& 
   for (double t = 0.0; t < setup.end_s;) {
     const double h = stepLength_s(t, options.dt_s, setup.end_s);
     const double power = setup.cell_power.at(t + 0.5 * h);
-    current = alive.select(power * samples.power_scale / v, 0.0);
-    cell.stepBatch(states, current, h);
-    v = cell.voltages_V(states);
+    current = (power * samples.power_scale) / v;
+    current = alive.select(current, 0.0);
+    cell.stepBatchWithVoltages(states, current, h, v);
     alive = alive && (v >= setup.v_eod);
     t = nextTime(t, h, setup.end_s);
   }
@@ -110,9 +110,9 @@ FeasibilityResult assessFeasibility(const BatteryPack& pack, const LoadProfile& 
   if (options.compute_margin) {
     for (double t = 0.0; t < options.max_margin_s && ok.any();) {
       const double h = stepLength_s(t, options.dt_s, options.max_margin_s);
-      current = ok.select(setup.hover_cell_power_W * samples.power_scale / v, 0.0);
-      cell.stepBatch(states, current, h);
-      v = cell.voltages_V(states);
+      current = (setup.hover_cell_power_W * samples.power_scale) / v;
+      current = ok.select(current, 0.0);
+      cell.stepBatchWithVoltages(states, current, h, v);
       t = nextTime(t, h, options.max_margin_s);
       ok = ok && (v >= setup.v_eod) && (cell.statesOfCharge(states, v) >= params.reserve_soc);
       survive = ok.select(t, survive);

@@ -51,8 +51,10 @@ void expectKernelEqualsScalar(const uvm::ElectrochemCellParams& params, SimdPath
   uvm::CellStateBatch batch = cell->restStates(charge_fraction, capacity, resistance);
   std::vector<uvm::CellState> single;
   for (int k = 0; k < n; ++k) single.push_back(cell->restState(charge_fraction[k], capacity[k], resistance[k]));
+  std::vector<double> v_fused(n);  // voltages after the step from the same pass (every other step)
   for (int step = 0; step < 300; ++step) {
-    uvm::detail::electrochemStepBatch(constants, pointers<double*>(batch).data(), current.data(), 1.0, n, path);
+    uvm::detail::electrochemStepBatch(constants, pointers<double*>(batch).data(), current.data(), 1.0, n, path,
+                                      step % 2 == 1 ? v_fused.data() : nullptr);
     for (int k = 0; k < n; ++k) cell->step(single[k], current[k], 1.0);
   }
   std::vector<double> v(n);
@@ -62,6 +64,7 @@ void expectKernelEqualsScalar(const uvm::ElectrochemCellParams& params, SimdPath
     ASSERT_TRUE(std::isfinite(cell->voltage_V(single[k]))) << what << " cell " << k;
     EXPECT_GT(cell->voltage_V(single[k]), 3.0) << what << " cell " << k;
     EXPECT_NEAR(v[k], cell->voltage_V(single[k]), 1e-12) << what << " cell " << k;
+    EXPECT_EQ(v_fused[k], v[k]) << what << " cell " << k;  // same lanes, same arithmetic
     for (std::size_t j = 0; j < batch.size(); ++j) {
       EXPECT_NEAR(batch[j][k], single[k][j], 1e-9 * (1.0 + std::fabs(single[k][j])))
           << what << " cell " << k << " " << cell->stateNames()[j];

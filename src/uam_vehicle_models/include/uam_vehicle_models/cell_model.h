@@ -117,6 +117,10 @@ class CellModel {
   virtual Eigen::ArrayXd statesOfCharge(const CellStateBatch& states, const Eigen::ArrayXd& voltage_V) const = 0;
   /// step() for every cell, cell k at current_A[k].
   virtual void stepBatch(CellStateBatch& states, const Eigen::ArrayXd& current_A, double dt_s) const = 0;
+  /// stepBatch(), then voltages_V() of the new states into @p voltage_V [V] (resized to the number of cells;
+  /// no allocation when it has that size), in one pass over the states.
+  virtual void stepBatchWithVoltages(CellStateBatch& states, const Eigen::ArrayXd& current_A, double dt_s,
+                                     Eigen::ArrayXd& voltage_V) const = 0;
 };
 
 /// Lumped electrochemistry cell. @throws std::invalid_argument if validateElectrochemCellParams() rejects @p params.
