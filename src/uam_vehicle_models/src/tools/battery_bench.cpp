@@ -13,6 +13,8 @@
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/feasibility.h>
 
+#include "../electrochem_kernel.h"
+
 namespace uvm = uam_vehicle_models;
 
 namespace {
@@ -89,7 +91,9 @@ int main(int argc, char** argv) {
   });
   printRow("one cell, 2 A to end of discharge (" + std::to_string(static_cast<int>(cell.t_end_s)) + " steps)", single,
            "-", 3);
-  std::printf("P_success %.4f, SoC mean %.4f, 5th percentile %.4f\n", result.p_success, result.soc_mean,
-              result.soc_p05);
+  std::printf("P_success %.4f, SoC mean %.4f, 5th percentile %.4f; electrochemistry batch kernel: %s\n",
+              result.p_success, result.soc_mean, result.soc_p05,
+              uvm::detail::fastestSimdPath() == uvm::detail::SimdPath::Avx2Fma ? "AVX2 + FMA, 4 cells per instruction"
+                                                                              : "SSE2, 2 cells per instruction");
   return 0;
 }
