@@ -1,16 +1,14 @@
 // Lumped electrochemistry cell equations (Daigle & Kulkarni 2013; docs/battery.md), written once for a
-// lane type V: double (one cell) or a GCC vector of doubles (SIMD lanes of cells). Included inside an
-// anonymous namespace; the includer declares, before including, for its V:
+// lane type V: double (one cell) or Lanes of GCC vectors of doubles (SIMD lanes of cells, simd_lanes.inc).
+// Included inside an anonymous namespace; the includer declares, before including, for its V:
 //   V sqrtOf(V), V logOf(V), V powOf(V, double), V loadOf(const double*), void storeOf(double*, V)
-// and has included electrochem_kernel.h and <cmath>. This file includes nothing: under a "#pragma GCC target" region
-// every function defined here belongs to that region's instruction set.
+// and has included electrochem_kernel.h, <algorithm> and <cmath>. This file includes nothing: under a
+// "#pragma GCC target" region every function defined here belongs to that region's instruction set.
 
-/// x^exponent per lane (lane types without a pow instruction).
-template <class V>
-inline V powPerLane(V x, double exponent) {
-  V out = x;
-  for (int k = 0; k < static_cast<int>(sizeof(V) / sizeof(double)); ++k) out[k] = std::pow(x[k], exponent);
-  return out;
+/// Per lane: @p if_true where @p mask is set, else @p if_false (bool and GCC vector masks; Lanes overload it).
+template <class Mask, class V>
+inline V select(Mask mask, V if_true, V if_false) {
+  return mask ? if_true : if_false;
 }
 
 template <class V>
@@ -22,12 +20,12 @@ inline V splat(double value) {
 template <class V>
 inline V nonNegative(V x) {
   const V zero = splat<V>(0.0);
-  return x < zero ? zero : x;
+  return select(x < zero, zero, x);
 }
 
 template <class V>
 inline V absOf(V x) {
-  return x < splat<V>(0.0) ? -x : x;
+  return select(x < splat<V>(0.0), V(-x), x);
 }
 
 /// asinh(z) = sign(z) ln(|z| + sqrt(z^2 + 1)) (odd symmetry keeps the logarithm's argument >= 1).
@@ -35,7 +33,7 @@ template <class V>
 inline V asinhOf(V z) {
   const V a = absOf(z);
   const V magnitude = logOf(V(a + sqrtOf(V(a * a + 1.0))));
-  return z < splat<V>(0.0) ? -magnitude : magnitude;
+  return select(z < splat<V>(0.0), V(-magnitude), magnitude);
 }
 
 /// sum_m b_m y^m, m = 0..degree (Horner).
@@ -46,39 +44,9 @@ inline V horner(const std::array<double, 14>& b, int degree, V y) {
   return sum;
 }
 
-/// Natural logarithm of each lane (Cephes log: x = m 2^e with m in [sqrt(1/2), sqrt(2)),
-/// ln(1 + f) = f - f^2 / 2 + f^3 P(f) / Q(f), f = m - 1; e ln 2 added in two parts). U: unsigned 64-bit
-/// lanes of V's width. Zero gives -inf, +inf gives +inf, negative and NaN give NaN.
-template <class V, class U>
-inline V logLanes(V x) {
-  const V min_normal = splat<V>(0x1p-1022);
-  const auto subnormal = x < min_normal;
-  const V scaled = subnormal ? x * 0x1p54 : x;
-  const U bits = (U)scaled;
-  V e = (V)((bits >> 52) | 0x4330000000000000ULL) - 0x1p52 - 1022.0;  // exponent of m in [0.5, 1)
-  e = subnormal ? e - 54.0 : e;
-  const V m = (V)((bits & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL);
-  const auto low = m < splat<V>(0.70710678118654752440);
-  e = low ? e - 1.0 : e;
-  const V f = low ? (m + m) - 1.0 : m - 1.0;
-  const V p = ((((1.01875663804580931796e-4 * f + 4.97494994976747001425e-1) * f + 4.70579119878881725854e0) * f +
-                1.44989225341610930846e1) * f + 1.79368678507819816313e1) * f + 7.70838733755885391666e0;
-  const V q = ((((f + 1.12873587189167450590e1) * f + 4.52279145837532221105e1) * f + 8.29875266912776603211e1) * f +
-               7.11544750618563894466e1) * f + 2.31251620126765340583e1;
-  const V z = f * f;
-  V y = f * z * p / q;
-  y = y + e * -2.121944400546905827679e-4;
-  y = y - 0.5 * z;
-  V r = f + y;
-  r = r + e * 0.693359375;
-  const V inf = splat<V>(__builtin_inf());
-  r = x > splat<V>(0.0) ? r : (x == splat<V>(0.0) ? -inf : splat<V>(__builtin_nan("")));
-  return x == inf ? inf : r;
-}
-
 /// Terminal voltage [V] of the cell(s) in lanes s[0..kElectrochemStates).
 template <class V>
-inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
+__attribute__((always_inline)) inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
   const V inv_q_surface_max = 1.0 / (s[qMobile] * c.surface_share);
   const V x_n = s[qnS] * inv_q_surface_max;
   const V x_p = s[qpS] * inv_q_surface_max;
@@ -91,7 +59,7 @@ inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
 
 /// One explicit Euler step of @p dt [s] at current @p i [A] of the cell(s) in lanes s[0..kElectrochemStates).
 template <class V>
-inline void electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
+__attribute__((always_inline)) inline void electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
   // Two reciprocals from one division: 1 / t_D and 1 / q_S,max from 1 / (t_D q_S,max).
   const V q_surface_max = s[qMobile] * c.surface_share;
   const V inv_product = 1.0 / (s[tDiffusion] * q_surface_max);
@@ -137,7 +105,9 @@ inline void loadLanes(const double* const* arrays, int count, std::ptrdiff_t fir
     if (first + kLanes <= n) {
       out[j] = loadOf(arrays[j] + first);
     } else {
-      for (int k = 0; k < kLanes; ++k) out[j][k] = arrays[j][first + k < n ? first + k : n - 1];
+      double padded[kLanes];
+      for (int k = 0; k < kLanes; ++k) padded[k] = arrays[j][std::min(first + k, n - 1)];
+      out[j] = loadOf(padded);
     }
   }
 }
@@ -150,7 +120,9 @@ inline void storeLanes(const V* in, int count, std::ptrdiff_t first, std::ptrdif
     if (first + kLanes <= n) {
       storeOf(arrays[j] + first, in[j]);
     } else {
-      for (int k = 0; first + k < n; ++k) arrays[j][first + k] = in[j][k];
+      double padded[kLanes];
+      storeOf(padded, in[j]);
+      std::copy(padded, padded + (n - first), arrays[j] + first);
     }
   }
 }

@@ -1,9 +1,11 @@
-// Batch kernels of the electrochemistry cell: the equations of electrochem_equations.inc on 2 lanes (SSE2,
-// every x86-64) and on 4 lanes (AVX2 + FMA, chosen at run time by fastestSimdPath()). Each instruction set
+// Batch kernels of the electrochemistry cell: the equations of electrochem_equations.inc on vectors of 2 lanes
+// (SSE2, every x86-64) or 4 lanes (AVX2 + FMA, chosen at run time by fastestSimdPath()), two vectors side by
+// side (simd_lanes.inc). Each instruction set
 // has its own copy of the equations in its own anonymous namespace (internal linkage): no function
 // compiled for AVX2 is shared with, or can replace, baseline code. No Eigen here.
 #include "electrochem_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,17 +15,15 @@ namespace uam_vehicle_models {
 namespace detail {
 namespace {
 
+/// Native vectors stepped side by side (simd_lanes.inc): two independent chains of cells per iteration.
+constexpr int kInterleaved = 2;
+
 namespace baseline {
-typedef double V __attribute__((vector_size(16)));
+typedef double Native __attribute__((vector_size(16)));
 typedef unsigned long long U __attribute__((vector_size(16)));
-inline V sqrtOf(V x) { return (V)_mm_sqrt_pd((__m128d)x); }
-inline V loadOf(const double* p) { return (V)_mm_loadu_pd(p); }
-inline void storeOf(double* p, V x) { _mm_storeu_pd(p, (__m128d)x); }
-inline V powOf(V x, double exponent);
-inline V logOf(V x);
+inline Native sqrtPart(Native x) { return (Native)_mm_sqrt_pd((__m128d)x); }
+#include "simd_lanes.inc"
 #include "electrochem_equations.inc"
-inline V powOf(V x, double exponent) { return exponent == 0.5 ? sqrtOf(x) : powPerLane(x, exponent); }
-inline V logOf(V x) { return logLanes<V, U>(x); }
 
 void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
   stepCells<V>(c, s, i, dt, n, v);
@@ -36,16 +36,11 @@ void voltage(const ElectrochemConstants& c, const double* const* s, double* v, s
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
 namespace avx2 {
-typedef double V __attribute__((vector_size(32)));
+typedef double Native __attribute__((vector_size(32)));
 typedef unsigned long long U __attribute__((vector_size(32)));
-inline V sqrtOf(V x) { return (V)_mm256_sqrt_pd((__m256d)x); }
-inline V loadOf(const double* p) { return (V)_mm256_loadu_pd(p); }
-inline void storeOf(double* p, V x) { _mm256_storeu_pd(p, (__m256d)x); }
-inline V powOf(V x, double exponent);
-inline V logOf(V x);
+inline Native sqrtPart(Native x) { return (Native)_mm256_sqrt_pd((__m256d)x); }
+#include "simd_lanes.inc"
 #include "electrochem_equations.inc"
-inline V powOf(V x, double exponent) { return exponent == 0.5 ? sqrtOf(x) : powPerLane(x, exponent); }
-inline V logOf(V x) { return logLanes<V, U>(x); }
 
 void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
   stepCells<V>(c, s, i, dt, n, v);

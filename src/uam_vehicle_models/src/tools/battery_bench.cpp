@@ -81,6 +81,28 @@ int main(int argc, char** argv) {
   printRow("same + margin (hover until every sample fails; margin " + std::to_string(static_cast<int>(result.margin_s)) +
                " s)",
            mc_margin, "-");
+  // The electrochemistry kernel alone: the Monte Carlo's cells and step count at a fixed 2 A, with the
+  // voltages after every step (no masking, no currents from power: the feasibility bookkeeping left out).
+  const uvm::ElectrochemCellParams cell_params;
+  const uvm::detail::ElectrochemConstants constants = uvm::detail::electrochemConstants(cell_params);
+  const auto electrochem = uvm::makeElectrochemCell(cell_params);
+  const Eigen::ArrayXd ones = Eigen::ArrayXd::Ones(samples);
+  const Eigen::ArrayXd amps = Eigen::ArrayXd::Constant(samples, 2.0);
+  Eigen::ArrayXd kernel_v(samples);
+  for (uvm::detail::SimdPath path : {uvm::detail::SimdPath::Avx2Fma, uvm::detail::SimdPath::Baseline}) {
+    if (!uvm::detail::simdPathSupported(path)) continue;
+    const Timing kernel = timeIt(repeat, [&] {
+      uvm::CellStateBatch batch = electrochem->restStates(ones, ones, ones);
+      std::vector<double*> arrays;
+      for (Eigen::ArrayXd& a : batch) arrays.push_back(a.data());
+      for (int k = 0; k < steps; ++k) {
+        uvm::detail::electrochemStepBatch(constants, arrays.data(), amps.data(), 1.0, samples, path, kernel_v.data());
+      }
+    });
+    printRow("electrochemistry kernel alone, " + std::to_string(samples) + " cells x " + std::to_string(steps) +
+                 " steps with voltages (" + (path == uvm::detail::SimdPath::Avx2Fma ? "AVX2 + FMA" : "SSE2") + ")",
+             kernel, "-");
+  }
   const Timing scalar =
       timeIt(std::max(1, repeat / 5), [&] { result = assessFeasibilityPerSample(pack, profile, fp, 1, no_margin); });
   printRow("same P_success, one sample at a time (reference)", scalar, "-");
