@@ -44,10 +44,24 @@ inline V horner(const std::array<double, 14>& b, int degree, V y) {
   return sum;
 }
 
-/// Terminal voltage [V] of the cell(s) in lanes s[0..kElectrochemStates).
+/// 1 / t_D [1/s] and 1 / q_S,max [1/C] of the cell(s) in lanes s, both from one division 1 / (t_D q_S,max).
 template <class V>
-__attribute__((always_inline)) inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
-  const V inv_q_surface_max = 1.0 / (s[qMobile] * c.surface_share);
+struct SurfaceReciprocals {
+  V inv_t_diffusion, inv_q_surface_max;
+};
+
+template <class V>
+inline SurfaceReciprocals<V> surfaceReciprocals(const ElectrochemConstants& c, const V* s) {
+  const V q_surface_max = s[qMobile] * c.surface_share;
+  const V inv_product = 1.0 / (s[tDiffusion] * q_surface_max);
+  return {V(q_surface_max * inv_product), V(s[tDiffusion] * inv_product)};
+}
+
+/// Terminal voltage [V] of the cell(s) in lanes s[0..kElectrochemStates), whose 1 / q_S,max is
+/// @p inv_q_surface_max (surfaceReciprocals()).
+template <class V>
+__attribute__((always_inline)) inline V electrochemVoltage(const ElectrochemConstants& c, const V* s,
+                                                           V inv_q_surface_max) {
   const V x_n = s[qnS] * inv_q_surface_max;
   const V x_p = s[qpS] * inv_q_surface_max;
   const V thermal = s[tb] * c.thermal_V_per_K;
@@ -57,27 +71,57 @@ __attribute__((always_inline)) inline V electrochemVoltage(const ElectrochemCons
          horner(c.rk_n, c.rk_n_degree, V(2.0 * x_n - 1.0)) - s[Vo] - s[Vsn] - s[Vsp];
 }
 
-/// One explicit Euler step of @p dt [s] at current @p i [A] of the cell(s) in lanes s[0..kElectrochemStates).
+/// Terminal voltage [V] of the cell(s) in lanes s[0..kElectrochemStates).
 template <class V>
-__attribute__((always_inline)) inline void electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
-  // Two reciprocals from one division: 1 / t_D and 1 / q_S,max from 1 / (t_D q_S,max).
-  const V q_surface_max = s[qMobile] * c.surface_share;
-  const V inv_product = 1.0 / (s[tDiffusion] * q_surface_max);
-  const V inv_t_diffusion = q_surface_max * inv_product;
-  const V inv_q_surface_max = s[tDiffusion] * inv_product;
-  const V qdot_n = (s[qnB] * c.inv_vol_b - s[qnS] * c.inv_vol_s) * inv_t_diffusion;
-  const V qdot_p = (s[qpB] * c.inv_vol_b - s[qpS] * c.inv_vol_s) * inv_t_diffusion;
-  const V x_n = s[qnS] * inv_q_surface_max;
-  const V x_p = s[qpS] * inv_q_surface_max;
+__attribute__((always_inline)) inline V electrochemVoltage(const ElectrochemConstants& c, const V* s) {
+  return electrochemVoltage(c, s, surfaceReciprocals(c, s).inv_q_surface_max);
+}
+
+/// Butler-Volmer surface overpotential terms asinh(i / (2 S_n j_0,n)) and asinh(i / (2 S_p j_0,p)),
+/// j_0 = k (x (1 - x))^alpha, of the surface mole fractions @p x_n, @p x_p at current @p i [A].
+template <class V>
+__attribute__((always_inline)) inline void butlerVolmerAsinh(const ElectrochemConstants& c, V x_n, V x_p, V i,
+                                                             V& asinh_n, V& asinh_p) {
+  const V product_n = (1.0 - x_n) * x_n;
+  const V product_p = (1.0 - x_p) * x_p;
+  if (c.alpha != 0.5) {
+    // Both 1 / (x (1 - x))^alpha from one division.
+    const V j_n = powOf(product_n, c.alpha);
+    const V j_p = powOf(product_p, c.alpha);
+    const V i_per_j_n_j_p = i / (j_n * j_p);
+    asinh_n = asinhOf(V((c.asinh_n_per_A * j_p) * i_per_j_n_j_p));
+    asinh_p = asinhOf(V((c.asinh_p_per_A * j_n) * i_per_j_n_j_p));
+    return;
+  }
+  // alpha = 1/2, z = a |i| / sqrt(P), P = x (1 - x): |z| + sqrt(z^2 + 1) = (a |i| + sqrt(a^2 i^2 + P)) / sqrt(P),
+  // so asinh(|z|) = ln(w) / 2 with w = (a |i| + sqrt(a^2 i^2 + P))^2 / P; both 1 / P from one division.
+  const V magnitude = absOf(i);
+  const V a_n = c.asinh_n_per_A * magnitude;
+  const V a_p = c.asinh_p_per_A * magnitude;
+  const V root_n = a_n + sqrtOf(V(a_n * a_n + product_n));
+  const V root_p = a_p + sqrtOf(V(a_p * a_p + product_p));
+  const V inv_products = 1.0 / (product_n * product_p);
+  const V ln_w_n = logOf(V((root_n * root_n) * (product_p * inv_products)));
+  const V ln_w_p = logOf(V((root_p * root_p) * (product_n * inv_products)));
+  const auto charging = i < splat<V>(0.0);
+  asinh_n = select(charging, V(-0.5 * ln_w_n), V(0.5 * ln_w_n));
+  asinh_p = select(charging, V(-0.5 * ln_w_p), V(0.5 * ln_w_p));
+}
+
+/// One explicit Euler step of @p dt [s] at current @p i [A] of the cell(s) in lanes s[0..kElectrochemStates).
+/// Returns 1 / q_S,max of the state before the step (also that of the state after it without ageing).
+template <class V>
+__attribute__((always_inline)) inline V electrochemStep(const ElectrochemConstants& c, V* s, V i, double dt) {
+  const SurfaceReciprocals<V> reciprocals = surfaceReciprocals(c, s);
+  const V qdot_n = (s[qnB] * c.inv_vol_b - s[qnS] * c.inv_vol_s) * reciprocals.inv_t_diffusion;
+  const V qdot_p = (s[qpB] * c.inv_vol_b - s[qpS] * c.inv_vol_s) * reciprocals.inv_t_diffusion;
+  const V x_n = s[qnS] * reciprocals.inv_q_surface_max;
+  const V x_p = s[qpS] * reciprocals.inv_q_surface_max;
   const V v_part = s[tb] * c.surface_V_per_K;
-  // Butler-Volmer: asinh(i / (2 S j0)), j0 = k (x (1 - x))^alpha; both 1 / (x (1 - x))^alpha from one division.
-  const V j_n = powOf(V((1.0 - x_n) * x_n), c.alpha);
-  const V j_p = powOf(V((1.0 - x_p) * x_p), c.alpha);
-  const V i_per_j_n_j_p = i / (j_n * j_p);
-  const V z_n = (c.asinh_n_per_A * j_p) * i_per_j_n_j_p;
-  const V z_p = (c.asinh_p_per_A * j_n) * i_per_j_n_j_p;
-  const V d_vsn = (v_part * asinhOf(z_n) - s[Vsn]) * c.inv_t_sn;
-  const V d_vsp = (v_part * asinhOf(z_p) - s[Vsp]) * c.inv_t_sp;
+  V asinh_n, asinh_p;
+  butlerVolmerAsinh(c, x_n, x_p, i, asinh_n, asinh_p);
+  const V d_vsn = (v_part * asinh_n - s[Vsn]) * c.inv_t_sn;
+  const V d_vsp = (v_part * asinh_p - s[Vsp]) * c.inv_t_sp;
   const V d_vo = (i * s[Ro] - s[Vo]) * c.inv_t_o;
   const V d_tb = (s[Vo] + s[Vsn] + s[Vsp]) * i * c.heating_K_per_J + (c.t_b0_K - s[tb]) * c.inv_tau;
 
@@ -95,6 +139,7 @@ __attribute__((always_inline)) inline void electrochemStep(const ElectrochemCons
     s[tDiffusion] = nonNegative(V(s[tDiffusion] + c.w_d * throughput));
     s[Ro] = nonNegative(V(s[Ro] + c.w_r * throughput));
   }
+  return reciprocals.inv_q_surface_max;
 }
 
 /// Cells [first, first + lanes) of arrays[j] into the lanes of out[j]; lanes past @p n repeat cell n - 1.
@@ -137,10 +182,11 @@ inline void stepCells(const ElectrochemConstants& c, double* const* states, cons
   for (std::ptrdiff_t first = 0; first < n; first += kLanes) {
     loadLanes(states, kElectrochemStates, first, n, lanes);
     loadLanes(&current_A, 1, first, n, current);
-    electrochemStep(c, lanes, current[0], dt);
+    const V inv_q_surface_max = electrochemStep(c, lanes, current[0], dt);
     storeLanes(lanes, kElectrochemStates, first, n, states);
     if (voltage_V != nullptr) {
-      const V v[1] = {electrochemVoltage(c, lanes)};
+      // Without ageing q_Mobile and t_D stay: the step's 1 / q_S,max is that of the new state.
+      const V v[1] = {c.aging ? electrochemVoltage(c, lanes) : electrochemVoltage(c, lanes, inv_q_surface_max)};
       storeLanes(v, 1, first, n, &voltage_V);
     }
   }
