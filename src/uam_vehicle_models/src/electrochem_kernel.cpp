@@ -21,7 +21,10 @@ constexpr int kInterleaved = 2;
 namespace baseline {
 typedef double Native __attribute__((vector_size(16)));
 typedef unsigned long long U __attribute__((vector_size(16)));
+typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm_sqrt_pd((__m128d)x); }
+inline Native maxPart(Native a, Native b) { return (Native)_mm_max_pd((__m128d)a, (__m128d)b); }
+inline bool allLanesSet(Mask mask) { return _mm_movemask_pd((__m128d)mask) == 0x3; }
 #include "simd_lanes.inc"
 #include "electrochem_equations.inc"
 
@@ -38,7 +41,10 @@ void voltage(const ElectrochemConstants& c, const double* const* s, double* v, s
 namespace avx2 {
 typedef double Native __attribute__((vector_size(32)));
 typedef unsigned long long U __attribute__((vector_size(32)));
+typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm256_sqrt_pd((__m256d)x); }
+inline Native maxPart(Native a, Native b) { return (Native)_mm256_max_pd((__m256d)a, (__m256d)b); }
+inline bool allLanesSet(Mask mask) { return _mm256_movemask_pd((__m256d)mask) == 0xf; }
 #include "simd_lanes.inc"
 #include "electrochem_equations.inc"
 

@@ -3,8 +3,9 @@
 // issued for the parts side by side, so independent dependency chains (cells) overlap in the out-of-order
 // core instead of one long chain of divisions, square roots and logarithms per step. Included inside an
 // anonymous namespace of electrochem_kernel.cpp, once per instruction set, after the includer defines
-// Native (GCC vector of doubles), U (unsigned 64-bit lanes of its width), Native sqrtPart(Native) and
-// kInterleaved; includes nothing (see electrochem_equations.inc).
+// Native (GCC vector of doubles), U (unsigned 64-bit lanes of its width), kInterleaved,
+// Native sqrtPart(Native), Native maxPart(Native a, Native b) (the max instruction: a > b ? a : b) and
+// bool allLanesSet(mask of Native); includes nothing (see electrochem_equations.inc).
 
 template <class Native, int K>
 struct Lanes {
@@ -72,15 +73,16 @@ inline V powPerLane(V x, double exponent) {
 
 /// Natural logarithm of each lane (Cephes log: x = m 2^e with m in [sqrt(1/2), sqrt(2)),
 /// ln(1 + f) = f - f^2 / 2 + f^3 P(f) / Q(f), f = m - 1; e ln 2 added in two parts). U: unsigned 64-bit
-/// lanes of V's width. Zero gives -inf, +inf gives +inf, negative and NaN give NaN.
-template <class V, class U>
+/// lanes of V's width. With kAnyInput: zero gives -inf, +inf gives +inf, negative and NaN give NaN,
+/// subnormals are scaled first; without, every lane must hold a positive, normal, finite number.
+template <class V, class U, bool kAnyInput>
 inline V logLanes(V x) {
   const V min_normal = (V{} + 0x1p-1022);
   const auto subnormal = x < min_normal;
-  const V scaled = subnormal ? x * 0x1p54 : x;
+  const V scaled = kAnyInput ? (subnormal ? x * 0x1p54 : x) : x;
   const U bits = (U)scaled;
   V e = (V)((bits >> 52) | 0x4330000000000000ULL) - 0x1p52 - 1022.0;  // exponent of m in [0.5, 1)
-  e = subnormal ? e - 54.0 : e;
+  if (kAnyInput) e = subnormal ? e - 54.0 : e;
   const V m = (V)((bits & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL);
   const auto low = m < (V{} + 0.70710678118654752440);
   e = low ? e - 1.0 : e;
@@ -95,6 +97,7 @@ inline V logLanes(V x) {
   y = y - 0.5 * z;
   V r = f + y;
   r = r + e * 0.693359375;
+  if (!kAnyInput) return r;
   const V inf = (V{} + __builtin_inf());
   r = x > (V{} + 0.0) ? r : (x == (V{} + 0.0) ? -inf : (V{} + __builtin_nan("")));
   return x == inf ? inf : r;
@@ -103,7 +106,21 @@ inline V logLanes(V x) {
 typedef Lanes<Native, kInterleaved> V;
 
 inline V sqrtOf(V x) { return eachPart<kInterleaved>(sqrtPart, x); }
-inline V logOf(V x) { return eachPart<kInterleaved>(logLanes<Native, U>, x); }
+/// ln per lane; the branch without the special cases when every lane is positive, normal and finite (the
+/// same numbers: those cases only select other lanes).
+inline V logOf(V x) {
+  const Native min_normal = Native{} + 0x1p-1022, inf = Native{} + __builtin_inf();
+  bool ordinary = true;
+  for (const Native& part : x.part) ordinary = ordinary && allLanesSet((part >= min_normal) & (part < inf));
+  if (ordinary) return eachPart<kInterleaved>(logLanes<Native, U, false>, x);
+  return eachPart<kInterleaved>(logLanes<Native, U, true>, x);
+}
+
+/// max(x, 0) per lane by the max instruction: max(0, x) gives x for a NaN x, as std::max(x, 0.0) does.
+inline V nonNegative(V x) {
+  for (Native& part : x.part) part = maxPart(Native{}, part);
+  return x;
+}
 inline V powOf(V x, double exponent) {
   if (exponent == 0.5) return sqrtOf(x);
   for (Native& part : x.part) part = powPerLane(part, exponent);
