@@ -36,6 +36,13 @@ using Eigen::ArrayXd;
 
 namespace {
 
+void checkDischargeSizes(Eigen::Index cells, const ArrayXd& power_scale, const ArrayXd& voltage_V,
+                         const CellMask& drawing) {
+  if (power_scale.size() != cells || voltage_V.size() != cells || drawing.size() != cells) {
+    throw std::invalid_argument("dischargeBatchAtPower: as many power scales, voltages and flags as cells needed");
+  }
+}
+
 // ---- elementwise helpers for double and Eigen arrays (rest states, SoC, the resistance cell) ----
 template <class D>
 using Plain = typename D::PlainObject;
@@ -122,6 +129,19 @@ class ElectrochemDynamics {
     std::array<double*, kCount> arrays;
     for (int j = 0; j < kCount; ++j) arrays[j] = s[j].data();
     detail::electrochemStepBatch(c_, arrays.data(), i.data(), dt, i.size(), simd_, v ? v->data() : nullptr);
+  }
+  void discharge(CellStateBatch& s, const std::vector<PowerStep>& steps, const ArrayXd& power_scale, double cutoff_V,
+                 ArrayXd& v, CellMask& drawing) const {
+    std::array<double*, kCount> arrays;
+    for (int j = 0; j < kCount; ++j) arrays[j] = s[j].data();
+    std::vector<double> dt(steps.size()), power(steps.size());
+    for (std::size_t m = 0; m < steps.size(); ++m) {
+      dt[m] = steps[m].dt_s;
+      power[m] = steps[m].power_W;
+    }
+    detail::electrochemDischargeBatch(c_, arrays.data(), v.size(), dt.data(), power.data(),
+                                      static_cast<std::ptrdiff_t>(steps.size()), power_scale.data(), cutoff_V, v.data(),
+                                      drawing.data(), simd_);
   }
 
  /// Coefficients b_m (m = 0..13, of y^m, y = 2x - 1) of the Redlich-Kister expansion
@@ -253,6 +273,15 @@ class DynamicsCellModel final : public CellModel {
     v.resize(i.size());
     d_.stepBatch(s, i, dt, &v);
   }
+  void dischargeBatchAtPower(CellStateBatch& s, const std::vector<PowerStep>& steps, const ArrayXd& power_scale,
+                             double cutoff_V, ArrayXd& v, CellMask& drawing) const override {
+    if constexpr (std::is_same_v<Dynamics, ElectrochemDynamics>) {
+      checkDischargeSizes(checkedBatch(s), power_scale, v, drawing);
+      d_.discharge(s, steps, power_scale, cutoff_V, v, drawing);
+    } else {
+      CellModel::dischargeBatchAtPower(s, steps, power_scale, cutoff_V, v, drawing);
+    }
+  }
 
  private:
   /// Number of cells of a batch whose arrays all have the same size.
@@ -276,6 +305,18 @@ class DynamicsCellModel final : public CellModel {
 };
 
 }  // namespace
+
+void CellModel::dischargeBatchAtPower(CellStateBatch& states, const std::vector<PowerStep>& steps,
+                                      const ArrayXd& power_scale, double cutoff_V, ArrayXd& voltage_V,
+                                      CellMask& drawing) const {
+  checkDischargeSizes(states.empty() ? 0 : states[0].size(), power_scale, voltage_V, drawing);
+  ArrayXd current(power_scale.size());
+  for (const PowerStep& step : steps) {
+    current = drawing.select((step.power_W * power_scale) / voltage_V, 0.0);
+    stepBatchWithVoltages(states, current, step.dt_s, voltage_V);
+    drawing = drawing && (voltage_V >= cutoff_V);
+  }
+}
 
 void validateElectrochemCellParams(const ElectrochemCellParams& p) {
   requirePositive("cell_q_Mobile_C", p.q_Mobile_C);

@@ -192,6 +192,38 @@ inline void stepCells(const ElectrochemConstants& c, double* const* states, cons
   }
 }
 
+/// CellModel::dischargeBatchAtPower() of cells [0, n), one block of lanes at a time through all @p count steps
+/// (the block's states stay in registers and the stack between the steps).
+template <class V>
+inline void dischargeCells(const ElectrochemConstants& c, double* const* states, std::ptrdiff_t n, const double* dt,
+                           const double* power_W, std::ptrdiff_t count, const double* power_scale, double cutoff_V,
+                           double* voltage_V, bool* drawing) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  const V zero = splat<V>(0.0), cutoff = splat<V>(cutoff_V);
+  V lanes[kElectrochemStates] = {};
+  V block[3] = {};  // voltage [V], power scale, drawing (1 or 0)
+  double drawing_lanes[kLanes];
+  const double* const block_arrays[2] = {voltage_V, power_scale};
+  for (std::ptrdiff_t first = 0; first < n; first += kLanes) {
+    for (int k = 0; k < kLanes; ++k) drawing_lanes[k] = drawing[std::min(first + k, n - 1)] ? 1.0 : 0.0;
+    loadLanes(states, kElectrochemStates, first, n, lanes);
+    loadLanes(block_arrays, 2, first, n, block);
+    block[2] = loadOf(drawing_lanes);
+    V& v = block[0];
+    V& active = block[2];
+    for (std::ptrdiff_t m = 0; m < count; ++m) {
+      const V current = select(zero < active, V((power_W[m] * block[1]) / v), zero);
+      const V inv_q_surface_max = electrochemStep(c, lanes, current, dt[m]);
+      v = c.aging ? electrochemVoltage(c, lanes) : electrochemVoltage(c, lanes, inv_q_surface_max);
+      active = select(v >= cutoff, active, zero);
+    }
+    storeLanes(lanes, kElectrochemStates, first, n, states);
+    storeLanes(block, 1, first, n, &voltage_V);
+    storeOf(drawing_lanes, active);
+    for (int k = 0; first + k < n && k < kLanes; ++k) drawing[first + k] = drawing_lanes[k] != 0.0;
+  }
+}
+
 template <class V>
 inline void voltageCells(const ElectrochemConstants& c, const double* const* states, double* voltage_V,
                          std::ptrdiff_t n) {

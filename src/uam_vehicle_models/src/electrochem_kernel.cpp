@@ -34,6 +34,10 @@ void step(const ElectrochemConstants& c, double* const* s, const double* i, doub
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
   voltageCells<V>(c, s, v, n);
 }
+void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
+               std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
+  dischargeCells<V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
+}
 }  // namespace baseline
 
 #pragma GCC push_options
@@ -53,6 +57,10 @@ void step(const ElectrochemConstants& c, double* const* s, const double* i, doub
 }
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
   voltageCells<V>(c, s, v, n);
+}
+void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
+               std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
+  dischargeCells<V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
 }
 }  // namespace avx2
 #pragma GCC pop_options
@@ -78,6 +86,18 @@ void electrochemStepBatch(const ElectrochemConstants& c, double* const* states, 
     avx2::step(c, states, current_A, dt_s, n, voltage_V);
   } else {
     baseline::step(c, states, current_A, dt_s, n, voltage_V);
+  }
+}
+
+void electrochemDischargeBatch(const ElectrochemConstants& c, double* const* states, std::ptrdiff_t n,
+                               const double* dt_s, const double* power_W, std::ptrdiff_t count,
+                               const double* power_scale, double cutoff_V, double* voltage_V, bool* drawing,
+                               SimdPath path) {
+  requireSupported(path);
+  if (path == SimdPath::Avx2Fma) {
+    avx2::discharge(c, states, n, dt_s, power_W, count, power_scale, cutoff_V, voltage_V, drawing);
+  } else {
+    baseline::discharge(c, states, n, dt_s, power_W, count, power_scale, cutoff_V, voltage_V, drawing);
   }
 }
 

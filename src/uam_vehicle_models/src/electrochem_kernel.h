@@ -50,6 +50,12 @@ bool simdPathSupported(SimdPath path);
 /// with @p voltage_V (not null) also the terminal voltages after the step [V], in the same pass.
 void electrochemStepBatch(const ElectrochemConstants& c, double* const* states, const double* current_A, double dt_s,
                           std::ptrdiff_t n, SimdPath path, double* voltage_V = nullptr);
+/// CellModel::dischargeBatchAtPower() of @p n cells (states as for electrochemStepBatch()): @p count steps of
+/// dt_s[m] [s] at power_W[m] [W] times power_scale[k]; voltage_V[k] [V] and drawing[k] in and out.
+void electrochemDischargeBatch(const ElectrochemConstants& c, double* const* states, std::ptrdiff_t n,
+                               const double* dt_s, const double* power_W, std::ptrdiff_t count,
+                               const double* power_scale, double cutoff_V, double* voltage_V, bool* drawing,
+                               SimdPath path);
 /// Terminal voltages [V] of @p n cells into voltage_V[k].
 void electrochemVoltageBatch(const ElectrochemConstants& c, const double* const* states, double* voltage_V,
                              std::ptrdiff_t n, SimdPath path);

@@ -13,7 +13,7 @@
 namespace uam_vehicle_models {
 
 using Eigen::ArrayXd;
-using Mask = Eigen::Array<bool, Eigen::Dynamic, 1>;
+using Mask = CellMask;
 
 FeasibilitySamples drawFeasibilitySamples(const FeasibilityParams& params, std::uint64_t seed) {
   validateFeasibilityParams(params);
@@ -91,17 +91,14 @@ FeasibilityResult assessFeasibility(const BatteryPack& pack, const LoadProfile& 
   CellStateBatch states = cell.restStates(samples.initial_charge, samples.capacity_scale, samples.resistance_scale);
   ArrayXd v = cell.voltages_V(states);
   Mask alive = v >= setup.v_eod;  // v >= V_EOD all the way so far
-  ArrayXd current(v.size());
-
+  std::vector<PowerStep> schedule;
   for (double t = 0.0; t < setup.end_s;) {
     const double h = stepLength_s(t, options.dt_s, setup.end_s);
-    const double power = setup.cell_power.at(t + 0.5 * h);
-    current = (power * samples.power_scale) / v;
-    current = alive.select(current, 0.0);
-    cell.stepBatchWithVoltages(states, current, h, v);
-    alive = alive && (v >= setup.v_eod);
+    schedule.push_back({h, setup.cell_power.at(t + 0.5 * h)});
     t = nextTime(t, h, setup.end_s);
   }
+  cell.dischargeBatchAtPower(states, schedule, samples.power_scale, setup.v_eod, v, alive);
+  ArrayXd current(v.size());
   const ArrayXd soc_end = alive.select(cell.statesOfCharge(states, v), 0.0);
   Mask ok = alive && (soc_end >= params.reserve_soc);
   const Mask success = ok;

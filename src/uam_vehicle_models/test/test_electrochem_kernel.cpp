@@ -122,3 +122,115 @@ TEST(ElectrochemKernel, BatchOfMismatchedArraysIsRefused) {
   EXPECT_THROW(cell->stepBatch(batch, Eigen::ArrayXd::Ones(5), 1.0), std::invalid_argument);
   EXPECT_THROW(cell->voltages_V(batch), std::invalid_argument);
 }
+
+namespace {
+
+/// 37 cells at 6 to 14 W (power scale 0.75 to 1.75 of 8 W) from charge fractions 0.15 to 1: some reach the
+/// 3.2 V cutoff inside the 600 steps of 1 s and a last one of 0.25 s, fixed seed.
+struct DischargeCase {
+  static constexpr int kCells = 37;
+  std::vector<uvm::PowerStep> steps;
+  Eigen::ArrayXd charge{kCells}, scale{kCells}, ones{Eigen::ArrayXd::Ones(kCells)};
+  double cutoff_V = 3.2;
+  DischargeCase() {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> fraction(0.15, 1.0), power_scale(0.75, 1.75);
+    for (int k = 0; k < kCells; ++k) {
+      charge[k] = fraction(rng);
+      scale[k] = power_scale(rng);
+    }
+    for (int m = 0; m < 600; ++m) steps.push_back({1.0, m < 300 ? 8.0 : 6.0});
+    steps.push_back({0.25, 8.0});
+  }
+};
+
+}  // namespace
+
+// The blocked discharge kernel of every SIMD path against CellModel::step one cell at a time with
+// current (P scale) / v while v >= cutoff after every step: flags equal, voltages within 1e-12 V.
+TEST(ElectrochemKernel, DischargeAtPowerEqualsTheScalarStep) {
+  const DischargeCase d;
+  uvm::ElectrochemCellParams aging;
+  aging.aging = true;
+  for (const uvm::ElectrochemCellParams& params : {uvm::ElectrochemCellParams{}, aging}) {
+    const auto cell = uvm::makeElectrochemCell(params);
+    const uvm::detail::ElectrochemConstants constants = uvm::detail::electrochemConstants(params);
+    std::vector<double> v_single(d.kCells);
+    std::vector<bool> drawing_single(d.kCells);
+    std::vector<uvm::CellState> single;
+    int stopped = 0;
+    for (int k = 0; k < d.kCells; ++k) {
+      single.push_back(cell->restState(d.charge[k]));
+      v_single[k] = cell->voltage_V(single[k]);
+      drawing_single[k] = v_single[k] >= d.cutoff_V;
+      for (const uvm::PowerStep& step : d.steps) {
+        const double current = drawing_single[k] ? (step.power_W * d.scale[k]) / v_single[k] : 0.0;
+        cell->step(single[k], current, step.dt_s);
+        v_single[k] = cell->voltage_V(single[k]);
+        drawing_single[k] = drawing_single[k] && v_single[k] >= d.cutoff_V;
+      }
+      stopped += drawing_single[k] ? 0 : 1;
+    }
+    ASSERT_GT(stopped, 0);  // the case covers cells that reach the cutoff ...
+    ASSERT_LT(stopped, d.kCells);  // ... and cells that do not
+    for (SimdPath path : supportedPaths()) {
+      uvm::CellStateBatch batch = cell->restStates(d.charge, d.ones, d.ones);
+      Eigen::ArrayXd v = cell->voltages_V(batch);
+      uvm::CellMask drawing = v >= d.cutoff_V;
+      std::vector<double> dt, power;
+      for (const uvm::PowerStep& step : d.steps) {
+        dt.push_back(step.dt_s);
+        power.push_back(step.power_W);
+      }
+      uvm::detail::electrochemDischargeBatch(constants, pointers<double*>(batch).data(), d.kCells, dt.data(),
+                                             power.data(), dt.size(), d.scale.data(), d.cutoff_V, v.data(),
+                                             drawing.data(), path);
+      for (int k = 0; k < d.kCells; ++k) {
+        const std::string what = std::string(pathName(path)) + (params.aging ? " ageing" : "") + " cell " +
+                                 std::to_string(k);
+        EXPECT_EQ(drawing[k], drawing_single[k]) << what;
+        EXPECT_NEAR(v[k], v_single[k], 1e-12) << what;
+        for (std::size_t j = 0; j < batch.size(); ++j) {
+          EXPECT_NEAR(batch[j][k], single[k][j], 1e-9 * (1.0 + std::fabs(single[k][j])))
+              << what << " " << cell->stateNames()[j];
+        }
+      }
+    }
+  }
+}
+
+// CellModel::dischargeBatchAtPower of the electrochemistry cell (blocked kernel) gives the same numbers as
+// the base implementation (stepBatchWithVoltages step by step): same lanes, same operations.
+TEST(ElectrochemKernel, DischargeAtPowerEqualsStepByStepBatch) {
+  const DischargeCase d;
+  const auto cell = uvm::makeElectrochemCell();
+  uvm::CellStateBatch blocked = cell->restStates(d.charge, d.ones, d.ones), stepped = blocked;
+  Eigen::ArrayXd v_blocked = cell->voltages_V(blocked), v_stepped = v_blocked;
+  uvm::CellMask drawing_blocked = v_blocked >= d.cutoff_V, drawing_stepped = drawing_blocked;
+  cell->dischargeBatchAtPower(blocked, d.steps, d.scale, d.cutoff_V, v_blocked, drawing_blocked);
+  cell->uvm::CellModel::dischargeBatchAtPower(stepped, d.steps, d.scale, d.cutoff_V, v_stepped, drawing_stepped);
+  EXPECT_GT(drawing_blocked.count(), 0);
+  EXPECT_LT(drawing_blocked.count(), d.kCells);
+  for (int k = 0; k < d.kCells; ++k) {
+    EXPECT_EQ(drawing_blocked[k], drawing_stepped[k]) << k;
+    EXPECT_EQ(v_blocked[k], v_stepped[k]) << k;
+    for (std::size_t j = 0; j < blocked.size(); ++j) EXPECT_EQ(blocked[j][k], stepped[j][k]) << k << " " << j;
+  }
+}
+
+TEST(ElectrochemKernel, DischargeOfMismatchedArraysIsRefused) {
+  const DischargeCase d;
+  for (const auto& cell : {uvm::makeElectrochemCell(), uvm::makeResistanceCell()}) {
+    uvm::CellStateBatch batch = cell->restStates(d.charge, d.ones, d.ones);
+    Eigen::ArrayXd v = cell->voltages_V(batch);
+    uvm::CellMask drawing = uvm::CellMask::Constant(d.kCells, true);
+    Eigen::ArrayXd short_scale = d.scale.head(d.kCells - 1);
+    EXPECT_THROW(cell->dischargeBatchAtPower(batch, d.steps, short_scale, d.cutoff_V, v, drawing),
+                 std::invalid_argument)
+        << cell->kind();
+    uvm::CellMask short_drawing = drawing.head(d.kCells - 1);
+    EXPECT_THROW(cell->dischargeBatchAtPower(batch, d.steps, d.scale, d.cutoff_V, v, short_drawing),
+                 std::invalid_argument)
+        << cell->kind();
+  }
+}

@@ -74,6 +74,15 @@ using CellState = std::vector<double>;
 /// States of many cells: one array per state variable (stateNames() order), one entry per cell.
 using CellStateBatch = std::vector<Eigen::ArrayXd>;
 
+/// Per-cell flags of a batch (one entry per cell).
+using CellMask = Eigen::Array<bool, Eigen::Dynamic, 1>;
+
+/// One step of a power schedule shared by the cells of a batch.
+struct PowerStep {
+  double dt_s;     ///< step length [s]
+  double power_W;  ///< power before the per-cell scale [W]
+};
+
 /// A Li-ion cell model. Input current i [A] > 0 discharges. step() is one explicit Euler step
 /// (state derivatives at the step's start); charges (and temperature) are clamped at >= 0 after it.
 /// Cells of a batch differ only by their states; capacity and resistance are states so that every
@@ -121,6 +130,14 @@ class CellModel {
   /// no allocation when it has that size), in one pass over the states.
   virtual void stepBatchWithVoltages(CellStateBatch& states, const Eigen::ArrayXd& current_A, double dt_s,
                                      Eigen::ArrayXd& voltage_V) const = 0;
+  /// The cells through @p steps at power: in each step cell k draws
+  /// current_A = (power_W * power_scale[k]) / voltage_V[k] (its voltage before the step) while drawing[k], else 0,
+  /// as stepBatchWithVoltages(); after a step whose voltage is below @p cutoff_V (or NaN) drawing[k] turns false
+  /// for good. On entry @p voltage_V holds the voltages of @p states; on return those after the last step.
+  /// @throws std::invalid_argument if the arrays differ in size.
+  virtual void dischargeBatchAtPower(CellStateBatch& states, const std::vector<PowerStep>& steps,
+                                     const Eigen::ArrayXd& power_scale, double cutoff_V, Eigen::ArrayXd& voltage_V,
+                                     CellMask& drawing) const;
 };
 
 /// Lumped electrochemistry cell. @throws std::invalid_argument if validateElectrochemCellParams() rejects @p params.
