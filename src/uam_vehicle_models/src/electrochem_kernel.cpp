@@ -1,8 +1,8 @@
 // Batch kernels of the electrochemistry cell: the equations of electrochem_equations.inc on vectors of 2 lanes
-// (SSE2, every x86-64) or 4 lanes (AVX2 + FMA, chosen at run time by fastestSimdPath()), two vectors side by
-// side (simd_lanes.inc). Each instruction set
-// has its own copy of the equations in its own anonymous namespace (internal linkage): no function
-// compiled for AVX2 is shared with, or can replace, baseline code. No Eigen here.
+// (SSE2, every x86-64) or 4 lanes (AVX2 + FMA, chosen at run time by fastestSimdPath()), several vectors side
+// by side (simd_lanes.inc). Each instruction set has its own copy of the equations in its own anonymous
+// namespace (internal linkage): no function compiled for AVX2 is shared with, or can replace, baseline code.
+// No Eigen here.
 #include "electrochem_kernel.h"
 
 #include <algorithm>
@@ -15,9 +15,6 @@ namespace uam_vehicle_models {
 namespace detail {
 namespace {
 
-/// Native vectors stepped side by side (simd_lanes.inc): two independent chains of cells per iteration.
-constexpr int kInterleaved = 2;
-
 namespace baseline {
 typedef double Native __attribute__((vector_size(16)));
 typedef unsigned long long U __attribute__((vector_size(16)));
@@ -25,18 +22,26 @@ typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm_sqrt_pd((__m128d)x); }
 inline Native maxPart(Native a, Native b) { return (Native)_mm_max_pd((__m128d)a, (__m128d)b); }
 inline bool allLanesSet(Mask mask) { return _mm_movemask_pd((__m128d)mask) == 0x3; }
+namespace steps {  // one step of every cell (states loaded and stored each step): two vectors side by side
+constexpr int kInterleaved = 2;
 #include "simd_lanes.inc"
 #include "electrochem_equations.inc"
+}  // namespace steps
+namespace blocks {  // a block of cells through every step (states kept in between): four vectors side by side
+constexpr int kInterleaved = 4;
+#include "simd_lanes.inc"
+#include "electrochem_equations.inc"
+}  // namespace blocks
 
 void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
-  stepCells<V>(c, s, i, dt, n, v);
+  steps::stepCells<steps::V>(c, s, i, dt, n, v);
 }
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
-  voltageCells<V>(c, s, v, n);
+  steps::voltageCells<steps::V>(c, s, v, n);
 }
 void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
                std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
-  dischargeCells<V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
+  blocks::dischargeCells<blocks::V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
 }
 }  // namespace baseline
 
@@ -49,18 +54,26 @@ typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm256_sqrt_pd((__m256d)x); }
 inline Native maxPart(Native a, Native b) { return (Native)_mm256_max_pd((__m256d)a, (__m256d)b); }
 inline bool allLanesSet(Mask mask) { return _mm256_movemask_pd((__m256d)mask) == 0xf; }
+namespace steps {  // one step of every cell (states loaded and stored each step): two vectors side by side
+constexpr int kInterleaved = 2;
 #include "simd_lanes.inc"
 #include "electrochem_equations.inc"
+}  // namespace steps
+namespace blocks {  // a block of cells through every step (states kept in between): four vectors side by side
+constexpr int kInterleaved = 4;
+#include "simd_lanes.inc"
+#include "electrochem_equations.inc"
+}  // namespace blocks
 
 void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
-  stepCells<V>(c, s, i, dt, n, v);
+  steps::stepCells<steps::V>(c, s, i, dt, n, v);
 }
 void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
-  voltageCells<V>(c, s, v, n);
+  steps::voltageCells<steps::V>(c, s, v, n);
 }
 void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
                std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
-  dischargeCells<V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
+  blocks::dischargeCells<blocks::V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
 }
 }  // namespace avx2
 #pragma GCC pop_options
