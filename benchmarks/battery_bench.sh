@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Battery benchmark: wall time of the vectorized Monte Carlo feasibility assessment (500 samples x 1800 steps
 # of 1 s, one electrochemistry cell at 8 W; target 20 ms on one core), the same with the margin search, the
+# electrochemistry kernel alone (one step of all cells at a time, AVX2 + FMA and SSE2), the
 # one-sample-at-a-time reference, and one cell simulated at 2 A to the end of discharge. Prints a markdown
 # table and writes it to benchmarks/results/battery.md.
 #   benchmarks/battery_bench.sh [--repeat N]   (needs the workspace built; uses devel/ or devel_*/)

@@ -199,8 +199,9 @@ TEST(ElectrochemKernel, DischargeAtPowerEqualsTheScalarStep) {
   }
 }
 
-// CellModel::dischargeBatchAtPower of the electrochemistry cell (blocked kernel) gives the same numbers as
-// the base implementation (stepBatchWithVoltages step by step): same lanes, same operations.
+// CellModel::dischargeBatchAtPower of the electrochemistry cell (blocked kernel) against the base implementation
+// (stepBatchWithVoltages step by step): the same operations per lane, so the same flags and numbers up to the
+// compiler's choice of fused multiply-adds (1e-12 V, 1e-9 relative on the states, as above).
 TEST(ElectrochemKernel, DischargeAtPowerEqualsStepByStepBatch) {
   const DischargeCase d;
   const auto cell = uvm::makeElectrochemCell();
@@ -213,8 +214,10 @@ TEST(ElectrochemKernel, DischargeAtPowerEqualsStepByStepBatch) {
   EXPECT_LT(drawing_blocked.count(), d.kCells);
   for (int k = 0; k < d.kCells; ++k) {
     EXPECT_EQ(drawing_blocked[k], drawing_stepped[k]) << k;
-    EXPECT_EQ(v_blocked[k], v_stepped[k]) << k;
-    for (std::size_t j = 0; j < blocked.size(); ++j) EXPECT_EQ(blocked[j][k], stepped[j][k]) << k << " " << j;
+    EXPECT_NEAR(v_blocked[k], v_stepped[k], 1e-12) << k;
+    for (std::size_t j = 0; j < blocked.size(); ++j) {
+      EXPECT_NEAR(blocked[j][k], stepped[j][k], 1e-9 * (1.0 + std::fabs(stepped[j][k]))) << k << " " << j;
+    }
   }
 }
 

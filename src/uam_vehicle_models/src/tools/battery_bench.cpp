@@ -1,7 +1,9 @@
 // uam_battery_bench: wall times of the battery models (benchmarks/battery_bench.sh, docs/battery.md).
 //   rosrun uam_vehicle_models uam_battery_bench [--repeat N] [--samples N] [--steps N]
 // Prints one table row per case (median and best of the repeats, wall time and the thread's CPU time, which
-// leaves out the time the thread waits for a core on a shared machine) against the 20 ms Monte Carlo target.
+// leaves out the time the thread waits for a core on a shared machine) against the 20 ms Monte Carlo target:
+// the Monte Carlo assessment (blocked discharge kernel), with its margin search, the one-step electrochemistry
+// kernel alone on each instruction set this CPU runs, the one-sample-at-a-time reference and one cell.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
