@@ -1,7 +1,9 @@
 // uam_battery_bench: wall times of the battery models (benchmarks/battery_bench.sh, docs/battery.md).
 //   rosrun uam_vehicle_models uam_battery_bench [--repeat N] [--samples N] [--steps N]
 // Prints one table row per case (median and best of the repeats, wall time and the thread's CPU time, which
-// leaves out the time the thread waits for a core on a shared machine) against the 20 ms Monte Carlo target.
+// leaves out the time the thread waits for a core on a shared machine) against the 20 ms Monte Carlo target:
+// the Monte Carlo assessment (blocked discharge kernel), with its margin search, the one-step electrochemistry
+// kernel alone on each instruction set this CPU runs, the one-sample-at-a-time reference and one cell.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +14,8 @@
 
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/feasibility.h>
+
+#include "../electrochem_kernel.h"
 
 namespace uvm = uam_vehicle_models;
 
@@ -79,6 +83,28 @@ int main(int argc, char** argv) {
   printRow("same + margin (hover until every sample fails; margin " + std::to_string(static_cast<int>(result.margin_s)) +
                " s)",
            mc_margin, "-");
+  // The electrochemistry kernel alone: the Monte Carlo's cells and step count at a fixed 2 A, with the
+  // voltages after every step (no masking, no currents from power: the feasibility bookkeeping left out).
+  const uvm::ElectrochemCellParams cell_params;
+  const uvm::detail::ElectrochemConstants constants = uvm::detail::electrochemConstants(cell_params);
+  const auto electrochem = uvm::makeElectrochemCell(cell_params);
+  const Eigen::ArrayXd ones = Eigen::ArrayXd::Ones(samples);
+  const Eigen::ArrayXd amps = Eigen::ArrayXd::Constant(samples, 2.0);
+  Eigen::ArrayXd kernel_v(samples);
+  for (uvm::detail::SimdPath path : {uvm::detail::SimdPath::Avx2Fma, uvm::detail::SimdPath::Baseline}) {
+    if (!uvm::detail::simdPathSupported(path)) continue;
+    const Timing kernel = timeIt(repeat, [&] {
+      uvm::CellStateBatch batch = electrochem->restStates(ones, ones, ones);
+      std::vector<double*> arrays;
+      for (Eigen::ArrayXd& a : batch) arrays.push_back(a.data());
+      for (int k = 0; k < steps; ++k) {
+        uvm::detail::electrochemStepBatch(constants, arrays.data(), amps.data(), 1.0, samples, path, kernel_v.data());
+      }
+    });
+    printRow("electrochemistry kernel alone, " + std::to_string(samples) + " cells x " + std::to_string(steps) +
+                 " steps with voltages (" + (path == uvm::detail::SimdPath::Avx2Fma ? "AVX2 + FMA" : "SSE2") + ")",
+             kernel, "-");
+  }
   const Timing scalar =
       timeIt(std::max(1, repeat / 5), [&] { result = assessFeasibilityPerSample(pack, profile, fp, 1, no_margin); });
   printRow("same P_success, one sample at a time (reference)", scalar, "-");
@@ -89,7 +115,9 @@ int main(int argc, char** argv) {
   });
   printRow("one cell, 2 A to end of discharge (" + std::to_string(static_cast<int>(cell.t_end_s)) + " steps)", single,
            "-", 3);
-  std::printf("P_success %.4f, SoC mean %.4f, 5th percentile %.4f\n", result.p_success, result.soc_mean,
-              result.soc_p05);
+  std::printf("P_success %.4f, SoC mean %.4f, 5th percentile %.4f; electrochemistry batch kernel: %s\n",
+              result.p_success, result.soc_mean, result.soc_p05,
+              uvm::detail::fastestSimdPath() == uvm::detail::SimdPath::Avx2Fma ? "AVX2 + FMA, 4 cells per instruction"
+                                                                              : "SSE2, 2 cells per instruction");
   return 0;
 }
