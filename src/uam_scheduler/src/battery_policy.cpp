@@ -121,6 +121,14 @@ std::optional<BatteryAssessment> BatteryAssessmentCache::find(const std::string&
   return it->second.second;
 }
 
+std::optional<BatteryAssessment> BatteryAssessmentCache::newest(const std::string& aircraft_id) const
+{
+  const auto it = entries_.find(aircraft_id);
+  if (it == entries_.end())
+    return std::nullopt;
+  return it->second.second;
+}
+
 void BatteryAssessmentCache::store(const std::string& aircraft_id, const AssessedState& state,
                                    const BatteryAssessment& assessment)
 {

@@ -119,22 +119,55 @@ class SchedulerBatteryTest(unittest.TestCase):
             self.assertEqual(b.latest_source, RtaAssignment.LATEST_BATTERY)
             self.assertAlmostEqual(b.latest.to_sec(), a.latest.to_sec(), delta=TOL)
         self.assertEqual(self.calls(), calls + 1)
-        # A changed state of charge asks again.
+        # A changed state of charge is answered at once with the newest assessment and asks again in the
+        # background (assess_refresh_s = 0 here); the next request of that state gets the new assessment.
         changed = self.request("full", 700.0, 0.7, 12000.0)
         c, _ = self.answer(changed)
+        self.assertEqual(c.latest_source, RtaAssignment.LATEST_BATTERY)
+        self.assertAlmostEqual(c.latest.to_sec(), a.latest.to_sec(), delta=TOL)
+        deadline = time.time() + 10.0
+        while time.time() < deadline and self.calls() < calls + 2:
+            rospy.sleep(0.05)
         self.assertEqual(self.calls(), calls + 2)
-        self.assertAlmostEqual(c.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
+        rospy.sleep(0.5)  # the refreshed assessment is stored after the call returns
+        refreshed = self.request("full", 701.0, 0.7, 12000.0)
+        e, _ = self.answer(refreshed)
+        self.assertAlmostEqual(e.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
+        self.assertEqual(self.calls(), calls + 2)
         deadline = time.time() + 10.0  # diagnostics come about once per wall second
         while time.time() < deadline:
             with self.lock:
                 d = self.diagnostics.get("uam_scheduler: arrival manager", {})
-            if d.get("battery assessments from cache") == "5":
+            if d.get("battery assessments from cache") == "7":
                 break
             rospy.sleep(0.2)
         rospy.loginfo("answer with a service call %.3f s, from the cache %.3f s (wall); diagnostics: calls %s, "
                       "from cache %s, largest call %s s", cold_s, cached_s, d.get("battery assessments called"),
                       d.get("battery assessments from cache"), d.get("largest battery assessment call [s]"))
-        self.assertEqual(d.get("battery assessments from cache"), "5")
+        self.assertEqual(d.get("battery assessments from cache"), "7")  # the burst of 5, then c and e
+
+    def test_withdrawal_does_not_wait_for_a_first_assessment(self):
+        # The first assessment of this aircraft is slow (2 s); its withdrawal, sent right after, is answered at
+        # once, after the waiting update (answered once, nominal).
+        with self.lock:
+            start = len(self.answers["/uam"])
+        update = self.request("leaver", 900.0, 0.99)
+        self.pubs["/uam"].publish(update)
+        rospy.sleep(0.2)
+        withdraw = self.request("leaver", 900.0, 0.99)
+        withdraw.action = EtaRequest.ACTION_WITHDRAW
+        sent = time.time()
+        w, _ = self.answer(withdraw)
+        self.assertLess(time.time() - sent, 1.5)  # well before the 2 s call ends
+        self.assertEqual(w.status, RtaAssignment.STATUS_WITHDRAWN, w.message)
+        rospy.sleep(2.5)  # the slow call ends: nothing more is answered for the update
+        with self.lock:
+            mine = [m for m in self.answers["/uam"][start:] if m.aircraft_id == "leaver" and m.requests_answered > 0]
+        # each request answered exactly once (one message may answer both when they share a batch), the
+        # withdrawal last
+        self.assertEqual(sum(m.requests_answered for m in mine), 2, [(m.status, m.requests_answered) for m in mine])
+        self.assertEqual(mine[-1].status, RtaAssignment.STATUS_WITHDRAWN)
+        self.assertEqual(mine[-1].request_stamp, withdraw.header.stamp)
 
     def test_unknown_soc_is_nominal(self):
         calls = self.calls()

@@ -120,6 +120,8 @@ public:
   explicit BatteryAssessmentCache(const AssessmentCacheRule& rule = AssessmentCacheRule());
 
   std::optional<BatteryAssessment> find(const std::string& aircraft_id, const AssessedState& state) const;
+  /// The aircraft's newest assessment whatever state it was made for (none if there is none).
+  std::optional<BatteryAssessment> newest(const std::string& aircraft_id) const;
   void store(const std::string& aircraft_id, const AssessedState& state, const BatteryAssessment& assessment);
   void erase(const std::string& aircraft_id);
   /// Forget every aircraft for which `keep(aircraft_id)` is false.

@@ -12,10 +12,13 @@
  * (diagnostic_updater, hardware id "uam_scheduler"). Parameters: config/scheduler/*.yaml and
  * src/uam_scheduler/README.md; the contract: docs/reliability.md.
  *
- * Battery (docs/scheduling.md "Latest time from the battery"): with ~battery_aware, a request with a known
- * state of charge is assessed by the AssessArrival service (~assess_service) on the node's assessment
- * thread before it is submitted, so neither the intake nor the scheduler's timers wait for the service;
- * requests of one aircraft keep their order. A cached assessment answers a little-changed state at once.
+ * Battery (docs/scheduling.md "Latest time from the battery"): with ~battery_aware, the first request of an
+ * aircraft with a known state of charge is assessed by the AssessArrival service (~assess_service) on the
+ * node's assessment thread before it is submitted, so neither the intake nor the scheduler's timers wait
+ * for the service; requests of one aircraft keep their order. Later updates are submitted at once with the
+ * aircraft's newest assessment, which is refreshed in the background when the state has changed (cache
+ * rule) and the assessment is older than ~assess_refresh_s. A commit or a withdrawal never waits: requests
+ * of that aircraft still waiting for their first assessment are submitted before it, without one.
  */
 #pragma once
 
@@ -26,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -57,6 +61,9 @@ struct SchedulerNodeParams
   double assess_timeout_s = 10.0;   ///< [assess_timeout_s] longer calls: latest nominal, no further call until it ends [s]
   double assess_retry_s = 5.0;      ///< [assess_retry_s] service absent: look again after this wall time [s]
   AssessmentCacheRule assess_cache; ///< [assess_cache_soc_tolerance], [assess_cache_distance_m]
+  /// [assess_refresh_s] a changed state re-asks the service in the background once the aircraft's newest
+  /// assessment is this old (ROS time) [s]
+  double assess_refresh_s = 300.0;
 };
 
 /**
@@ -141,12 +148,24 @@ private:
   {
     uam_msgs::EtaRequest::ConstPtr msg;
     ArrivalRequest request;
+    bool refresh_only = false;  ///< store the assessment for later requests; the request was already submitted
   };
+  /// Submits, in order, the requests of `aircraft_id` that wait for a first assessment (without one): a
+  /// commit or withdrawal of the aircraft is submitted next. Caller holds submit_order_mutex_, not assess_mutex_.
+  void flushAssessments(const std::string& aircraft_id);
+  /// Held while a request leaves the assessment path for the manager, so requests of one aircraft keep
+  /// their order; taken before assess_mutex_ and mutex_.
+  std::mutex submit_order_mutex_;
   /// Battery assessment thread state; assess_mutex_ is taken after mutex_, never before it.
   std::mutex assess_mutex_;  ///< guards the members below up to the client
   std::condition_variable assess_cv_;
-  std::deque<QueuedAssessment> assess_queue_;
+  std::deque<QueuedAssessment> assess_queue_;    ///< requests waiting for a first assessment, in arrival order
+  std::deque<QueuedAssessment> assess_refresh_;  ///< background refreshes (after the queue), one per aircraft
   std::unordered_map<std::string, int> assess_pending_;  ///< per aircraft: requests queued or in the service
+  std::unordered_map<std::string, double> assess_asked_at_s_;  ///< per aircraft: ROS time of the newest call asked
+  std::optional<QueuedAssessment> assess_in_flight_;  ///< the queued request in the service now
+  bool assess_in_flight_flushed_ = false;  ///< it was submitted by flushAssessments(): do not submit it again
+  uint64_t assess_refreshes_ = 0;          ///< background refreshes asked
   BatteryAssessmentCache assess_cache_;
   bool assess_stop_ = false;
   uint64_t assess_calls_ = 0;        ///< service calls made

@@ -415,6 +415,7 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   node.assess_retry_s = positiveOrZero(nh, "assess_retry_s", node.assess_retry_s);
   node.assess_cache.soc_tolerance = positiveOrZero(nh, "assess_cache_soc_tolerance", node.assess_cache.soc_tolerance);
   node.assess_cache.distance_tolerance_m = positiveOrZero(nh, "assess_cache_distance_m", node.assess_cache.distance_tolerance_m);
+  node.assess_refresh_s = positiveOrZero(nh, "assess_refresh_s", node.assess_refresh_s);
   try
   {
     p.validate();
@@ -523,7 +524,12 @@ void SchedulerNode::onRequest(const ros::MessageEvent<uam_msgs::EtaRequest const
       ROS_WARN_THROTTLE_NAMED(kLogPeriod_s, kLogger, "%llu ETA request(s) lost in transport from %s (header.seq gap)",
                               static_cast<unsigned long long>(gap), event.getPublisherName().c_str());
     if (!routeToAssessment(msg_ptr, request))
+    {
+      std::lock_guard<std::mutex> order(submit_order_mutex_);
+      if (request.action != RequestAction::Update)
+        flushAssessments(request.aircraft_id);
       submitRequest(msg, request);
+    }
   }
   catch (const std::exception& e)
   {
@@ -571,26 +577,85 @@ AssessedState assessedState(const uam_msgs::EtaRequest& msg)
 bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request)
 {
   const BatteryPolicy& policy = params_.manager.battery;
-  if (!policy.battery_aware)
-    return false;
+  if (!policy.battery_aware || request.action != RequestAction::Update)
+    return false;  // a commit or withdrawal never waits (the caller flushes what waits before it)
   const bool needs = needsBatteryAssessment(request, policy);
+  const std::string& id = request.aircraft_id;
   std::lock_guard<std::mutex> lock(assess_mutex_);
-  const bool waiting = assess_pending_.count(request.aircraft_id) > 0;
-  if (needs && !waiting)
+  const auto enqueue = [&] {
+    assess_queue_.push_back({ msg, request, false });
+    ++assess_pending_[id];
+    assess_cv_.notify_one();
+    return true;
+  };
+  if (assess_pending_.count(id) > 0)
+    return enqueue();  // behind the aircraft's request that waits for its first assessment
+  if (!needs)
+    return false;
+  request.battery = assess_cache_.find(id, assessedState(*msg));
+  if (request.battery)
   {
-    request.battery = assess_cache_.find(request.aircraft_id, assessedState(*msg));
-    if (request.battery)
+    ++assess_cache_hits_;
+    return false;
+  }
+  const double now_s = ros::Time::now().toSec();
+  request.battery = assess_cache_.newest(id);
+  if (request.battery)
+  {
+    // submitted at once with the newest assessment; a refresh in the background serves later requests
+    ++assess_cache_hits_;
+    const auto asked = assess_asked_at_s_.find(id);
+    if (asked == assess_asked_at_s_.end() || now_s - asked->second >= params_.assess_refresh_s)
     {
-      ++assess_cache_hits_;
-      return false;
+      assess_asked_at_s_[id] = now_s;
+      ++assess_refreshes_;
+      const auto queued = std::find_if(assess_refresh_.begin(), assess_refresh_.end(),
+                                       [&](const QueuedAssessment& q) { return q.request.aircraft_id == id; });
+      if (queued != assess_refresh_.end())
+        *queued = { msg, request, true };
+      else
+        assess_refresh_.push_back({ msg, request, true });
+      assess_cv_.notify_one();
+    }
+    return false;
+  }
+  assess_asked_at_s_[id] = now_s;
+  return enqueue();  // the first assessment of the aircraft: its request waits for it
+}
+
+void SchedulerNode::flushAssessments(const std::string& aircraft_id)
+{
+  std::vector<QueuedAssessment> waiting;
+  {
+    std::lock_guard<std::mutex> lock(assess_mutex_);
+    const auto release = [&] {
+      const auto pending = assess_pending_.find(aircraft_id);
+      if (pending != assess_pending_.end() && --pending->second <= 0)
+        assess_pending_.erase(pending);
+    };
+    if (assess_in_flight_ && assess_in_flight_->request.aircraft_id == aircraft_id && !assess_in_flight_flushed_)
+    {
+      waiting.push_back(*assess_in_flight_);
+      assess_in_flight_flushed_ = true;
+      release();
+    }
+    for (auto it = assess_queue_.begin(); it != assess_queue_.end();)
+    {
+      if (it->request.aircraft_id != aircraft_id)
+      {
+        ++it;
+        continue;
+      }
+      waiting.push_back(std::move(*it));
+      it = assess_queue_.erase(it);
+      release();
     }
   }
-  if (!needs && !waiting)
-    return false;
-  assess_queue_.push_back({ msg, request });
-  ++assess_pending_[request.aircraft_id];
-  assess_cv_.notify_one();
-  return true;
+  for (QueuedAssessment& q : waiting)
+  {
+    q.request.battery.reset();  // no assessment yet: the latest time is nominal
+    submitRequest(*q.msg, q.request);
+  }
 }
 
 void SchedulerNode::assessmentLoop()
@@ -601,22 +666,28 @@ void SchedulerNode::assessmentLoop()
     QueuedAssessment item;
     {
       std::unique_lock<std::mutex> lock(assess_mutex_);
-      assess_cv_.wait(lock, [this] { return assess_stop_ || !assess_queue_.empty(); });
+      assess_cv_.wait(lock, [this] { return assess_stop_ || !assess_queue_.empty() || !assess_refresh_.empty(); });
       if (assess_stop_)
         return;
-      item = std::move(assess_queue_.front());
-      assess_queue_.pop_front();
+      std::deque<QueuedAssessment>& from = assess_queue_.empty() ? assess_refresh_ : assess_queue_;
+      item = std::move(from.front());
+      from.pop_front();
+      if (!item.refresh_only)
+      {
+        assess_in_flight_ = item;
+        assess_in_flight_flushed_ = false;
+      }
     }
     ArrivalRequest& r = item.request;
     try
     {
-      if (needsBatteryAssessment(r, policy) && !r.battery)
+      if (needsBatteryAssessment(r, policy) && (item.refresh_only || !r.battery))
       {
         const AssessedState state = assessedState(*item.msg);
         {
           std::lock_guard<std::mutex> lock(assess_mutex_);
           r.battery = assess_cache_.find(r.aircraft_id, state);  // an earlier request of the aircraft may have filled it
-          assess_cache_hits_ += r.battery ? 1 : 0;
+          assess_cache_hits_ += r.battery && !item.refresh_only ? 1 : 0;
         }
         if (!r.battery)
         {
@@ -634,18 +705,31 @@ void SchedulerNode::assessmentLoop()
       r.battery.reset();
       countCallbackError("battery assessment", e.what());
     }
+    if (item.refresh_only)
+      continue;
     try
     {
-      submitRequest(*item.msg, r);
+      std::lock_guard<std::mutex> order(submit_order_mutex_);
+      bool flushed = false;
+      {
+        std::lock_guard<std::mutex> lock(assess_mutex_);
+        flushed = assess_in_flight_flushed_;
+        assess_in_flight_.reset();
+        assess_in_flight_flushed_ = false;
+        if (!flushed)
+        {
+          const auto pending = assess_pending_.find(r.aircraft_id);
+          if (pending != assess_pending_.end() && --pending->second <= 0)
+            assess_pending_.erase(pending);
+        }
+      }
+      if (!flushed)
+        submitRequest(*item.msg, r);
     }
     catch (const std::exception& e)
     {
       countCallbackError("submit after battery assessment", e.what());
     }
-    std::lock_guard<std::mutex> lock(assess_mutex_);
-    const auto pending = assess_pending_.find(r.aircraft_id);
-    if (pending != assess_pending_.end() && --pending->second <= 0)
-      assess_pending_.erase(pending);
   }
 }
 
@@ -832,8 +916,10 @@ void SchedulerNode::runStep(bool only_if_queued)
     for (auto it = states_.begin(); it != states_.end();)
       it = manager_->knows(it->first) ? std::next(it) : states_.erase(it);
     std::lock_guard<std::mutex> assess_lock(assess_mutex_);
-    assess_cache_.retain(
-        [this](const std::string& id) { return manager_->knows(id) || assess_pending_.count(id) > 0; });
+    const auto tracked = [this](const std::string& id) { return manager_->knows(id) || assess_pending_.count(id) > 0; };
+    assess_cache_.retain(tracked);
+    for (auto it = assess_asked_at_s_.begin(); it != assess_asked_at_s_.end();)
+      it = tracked(it->first) ? std::next(it) : assess_asked_at_s_.erase(it);
     shed = manager_->counters().requests_shed - shed_before;
     late = static_cast<size_t>(result.num_late);
   }
@@ -877,6 +963,7 @@ void SchedulerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
     status.add("battery assessment queue", assess_queue_.size());
     status.add("battery assessments called", assess_calls_);
     status.add("battery assessments from cache", assess_cache_hits_);
+    status.add("battery assessment refreshes", assess_refreshes_);
     status.add("battery assessment unavailable", assess_unavailable_);
     status.add("battery assessment failures", assess_failures_);
     status.add("battery no feasible arrival", assess_no_feasible_);
