@@ -23,6 +23,7 @@ cases=(
   "ehang184 0 0.80 900 1"
   "ehang184 1 0.30 1800 1"
   "vahana 1 0.95 1500 1"
+  "vahana 1 0.95 1500 2"
 )
 rows=""
 for c in "${cases[@]}"; do

@@ -5,7 +5,7 @@
        roslaunch launch/scenario.launch scenario:=expanded   (4 pads, 100 arrivals in one hour)
      `make run SCENARIO=<name>` runs this file with scenario:=<name>. A new scenario is one new YAML file.
      Args (all optional): scenario (emergent), time_factor (0 = the scenario's), use_trajopt, use_scheduler,
-     traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, rviz,
+     traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, divert_battery_late (true), rviz,
      num_trajopt_workers (1), respawn_trajopt (true), battery_aware (true). See src/uam_sim/launch/pipeline.launch. -->
 <launch>
   <arg name="scenario" default="emergent" doc="config/scenarios/NAME.yaml"/>
@@ -17,6 +17,7 @@
   <arg name="bag" default=""/>
   <arg name="summary_file" default=""/>
   <arg name="divert_late" default="false"/>
+  <arg name="divert_battery_late" default="true" doc="LATE past the battery's latest time: divert"/>
   <arg name="rviz" default="false"/>
   <arg name="num_trajopt_workers" default="1"/>
   <arg name="respawn_trajopt" default="true"/>
@@ -35,6 +36,7 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="summary_file" value="$(arg summary_file)"/>
     <arg name="divert_late" value="$(arg divert_late)"/>
+    <arg name="divert_battery_late" value="$(arg divert_battery_late)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="num_trajopt_workers" value="$(arg num_trajopt_workers)"/>
     <arg name="respawn_trajopt" value="$(arg respawn_trajopt)"/>

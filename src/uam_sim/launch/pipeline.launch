@@ -33,6 +33,8 @@
   <arg name="summary_file" default=""/>
   <!-- LATE assignments: divert (true) or land late (false) -->
   <arg name="divert_late" default="false"/>
+  <!-- LATE past the battery's latest time (the scheduler's latest_source LATEST_BATTERY): divert (true) or land late -->
+  <arg name="divert_battery_late" default="true"/>
   <!-- the sim node ends the launch when the run is over (false inside rostests) -->
   <arg name="sim_required" default="true"/>
   <!-- further /uam/eta_requests listeners the sim waits for before starting the clock (a test node) -->
@@ -65,6 +67,7 @@
     <param name="summary_file" value="$(arg summary_file)"/>
     <param name="time_factor" value="$(arg time_factor)"/>
     <param name="divert_late" value="$(arg divert_late)"/>
+    <param name="divert_battery_late" value="$(arg divert_battery_late)"/>
     <!-- start the clock only when the scheduler and the recorder listen and the optimizer is up -->
     <param name="min_eta_subscribers" value="$(eval int(arg('use_scheduler')) + int(arg('record')) + int(arg('extra_eta_subscribers')))"/>
     <param name="wait_for_recorder" value="$(arg record)"/>

@@ -257,6 +257,10 @@ bool TrafficSimulator::assign(const std::string& id, const Assignment& a, std::v
     divert(rec, "LATE assignment (divert_late): " + a.message, events);
     return true;
   }
+  if (a.late && a.battery_latest && settings_.divert_battery_late) {
+    divert(rec, "LATE past the battery's latest time (divert_battery_late): " + a.message, events);
+    return true;
+  }
   if (go_around) {
     // Another aircraft committed to this slot first: leave the descent for the new slot.
     ++rec->go_arounds;

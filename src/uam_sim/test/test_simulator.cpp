@@ -224,6 +224,22 @@ TEST(Simulator, LateAssignmentLandsLateOrDiverts) {
     EXPECT_EQ(count(ev, SimEvent::Type::Withdraw), 1);
     EXPECT_TRUE(sim.finished());
   }
+  // LATE past the battery's latest time: diverted by default (divert_battery_late), landed late without it
+  Assignment battery_late = late;
+  battery_late.battery_latest = true;
+  for (const bool divert : {true, false}) {
+    SimSettings settings;
+    settings.divert_battery_late = divert;
+    TrafficSimulator sim = make({arrival("a", 0.0, 5000.0)}, settings);
+    sim.advance(1000.0);
+    std::vector<SimEvent> ev;
+    ASSERT_TRUE(sim.assign("a", battery_late, &ev, nullptr));
+    for (double t = 1000.0; t <= 2200.0; t += 5.0) sim.advance(t);
+    EXPECT_TRUE(sim.finished());
+    EXPECT_EQ(sim.summary().diverted, divert ? 1 : 0);
+    EXPECT_EQ(sim.summary().landed, divert ? 0 : 1);
+    if (divert) EXPECT_NE(sim.find("a")->divert_reason.find("battery"), std::string::npos);
+  }
 }
 
 TEST(Simulator, OptimizedTrajectoryReplacesFallbackAndIsKeptOnSameRta) {

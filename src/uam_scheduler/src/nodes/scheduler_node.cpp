@@ -577,11 +577,19 @@ AssessedState assessedState(const uam_msgs::EtaRequest& msg)
 bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request)
 {
   const BatteryPolicy& policy = params_.manager.battery;
-  if (!policy.battery_aware || request.action != RequestAction::Update)
-    return false;  // a commit or withdrawal never waits (the caller flushes what waits before it)
+  if (!policy.battery_aware)
+    return false;
   const bool needs = needsBatteryAssessment(request, policy);
   const std::string& id = request.aircraft_id;
   std::lock_guard<std::mutex> lock(assess_mutex_);
+  if (request.action != RequestAction::Update)
+  {
+    // a commit or withdrawal never waits (the caller flushes what waits before it); a commit keeps the
+    // battery's latest time of the aircraft's newest assessment
+    if (needs)
+      request.battery = assess_cache_.newest(id);
+    return false;
+  }
   const auto enqueue = [&] {
     assess_queue_.push_back({ msg, request, false });
     ++assess_pending_[id];

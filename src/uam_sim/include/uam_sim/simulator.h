@@ -26,6 +26,9 @@ namespace uam_sim {
 struct SimSettings {
   double rta_wait_timeout_s = 900.0;     ///< holding at MF1 without an RTA for this long -> divert [s]
   bool divert_late = false;              ///< LATE assignment: divert (true) or land late (false)
+  /// LATE past the battery's latest time (Assignment::battery_latest): divert, as the advisory says; it cannot
+  /// land with its reserve (docs/battery.md "In the loop")
+  bool divert_battery_late = true;
   double eta_update_threshold_s = 30.0;  ///< no RTA yet: re-announce the ETA when it drifts by more [s]
   /// With a (not yet frozen) RTA: re-announce the current nominal ETA this often while before MF1 [s]; 0 = never.
   double eta_update_period_s = 60.0;
@@ -50,6 +53,7 @@ struct Assignment {
   bool withdrawn = false;       ///< scheduler status WITHDRAWN or REJECTED -> divert
   bool frozen = false;          ///< inside the scheduler's frozen horizon (no more ETA updates)
   double latest_s = 0.0;        ///< latest time the scheduler used [s] (0 = not given)
+  bool battery_latest = false;  ///< that latest time is the battery's (uam_msgs/RtaAssignment LATEST_BATTERY)
   std::string message;
   std::uint64_t scheduler_epoch = 0;  ///< scheduler instance that issued it (newer instance: larger)
   std::uint32_t revision = 0;         ///< per-aircraft revision within that instance

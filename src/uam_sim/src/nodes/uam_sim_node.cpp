@@ -269,6 +269,7 @@ class UamSimNode {
     param("stop_timeout_s", &p.stop_timeout_s);
     param("rta_wait_timeout_s", &p.sim.rta_wait_timeout_s);
     param("divert_late", &p.sim.divert_late);
+    param("divert_battery_late", &p.sim.divert_battery_late);
     param("eta_update_threshold_s", &p.sim.eta_update_threshold_s);
     param("eta_update_period_s", &p.sim.eta_update_period_s);
     param("rta_match_tolerance_s", &p.sim.rta_match_tolerance_s);
@@ -600,6 +601,7 @@ class UamSimNode {
     a->rta_s = m.rta.toSec();
     a->landing_time_s = m.landing_time.toSec();
     a->latest_s = m.latest.toSec();
+    a->battery_latest = m.latest_source == uam_msgs::RtaAssignment::LATEST_BATTERY;
     if (!a->withdrawn) {
       const double now = sim_->now(), window = params_.max_time_offset_s;
       std::string why = badTime("rta", a->rta_s, now, window);

@@ -193,6 +193,7 @@ private:
     nh_private_.param("battery_latest_tolerance_s", p.latest_tolerance_s, p.latest_tolerance_s);
     nh_private_.param("battery_stop_at_zero_probability", p.stop_at_zero_probability, p.stop_at_zero_probability);
     nh_private_.param("battery_max_grid_points", p.max_grid_points, p.max_grid_points);
+    p.threads = 2;  // the node's default: the grid points of an answer on two cores
     nh_private_.param("battery_threads", p.threads, p.threads);
     int seed = static_cast<int>(p.default_seed);
     nh_private_.param("battery_seed", seed, seed);
