@@ -116,19 +116,19 @@ TEST(NodeConversions, AssessResponseStatuses)
   r.latest_arrival = ros::Time(1700001800, 0);
   r.margin = 640.0;
   std::string problem;
-  std::optional<BatteryAssessment> a = fromAssessResponse(r, now_s, &problem);
+  std::optional<BatteryAssessment> a = fromAssessResponse(r, now_s, 173.0, &problem);
   ASSERT_TRUE(a);
-  EXPECT_EQ(a->latest_arrival_s, 1700001800.0);
+  EXPECT_EQ(a->latest_arrival_s, 1700001800.0 - 173.0);  // the trajectory's end (landing) less the descent
   EXPECT_EQ(a->margin_s, 640.0);
   EXPECT_TRUE(a->feasible);
 
   r.latest_arrival = ros::Time(0, 0);  // OK without a latest arrival: not usable
-  EXPECT_FALSE(fromAssessResponse(r, now_s, &problem));
+  EXPECT_FALSE(fromAssessResponse(r, now_s, 173.0, &problem));
   EXPECT_NE(problem.find("without a latest arrival"), std::string::npos) << problem;
 
   r.status = uam_msgs::AssessArrival::Response::NO_FEASIBLE_ARRIVAL;  // latest = now: LATE at once
   r.margin = std::numeric_limits<double>::quiet_NaN();
-  a = fromAssessResponse(r, now_s, &problem);
+  a = fromAssessResponse(r, now_s, 173.0, &problem);
   ASSERT_TRUE(a);
   EXPECT_EQ(a->latest_arrival_s, now_s);
   EXPECT_EQ(a->margin_s, 0.0);
@@ -140,7 +140,7 @@ TEST(NodeConversions, AssessResponseStatuses)
     r.status = status;
     r.message = "detail";
     problem.clear();
-    EXPECT_FALSE(fromAssessResponse(r, now_s, &problem)) << int(status);
+    EXPECT_FALSE(fromAssessResponse(r, now_s, 173.0, &problem)) << int(status);
     EXPECT_NE(problem.find("status " + std::to_string(status)), std::string::npos) << problem;
     EXPECT_NE(problem.find("detail"), std::string::npos) << problem;
   }

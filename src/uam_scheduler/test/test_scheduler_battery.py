@@ -26,6 +26,11 @@ FAKE = "/uam_trajopt"
 SERVICE = FAKE + "/assess_arrival"
 
 
+# The service's latest arrival is at the final fix above the pad; the scheduler's latest RTA at MF1 is the
+# class's MF1 -> pad time earlier (config/scheduler/emergent.yaml descent_time_wingless_s).
+WINGLESS_DESCENT_S = 173.0
+
+
 def fake_latest_s(soc):
     return 3000.0 * (soc - 0.2)
 
@@ -107,7 +112,7 @@ class SchedulerBatteryTest(unittest.TestCase):
         msg = self.request("full", 600.0, 0.8)
         a, cold_s = self.answer(msg)
         self.assertEqual(a.latest_source, RtaAssignment.LATEST_BATTERY, a.message)
-        self.assertAlmostEqual(a.latest.to_sec(), msg.header.stamp.to_sec() + fake_latest_s(0.8), delta=TOL)
+        self.assertAlmostEqual(a.latest.to_sec(), msg.header.stamp.to_sec() + fake_latest_s(0.8) - WINGLESS_DESCENT_S, delta=TOL)
         self.assertAlmostEqual(a.battery_margin, fake_margin_s(0.8), delta=TOL)
         self.assertFalse(a.priority)
         self.assertEqual(a.status, RtaAssignment.STATUS_SCHEDULED, a.message)
@@ -132,7 +137,7 @@ class SchedulerBatteryTest(unittest.TestCase):
         rospy.sleep(0.5)  # the refreshed assessment is stored after the call returns
         refreshed = self.request("full", 701.0, 0.7, 12000.0)
         e, _ = self.answer(refreshed)
-        self.assertAlmostEqual(e.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7), delta=TOL)
+        self.assertAlmostEqual(e.latest.to_sec(), changed.header.stamp.to_sec() + fake_latest_s(0.7) - WINGLESS_DESCENT_S, delta=TOL)
         self.assertEqual(self.calls(), calls + 2)
         deadline = time.time() + 10.0  # diagnostics come about once per wall second
         while time.time() < deadline:

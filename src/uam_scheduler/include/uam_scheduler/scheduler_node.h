@@ -87,11 +87,13 @@ ArrivalRequest toArrivalRequest(const uam_msgs::EtaRequest& msg);
 /// The AssessArrival request for an ETA request: its state (distance to go, altitude, ground speed, state of
 /// charge and its std, NaN std as 0 = the pack's), start_time = the state's stamp (the request's if zero).
 uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop);
-/// The assessment in an AssessArrival answer: OK -> the latest arrival and margin; NO_FEASIBLE_ARRIVAL ->
-/// latest = `now_s`, not feasible; anything else (or an OK without a latest arrival) -> none, with the
-/// reason in `problem`. Never throws.
+/// The assessment in an AssessArrival answer: OK -> the latest RTA at MF1 and the margin; NO_FEASIBLE_ARRIVAL
+/// -> latest = `now_s`, not feasible; anything else (or an OK without a latest arrival) -> none, with the
+/// reason in `problem`. The answer's latest_arrival is the end of the trajectory, at the final fix above the
+/// pad (the scheduler's landing time); the latest RTA at MF1 is `descent_time_s` (the class's MF1 -> pad
+/// time) earlier. Never throws.
 std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArrival::Response& response, double now_s,
-                                                    std::string* problem);
+                                                    double descent_time_s, std::string* problem);
 /// An output as a message (times outside the ROS range, which the manager never produces, become 0).
 uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::Time& stamp,
                                         const uam_msgs::VehicleState& state);
@@ -119,6 +121,8 @@ private:
   void assessmentLoop();
   /// The service's assessment of one request (none: unavailable, failed, timed out; counted and logged).
   std::optional<BatteryAssessment> callAssessService(const uam_msgs::EtaRequest& msg);
+  /// MF1 -> pad time of a vehicle class [s] (0 for an unknown class, which the manager rejects).
+  double descentTimeOf(uint8_t vehicle_class) const;
 
   ros::NodeHandle nh_, nh_private_;
   SchedulerNodeParams params_;

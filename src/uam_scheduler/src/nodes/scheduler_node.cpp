@@ -256,7 +256,7 @@ uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg
 }
 
 std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArrival::Response& response, double now_s,
-                                                    std::string* problem)
+                                                    double descent_time_s, std::string* problem)
 {
   BatteryAssessment a;
   a.message = response.message;
@@ -269,7 +269,7 @@ std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArriva
         *problem = "answer OK without a latest arrival (" + response.message + ")";
         return std::nullopt;
       }
-      a.latest_arrival_s = response.latest_arrival.toSec();
+      a.latest_arrival_s = response.latest_arrival.toSec() - descent_time_s;  // landing -> RTA at MF1
       return a;
     case uam_msgs::AssessArrival::Response::NO_FEASIBLE_ARRIVAL:
       a.latest_arrival_s = now_s;
@@ -741,6 +741,12 @@ void SchedulerNode::assessmentLoop()
   }
 }
 
+double SchedulerNode::descentTimeOf(uint8_t vehicle_class) const
+{
+  const SeparationRules& rules = params_.manager.rules;
+  return vehicle_class < kNumVehicleClasses ? rules.descent_time_s[vehicle_class] : 0.0;
+}
+
 std::optional<BatteryAssessment> SchedulerNode::callAssessService(const uam_msgs::EtaRequest& msg)
 {
   const auto unavailable = [this](const std::string& why) {
@@ -816,7 +822,7 @@ std::optional<BatteryAssessment> SchedulerNode::callAssessService(const uam_msgs
   }
   std::string problem;
   std::optional<BatteryAssessment> assessment =
-      fromAssessResponse(service->response, ros::Time::now().toSec(), &problem);
+      fromAssessResponse(service->response, ros::Time::now().toSec(), descentTimeOf(msg.vehicle_class), &problem);
   if (!assessment)
     return failed(params_.assess_service + ": " + problem);
   if (!assessment->feasible)
