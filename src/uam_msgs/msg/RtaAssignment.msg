@@ -12,7 +12,7 @@ uint8 ADVISORY_COMMIT_REFUSED=3   # another aircraft committed to this slot firs
 
 uint8 LATEST_GIVEN=0        # latest came with the request
 uint8 LATEST_NOMINAL=1      # no state of charge: latest = eta + U[latest_margin_min_s, latest_margin_max_s]
-uint8 LATEST_BATTERY=2      # latest = the battery's latest arrival (AssessArrival.srv latest_arrival)
+uint8 LATEST_BATTERY=2      # latest = the battery's (AssessArrival.srv latest_arrival less the class's descent time)
 
 std_msgs/Header header      # stamp: time the schedule was computed (ROS time); frame_id: "vertiport"
 string aircraft_id
