@@ -151,6 +151,18 @@ class SchedulerBatteryTest(unittest.TestCase):
                       d.get("battery assessments from cache"), d.get("largest battery assessment call [s]"))
         self.assertEqual(d.get("battery assessments from cache"), "7")  # the burst of 5, then c and e
 
+    def test_first_request_waits_at_most_assess_max_wait_s(self):
+        # Behind a 2 s call, another aircraft's first request waits longer than assess_max_wait_s (1 s): it is
+        # answered without an assessment (nominal), which is then asked in the background for its next request.
+        self.pubs["/uam"].publish(self.request("slowpoke2", 900.0, 0.99))
+        rospy.sleep(0.2)
+        first, waited_s = self.answer(self.request("queued2", 1200.0, 0.8))
+        self.assertEqual(first.latest_source, RtaAssignment.LATEST_NOMINAL, first.message)
+        self.assertLess(waited_s, 4.0)
+        rospy.sleep(1.0)  # the background assessment of queued2
+        later, _ = self.answer(self.request("queued2", 1201.0, 0.8))
+        self.assertEqual(later.latest_source, RtaAssignment.LATEST_BATTERY, later.message)
+
     def test_withdrawal_does_not_wait_for_a_first_assessment(self):
         # The first assessment of this aircraft is slow (2 s); its withdrawal, sent right after, is answered at
         # once, after the waiting update (answered once, nominal).

@@ -64,6 +64,9 @@ struct SchedulerNodeParams
   /// [assess_refresh_s] a changed state re-asks the service in the background once the aircraft's newest
   /// assessment is this old (ROS time) [s]
   double assess_refresh_s = 300.0;
+  /// [assess_max_wait_s] a request that waited this long (wall time) for its first assessment is submitted
+  /// without one (latest nominal) and the assessment is asked in the background instead [s]
+  double assess_max_wait_s = 2.0;
 };
 
 /**
@@ -153,6 +156,7 @@ private:
     uam_msgs::EtaRequest::ConstPtr msg;
     ArrivalRequest request;
     bool refresh_only = false;  ///< store the assessment for later requests; the request was already submitted
+    ros::WallTime queued_at;    ///< when it entered the queue
   };
   /// Submits, in order, the requests of `aircraft_id` that wait for a first assessment (without one): a
   /// commit or withdrawal of the aircraft is submitted next. Caller holds submit_order_mutex_, not assess_mutex_.
@@ -170,6 +174,7 @@ private:
   std::optional<QueuedAssessment> assess_in_flight_;  ///< the queued request in the service now
   bool assess_in_flight_flushed_ = false;  ///< it was submitted by flushAssessments(): do not submit it again
   uint64_t assess_refreshes_ = 0;          ///< background refreshes asked
+  uint64_t assess_overdue_ = 0;            ///< requests submitted without their first assessment (assess_max_wait_s)
   BatteryAssessmentCache assess_cache_;
   bool assess_stop_ = false;
   uint64_t assess_calls_ = 0;        ///< service calls made

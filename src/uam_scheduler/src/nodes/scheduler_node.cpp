@@ -416,6 +416,7 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
   node.assess_cache.soc_tolerance = positiveOrZero(nh, "assess_cache_soc_tolerance", node.assess_cache.soc_tolerance);
   node.assess_cache.distance_tolerance_m = positiveOrZero(nh, "assess_cache_distance_m", node.assess_cache.distance_tolerance_m);
   node.assess_refresh_s = positiveOrZero(nh, "assess_refresh_s", node.assess_refresh_s);
+  node.assess_max_wait_s = positiveOrZero(nh, "assess_max_wait_s", node.assess_max_wait_s);
   try
   {
     p.validate();
@@ -591,7 +592,7 @@ bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg,
     return false;
   }
   const auto enqueue = [&] {
-    assess_queue_.push_back({ msg, request, false });
+    assess_queue_.push_back({ msg, request, false, ros::WallTime::now() });
     ++assess_pending_[id];
     assess_cv_.notify_one();
     return true;
@@ -620,9 +621,9 @@ bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg,
       const auto queued = std::find_if(assess_refresh_.begin(), assess_refresh_.end(),
                                        [&](const QueuedAssessment& q) { return q.request.aircraft_id == id; });
       if (queued != assess_refresh_.end())
-        *queued = { msg, request, true };
+        *queued = { msg, request, true, ros::WallTime::now() };
       else
-        assess_refresh_.push_back({ msg, request, true });
+        assess_refresh_.push_back({ msg, request, true, ros::WallTime::now() });
       assess_cv_.notify_one();
     }
     return false;
@@ -687,9 +688,23 @@ void SchedulerNode::assessmentLoop()
       }
     }
     ArrivalRequest& r = item.request;
+    // Waited too long behind other calls: submit it now without an assessment, and ask in the background
+    // for the aircraft's next request, so that a burst of first requests never holds answers for long.
+    const bool overdue =
+        !item.refresh_only && (ros::WallTime::now() - item.queued_at).toSec() > params_.assess_max_wait_s;
+    if (overdue)
+    {
+      std::lock_guard<std::mutex> lock(assess_mutex_);
+      ++assess_overdue_;
+      const auto queued = std::find_if(assess_refresh_.begin(), assess_refresh_.end(), [&](const QueuedAssessment& q) {
+        return q.request.aircraft_id == r.aircraft_id;
+      });
+      if (queued == assess_refresh_.end())
+        assess_refresh_.push_back({ item.msg, r, true, ros::WallTime::now() });
+    }
     try
     {
-      if (needsBatteryAssessment(r, policy) && (item.refresh_only || !r.battery))
+      if (!overdue && needsBatteryAssessment(r, policy) && (item.refresh_only || !r.battery))
       {
         const AssessedState state = assessedState(*item.msg);
         {
@@ -978,6 +993,7 @@ void SchedulerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
     status.add("battery assessments called", assess_calls_);
     status.add("battery assessments from cache", assess_cache_hits_);
     status.add("battery assessment refreshes", assess_refreshes_);
+    status.add("requests submitted without their first assessment", assess_overdue_);
     status.add("battery assessment unavailable", assess_unavailable_);
     status.add("battery assessment failures", assess_failures_);
     status.add("battery no feasible arrival", assess_no_feasible_);
