@@ -24,11 +24,14 @@ ros::Time addSecondsClamped(const ros::Time& time, double seconds)
   return time + ros::Duration(seconds);  // exact in nanoseconds where it can be
 }
 
-TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req, const ros::Time& now)
+namespace
+{
+/// The trajectory fields OptimizeTrajectory and AssessArrival requests share (same names and units).
+template <class ServiceRequest>
+TrajectoryRequest trajectoryFieldsOf(const ServiceRequest& req, const ros::Time& now)
 {
   TrajectoryRequest r;
   r.start_time_s = req.start_time.isZero() ? now.toSec() : req.start_time.toSec();
-  r.approach_bearing_rad = req.approach_bearing;
   r.vehicle_type = req.vehicle_type;
   r.conop = req.conop;
   r.distance_m = req.distance_to_go;
@@ -39,6 +42,14 @@ TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request
   r.fixed_pitch = req.fixed_pitch;
   r.cruise_mode = req.cruise_mode;
   r.cruise_speed_mps = req.cruise_speed;
+  return r;
+}
+}  // namespace
+
+TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request& req, const ros::Time& now)
+{
+  TrajectoryRequest r = trajectoryFieldsOf(req, now);
+  r.approach_bearing_rad = req.approach_bearing;
   return r;
 }
 
@@ -168,18 +179,7 @@ void fillBatteryResponse(const BatteryCheck& check, uam_msgs::OptimizeTrajectory
 AssessmentRequest requestFromService(const uam_msgs::AssessArrival::Request& req, const ros::Time& now)
 {
   AssessmentRequest a;
-  TrajectoryRequest& r = a.trajectory;
-  r.start_time_s = req.start_time.isZero() ? now.toSec() : req.start_time.toSec();
-  r.vehicle_type = req.vehicle_type;
-  r.conop = req.conop;
-  r.distance_m = req.distance_to_go;
-  r.initial_altitude_m = req.initial_altitude;
-  r.initial_speed_mps = req.initial_speed;
-  r.final_altitude_m = req.final_altitude;
-  r.time_to_arrival_s = req.time_to_arrival;
-  r.fixed_pitch = req.fixed_pitch;
-  r.cruise_mode = req.cruise_mode;
-  r.cruise_speed_mps = req.cruise_speed;
+  a.trajectory = trajectoryFieldsOf(req, now);
   a.state_of_charge = req.state_of_charge;
   a.state_of_charge_std = req.state_of_charge_std;
   a.reserve_soc = req.reserve_soc;
