@@ -710,6 +710,8 @@ void SchedulerNode::assessmentLoop()
         {
           std::lock_guard<std::mutex> lock(assess_mutex_);
           r.battery = assess_cache_.find(r.aircraft_id, state);  // an earlier request of the aircraft may have filled it
+          if (!r.battery && !item.refresh_only)
+            r.battery = assess_cache_.newest(r.aircraft_id);  // a later update queued behind the aircraft's first
           assess_cache_hits_ += r.battery && !item.refresh_only ? 1 : 0;
         }
         if (!r.battery)
