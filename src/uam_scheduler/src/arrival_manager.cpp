@@ -1,5 +1,7 @@
 #include "uam_scheduler/arrival_manager.h"
 
+#include "detail.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,19 +20,8 @@ double wallNow_s()
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string number(double v)
-{
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
-void requireNonNegative(double v, const char* name)
-{
-  if (!(v >= 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " + number(v) + ")");
-}
+using detail::requireFiniteNonNegative;
+std::string number(double v) { return detail::formatNumber(v); }
 
 /// The value if it is a valid ROS time, else 0 (outputs never carry a time outside the range).
 double rosTimeOrZero(double t_s) { return insideRosTimeRange(t_s) ? t_s : 0.0; }
@@ -42,19 +33,19 @@ void ArrivalManagerParams::validate() const
     throw std::invalid_argument("num_pads must be in 1..64 (got " + std::to_string(rules.num_pads) + ")");
   if (solver.window_k < 1 || solver.window_k > 10)
     throw std::invalid_argument("window_k must be in 1..10 (got " + std::to_string(solver.window_k) + ")");
-  requireNonNegative(freeze_horizon_s, "freeze_horizon_s");
-  requireNonNegative(retire_after_s, "retire_after_s");
-  requireNonNegative(rta_change_tolerance_s, "rta_change_tolerance_s");
-  requireNonNegative(hysteresis.threshold_s, "rta_hysteresis_s");
-  requireNonNegative(max_past_s, "max_past_s");
-  requireNonNegative(max_future_s, "max_future_s");
+  requireFiniteNonNegative(freeze_horizon_s, "freeze_horizon_s");
+  requireFiniteNonNegative(retire_after_s, "retire_after_s");
+  requireFiniteNonNegative(rta_change_tolerance_s, "rta_change_tolerance_s");
+  requireFiniteNonNegative(hysteresis.threshold_s, "rta_hysteresis_s");
+  requireFiniteNonNegative(max_past_s, "max_past_s");
+  requireFiniteNonNegative(max_future_s, "max_future_s");
   battery.validate();
-  requireNonNegative(windows.latest_margin_min_s, "latest_margin_min_s");
-  requireNonNegative(windows.latest_margin_max_s, "latest_margin_max_s");
+  requireFiniteNonNegative(windows.latest_margin_min_s, "latest_margin_min_s");
+  requireFiniteNonNegative(windows.latest_margin_max_s, "latest_margin_max_s");
   if (windows.latest_margin_max_s < windows.latest_margin_min_s)
     throw std::invalid_argument("latest_margin_max_s must be >= latest_margin_min_s");
   for (int c = 0; c < kNumVehicleClasses; ++c)
-    requireNonNegative(windows.cruise_to_vmo_ratio[c], "cruise_to_vmo_ratio");
+    requireFiniteNonNegative(windows.cruise_to_vmo_ratio[c], "cruise_to_vmo_ratio");
   if (max_tracked_aircraft < 1)
     throw std::invalid_argument("max_tracked_aircraft must be >= 1");
   for (const std::string& name : known_vehicle_types)

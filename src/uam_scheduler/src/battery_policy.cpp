@@ -1,5 +1,7 @@
 #include "uam_scheduler/battery_policy.h"
 
+#include "detail.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,19 +12,8 @@ namespace uam_scheduler
 {
 namespace
 {
-std::string number(double v)
-{
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
-void requireFiniteNonNegative(double v, const char* name)
-{
-  if (!std::isfinite(v) || v < 0.0)
-    throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " + number(v) + ")");
-}
+using detail::requireFiniteNonNegative;
+std::string number(double v) { return detail::formatNumber(v); }
 }  // namespace
 
 std::string toString(LatestSource source)

@@ -24,5 +24,9 @@ void appendBoundaryKey(std::string& key, const Problem& problem, const Placement
 std::vector<Placement> ilsSequence(const TimeAdvance& ta, int window_k, std::vector<int>* sequence_out);
 /// Seconds since t0.
 double secondsSince(std::chrono::steady_clock::time_point t0);
+/// `v` with 12 significant digits, for messages.
+std::string formatNumber(double v);
+/// Throws std::invalid_argument "<name> must be a finite number >= 0 (got v)" unless v is finite and >= 0.
+void requireFiniteNonNegative(double v, const char* name);
 }  // namespace detail
 }  // namespace uam_scheduler

@@ -1,10 +1,13 @@
 #include "uam_scheduler/problem.h"
 
+#include "detail.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace uam_scheduler
@@ -448,5 +451,22 @@ Schedule makeSchedule(const Problem& problem, Objective objective, const std::ve
                            std::to_string(violation) + " s");
   return s;
 }
+
+namespace detail
+{
+std::string formatNumber(double v)
+{
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+void requireFiniteNonNegative(double v, const char* name)
+{
+  if (!std::isfinite(v) || v < 0.0)
+    throw std::invalid_argument(std::string(name) + " must be a finite number >= 0 (got " + formatNumber(v) + ")");
+}
+}  // namespace detail
 
 }  // namespace uam_scheduler
