@@ -22,27 +22,7 @@ typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm_sqrt_pd((__m128d)x); }
 inline Native maxPart(Native a, Native b) { return (Native)_mm_max_pd((__m128d)a, (__m128d)b); }
 inline bool allLanesSet(Mask mask) { return _mm_movemask_pd((__m128d)mask) == 0x3; }
-namespace steps {  // one step of every cell (states loaded and stored each step): two vectors side by side
-constexpr int kInterleaved = 2;
-#include "simd_lanes.inc"
-#include "electrochem_equations.inc"
-}  // namespace steps
-namespace blocks {  // a block of cells through every step (states kept in between): four vectors side by side
-constexpr int kInterleaved = 4;
-#include "simd_lanes.inc"
-#include "electrochem_equations.inc"
-}  // namespace blocks
-
-void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
-  steps::stepCells<steps::V>(c, s, i, dt, n, v);
-}
-void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
-  steps::voltageCells<steps::V>(c, s, v, n);
-}
-void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
-               std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
-  blocks::dischargeCells<blocks::V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
-}
+#include "electrochem_kernel_isa.inc"
 }  // namespace baseline
 
 #pragma GCC push_options
@@ -54,27 +34,7 @@ typedef decltype(Native{} < Native{}) Mask;
 inline Native sqrtPart(Native x) { return (Native)_mm256_sqrt_pd((__m256d)x); }
 inline Native maxPart(Native a, Native b) { return (Native)_mm256_max_pd((__m256d)a, (__m256d)b); }
 inline bool allLanesSet(Mask mask) { return _mm256_movemask_pd((__m256d)mask) == 0xf; }
-namespace steps {  // one step of every cell (states loaded and stored each step): two vectors side by side
-constexpr int kInterleaved = 2;
-#include "simd_lanes.inc"
-#include "electrochem_equations.inc"
-}  // namespace steps
-namespace blocks {  // a block of cells through every step (states kept in between): four vectors side by side
-constexpr int kInterleaved = 4;
-#include "simd_lanes.inc"
-#include "electrochem_equations.inc"
-}  // namespace blocks
-
-void step(const ElectrochemConstants& c, double* const* s, const double* i, double dt, std::ptrdiff_t n, double* v) {
-  steps::stepCells<steps::V>(c, s, i, dt, n, v);
-}
-void voltage(const ElectrochemConstants& c, const double* const* s, double* v, std::ptrdiff_t n) {
-  steps::voltageCells<steps::V>(c, s, v, n);
-}
-void discharge(const ElectrochemConstants& c, double* const* s, std::ptrdiff_t n, const double* dt, const double* power,
-               std::ptrdiff_t count, const double* scale, double cutoff, double* v, bool* drawing) {
-  blocks::dischargeCells<blocks::V>(c, s, n, dt, power, count, scale, cutoff, v, drawing);
-}
+#include "electrochem_kernel_isa.inc"
 }  // namespace avx2
 #pragma GCC pop_options
 
