@@ -285,13 +285,18 @@ private:
                      result.message.c_str(), result.energy_J * 1e-6, result.solve_time_s);
     });
     if (!answered)
-    {
-      res = uam_msgs::OptimizeTrajectory::Response();
-      res.status = uam_msgs::OptimizeTrajectory::Response::SOLVER_FAILED;
-      std::lock_guard<std::mutex> lock(stats_mutex_);
-      res.message = "internal error: " + last_error_;
-    }
+      answerInternalError(res);
     return true;  // the status field carries failures
+  }
+
+  /// A service answer after a callback failed (guarded() logged and counted it): SOLVER_FAILED with the error.
+  template <class Response>
+  void answerInternalError(Response& res)
+  {
+    res = Response();
+    res.status = Response::SOLVER_FAILED;
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    res.message = "internal error: " + last_error_;
   }
 
   bool onAssess(uam_msgs::AssessArrival::Request& req, uam_msgs::AssessArrival::Response& res)
@@ -311,12 +316,7 @@ private:
                      a.solve_time_s, a.cached_profiles ? " (cached trajectories)" : "");
     });
     if (!answered)
-    {
-      res = uam_msgs::AssessArrival::Response();
-      res.status = uam_msgs::AssessArrival::Response::SOLVER_FAILED;
-      std::lock_guard<std::mutex> lock(stats_mutex_);
-      res.message = "internal error: " + last_error_;
-    }
+      answerInternalError(res);
     return true;  // the status field carries failures
   }
 
