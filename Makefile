@@ -20,7 +20,7 @@ DEB_PACKAGES := \
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-msgs-dev python3-tf2-ros \
   libroscpp-dev librosbag-dev librostest-dev libstd-msgs-dev libgeometry-msgs-dev \
   libnav-msgs-dev libvisualization-msgs-dev libdiagnostic-updater-dev libdiagnostic-msgs-dev \
-  nlohmann-json3-dev libcli11-dev python3-diagnostic-msgs \
+  nlohmann-json3-dev libcli11-dev python3-diagnostic-msgs libsensor-msgs-dev python3-sensor-msgs \
   coinor-libipopt-dev libnlopt-cxx-dev coinor-libcbc-dev libeigen3-dev libyaml-cpp-dev \
   liblapack-dev libblas-dev pkg-config libgtest-dev googletest g++ cmake make \
   python3-numpy python3-matplotlib python3-yaml

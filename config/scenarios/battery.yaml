@@ -17,6 +17,13 @@ start_time_s: 1000.0        # ROS time of the scenario start (the sim's /clock b
 time_factor: 50.0           # simulated seconds per wall second (launch arg time_factor overrides)
 max_duration_s: 9000.0      # hard stop [s]
 battery_spread: false       # true: each aircraft's cells drawn from the pack's capacity / resistance spread
+battery_telemetry:          # pack telemetry (/uam/battery_states) and the onboard SoC filter (docs/battery_estimation.md)
+  rate_hz: 1.0              # samples per simulated second, (0, 1]; 0 = off (aircraft report the true SoC)
+  voltage_noise_std_V: 0.01 # noise of each series-cell voltage [V]
+  current_noise_std_A: 1.0  # noise of the pack current [A]
+  temperature_noise_std_K: 0.5
+  onboard_estimation: true  # each aircraft reports its UKF estimate and std (false: the true SoC)
+  initial_soc_std: 0.02     # spread of the filter's initial guess around the true entry charge [-]
 airways:
   - name: wingless_east
     vehicle_type: ehang184  # config/vehicles/<vehicle_type>.yaml (its pack_* keys)

@@ -7,6 +7,8 @@ scheduler_profile: expanded
 vertiport: four_pads
 start_time_s: 1000.0
 time_factor: 50.0           # simulated seconds per wall second: 50, so the battery assessments of 100 aircraft (0.2-0.4 s wall each on 2 cores) keep up (launch arg time_factor overrides)
+battery_telemetry:          # 100 aircraft: one pack sample per 5 s keeps the bag small (docs/battery_estimation.md)
+  rate_hz: 0.2
 max_duration_s: 10800.0
 airways:
   - name: wingless_southwest

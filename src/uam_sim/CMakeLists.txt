@@ -4,7 +4,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs
-  rosgraph_msgs visualization_msgs tf2 tf2_ros diagnostic_updater diagnostic_msgs)
+  rosgraph_msgs visualization_msgs tf2 tf2_ros diagnostic_updater diagnostic_msgs sensor_msgs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
@@ -12,7 +12,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES uam_sim_core uam_sim_vehicles
   CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
-    diagnostic_updater diagnostic_msgs
+    diagnostic_updater diagnostic_msgs sensor_msgs
 )
 
 # ---- ROS-free core: scenario/vertiport YAML, Poisson traffic, traffic CSV, profiles, simulator ----
@@ -22,6 +22,7 @@ add_library(uam_sim_core
   src/profile.cpp
   src/simulator.cpp
   src/aircraft_battery.cpp
+  src/battery_telemetry.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include)
 target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models nlohmann_json::nlohmann_json PRIVATE yaml-cpp)

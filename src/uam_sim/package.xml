@@ -18,6 +18,7 @@
   <depend>yaml-cpp</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>sensor_msgs</depend>
   <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>rosbag</exec_depend>
   <!-- nodes that launch/pipeline.launch runs (no code of theirs is built or linked here) -->

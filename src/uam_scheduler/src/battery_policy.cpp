@@ -107,6 +107,7 @@ std::optional<BatteryAssessment> BatteryAssessmentCache::find(const std::string&
   const AssessedState& cached = it->second.first;
   if (cached.vehicle_type != state.vehicle_type ||
       !(std::fabs(cached.state_of_charge - state.state_of_charge) <= rule_.soc_tolerance) ||
+      !(std::fabs(cached.state_of_charge_std - state.state_of_charge_std) <= rule_.soc_tolerance) ||
       !(std::fabs(cached.distance_to_go_m - state.distance_to_go_m) <= rule_.distance_tolerance_m))
     return std::nullopt;
   return it->second.second;

@@ -387,6 +387,9 @@ TEST(BatteryPolicy, CacheReusesAnAssessmentForALittleChangedState)
   EXPECT_FALSE(cache.find("a", AssessedState{ "ehang184", 0.4979, 15000.0 }));
   EXPECT_FALSE(cache.find("a", AssessedState{ "ehang184", 0.50, 15201.0 }));
   EXPECT_FALSE(cache.find("a", AssessedState{ "vahana", 0.50, 15000.0 }));
+  // an onboard estimate whose std moved by more than the SoC tolerance asks again
+  EXPECT_TRUE(cache.find("a", AssessedState{ "ehang184", 0.50, 15000.0, 0.0019 }));
+  EXPECT_FALSE(cache.find("a", AssessedState{ "ehang184", 0.50, 15000.0, 0.0021 }));
   EXPECT_FALSE(cache.find("b", s));
   cache.store("a", AssessedState{ "ehang184", 0.40, 12000.0 }, assessment(kNow_s + 700.0, 100.0));
   EXPECT_FALSE(cache.find("a", s)) << "replaced by the newer state";

@@ -21,11 +21,19 @@ std::uint64_t fnv1a64(const std::string& text) {
 }
 }  // namespace
 
-CellSpread drawCellSpread(const vm::FeasibilityParams& spreads, std::uint32_t seed, const std::string& aircraft_id) {
+std::mt19937_64 aircraftRng(std::uint32_t seed, const std::string& aircraft_id, std::uint32_t stream) {
   const std::uint64_t h = fnv1a64(aircraft_id);
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(h & 0xffffffffu),
-                    static_cast<std::uint32_t>(h >> 32)};
-  std::mt19937_64 rng(seq);
+  const auto lo = static_cast<std::uint32_t>(h & 0xffffffffu), hi = static_cast<std::uint32_t>(h >> 32);
+  if (stream == 0) {
+    std::seed_seq seq{seed, lo, hi};
+    return std::mt19937_64(seq);
+  }
+  std::seed_seq seq{seed, lo, hi, stream};
+  return std::mt19937_64(seq);
+}
+
+CellSpread drawCellSpread(const vm::FeasibilityParams& spreads, std::uint32_t seed, const std::string& aircraft_id) {
+  std::mt19937_64 rng = aircraftRng(seed, aircraft_id);
   std::normal_distribution<double> normal(0.0, 1.0);
   CellSpread s;
   s.capacity_scale = std::max(0.01, 1.0 + spreads.capacity_std_fraction * normal(rng));
@@ -41,7 +49,8 @@ AircraftBattery::AircraftBattery(std::shared_ptr<const vm::BatteryPack> pack, do
   if (!std::isfinite(start_time_s)) throw std::invalid_argument("AircraftBattery: start time is not finite");
   vm::validateTimeStep(step_s);
   const vm::CellModel& cell = pack_->cell();
-  state_ = cell.restState(std::clamp(initial_charge, 0.0, 1.0), spread.capacity_scale, spread.resistance_scale);
+  charge0_ = std::clamp(initial_charge, 0.0, 1.0);
+  state_ = cell.restState(charge0_, spread.capacity_scale, spread.resistance_scale);
   v0_ = v_prev_ = cell.voltage_V(state_);
   soc0_ = soc_ = cell.stateOfCharge(state_, v0_);
   if (!(v0_ >= cell.endOfDischargeVoltage_V())) {
@@ -53,13 +62,13 @@ AircraftBattery::AircraftBattery(std::shared_ptr<const vm::BatteryPack> pack, do
 
 void AircraftBattery::step(double h_s, const PowerAt& power_W) {
   const vm::CellModel& cell = pack_->cell();
-  const double current_A = pack_->cellPower_W(power_W(time_s_ + 0.5 * h_s)) / v_prev_;
-  cell.step(state_, current_A, h_s);
+  current_A_ = pack_->cellPower_W(power_W(time_s_ + 0.5 * h_s)) / v_prev_;
+  cell.step(state_, current_A_, h_s);
   v_prev_ = cell.voltage_V(state_);
   soc_ = cell.stateOfCharge(state_, v_prev_);
 }
 
-void AircraftBattery::advance(double time_s, const PowerAt& power_W, bool exact) {
+void AircraftBattery::advance(double time_s, const PowerAt& power_W, bool exact, const StepObserver& after_step) {
   const double tolerance_s = 1e-9 * step_s_;
   while (!eod_) {
     const double left_s = time_s - time_s_;
@@ -76,8 +85,10 @@ void AircraftBattery::advance(double time_s, const PowerAt& power_W, bool exact)
       eod_ = true;
       eod_time_s_ = time_s_;
       soc_ = 0.0;  // the EOD event state below V_EOD (also when the voltage is no longer finite)
+      current_A_ = 0.0;
       if (!std::isfinite(v_prev_)) v_prev_ = std::numeric_limits<double>::quiet_NaN();
     }
+    if (after_step) after_step(*this);
   }
 }
 

@@ -183,6 +183,29 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
   s.time_factor = get<double>(y, "time_factor", s.time_factor, path);
   s.max_duration_s = get<double>(y, "max_duration_s", s.max_duration_s, path);
   s.battery_spread = get<bool>(y, "battery_spread", s.battery_spread, path);
+  if (const YAML::Node t = y["battery_telemetry"]) {
+    const std::string where = path + ": battery_telemetry";
+    check(t.IsMap(), path, "battery_telemetry must be a map of rate_hz, voltage_noise_std_V, current_noise_std_A, "
+                           "temperature_noise_std_K, onboard_estimation, initial_soc_std");
+    for (const auto& kv : t) {
+      const std::string key = kv.first.as<std::string>();
+      static const char* const known[] = {"rate_hz", "voltage_noise_std_V", "current_noise_std_A",
+                                          "temperature_noise_std_K", "onboard_estimation", "initial_soc_std"};
+      check(std::find(std::begin(known), std::end(known), key) != std::end(known), where, "unknown key '" + key + "'");
+    }
+    BatteryTelemetryParams& b = s.battery_telemetry;
+    b.rate_hz = get<double>(t, "rate_hz", b.rate_hz, where);
+    b.voltage_noise_std_V = get<double>(t, "voltage_noise_std_V", b.voltage_noise_std_V, where);
+    b.current_noise_std_A = get<double>(t, "current_noise_std_A", b.current_noise_std_A, where);
+    b.temperature_noise_std_K = get<double>(t, "temperature_noise_std_K", b.temperature_noise_std_K, where);
+    b.onboard_estimation = get<bool>(t, "onboard_estimation", b.onboard_estimation, where);
+    b.initial_soc_std = get<double>(t, "initial_soc_std", b.initial_soc_std, where);
+    try {
+      validateBatteryTelemetryParams(b);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(path + ": " + e.what());
+    }
+  }
   check(s.start_time_s > 0.0, path, "start_time_s must be > 0 (zero times mean 'unset' in the messages)");
   check(s.time_factor > 0.0, path, "time_factor must be > 0");
   check(s.max_duration_s > 0.0, path, "max_duration_s must be > 0");

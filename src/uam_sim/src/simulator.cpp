@@ -28,6 +28,9 @@ TrafficSimulator::TrafficSimulator(const ScenarioConfig& scenario, std::vector<A
                                     : CellSpread{};
       rec.battery.emplace(veh.pack, rec.arrival.initial_soc, spread,
                           scenario_.start_time_s + rec.arrival.entry_time_s);
+      if (scenario_.battery_telemetry.rate_hz > 0.0)
+        rec.monitor.emplace(veh.pack, scenario_.battery_telemetry, scenario_.seed, rec.arrival.id,
+                            rec.arrival.vehicle_type);
     }
     records_.push_back(std::move(rec));
   }
@@ -59,10 +62,23 @@ double TrafficSimulator::predictedEta(const AircraftRecord& rec, bool at_vmo) co
                                        scenario_.operations, scenario_.vertiport);
 }
 
+void TrafficSimulator::sampleTelemetry(AircraftRecord* rec) {
+  if (!rec->battery || !rec->monitor) return;
+  rec->monitor->observeStep(*rec->battery);
+  if (rec->monitor->due(*rec->battery)) telemetry_.push_back(rec->monitor->measure(*rec->battery));
+}
+
+std::vector<BatteryTelemetry> TrafficSimulator::takeTelemetry() {
+  std::vector<BatteryTelemetry> out;
+  out.swap(telemetry_);
+  return out;
+}
+
 void TrafficSimulator::integrateTo(AircraftRecord* rec, double t, bool exact) {
   if (rec->battery) {
     const FlightProfile& profile = rec->profile;
-    rec->battery->advance(t, [&profile](double time_s) { return profile.sample(time_s).power_W; }, exact);
+    rec->battery->advance(t, [&profile](double time_s) { return profile.sample(time_s).power_W; }, exact,
+                          [this, rec](const AircraftBattery&) { sampleTelemetry(rec); });
   }
   if (t <= rec->last_time_s) return;
   const ProfileSample next = rec->profile.sample(t);
@@ -108,6 +124,7 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       rec.status = AircraftStatus::Flying;
       rec.last_sample = rec.profile.sample(entry);
       rec.last_time_s = entry;
+      sampleTelemetry(&rec);  // the first measurement starts the onboard filter at entry
       rec.first_eta_s = rec.last_eta_s = predictedEta(rec);
       rec.last_eta_time_s = entry;
       SimEvent e{SimEvent::Type::EtaRequest, rec.arrival.id, entry, rec.first_eta_s, "entered"};
@@ -123,6 +140,10 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
       rec.landing_time_s = rec.profile.endTime();
       rec.last_sample.phase = Phase::Landed;
       batteryState(rec, &rec.soc_landing, &rec.voltage_landing_V);
+      if (rec.monitor && rec.monitor->estimating()) {
+        rec.soc_landing_estimate = rec.monitor->estimate().mean;
+        rec.soc_landing_estimate_std = rec.monitor->estimate().std;
+      }
       rec.below_reserve = rec.soc_landing < veh.reserve_soc;
       events.push_back({SimEvent::Type::Landed, rec.arrival.id, rec.landing_time_s, 0.0, ""});
       continue;
@@ -367,15 +388,32 @@ AircraftSnapshot TrafficSimulator::snapshotAt(const AircraftRecord& r, double ti
   s.ground_speed_mps = std::hypot(s.sample.vx_mps, s.sample.vy_mps);
   s.vertical_speed_mps = s.sample.vz_mps;
   s.bearing_rad = s.distance_to_go_m > 1.0 ? std::atan2(s.sample.y_m, s.sample.x_m) : r.arrival.bearing_rad;
-  batteryState(r, &s.state_of_charge, &s.battery_voltage_V);
-  s.state_of_charge_std = 0.0;
+  batteryState(r, &s.true_state_of_charge, &s.battery_voltage_V);
+  reportedStateOfCharge(r, s.true_state_of_charge, &s.state_of_charge, &s.state_of_charge_std);
   return s;
 }
 
-void TrafficSimulator::entryBatteryState(const AircraftRecord& r, double* soc, double* voltage_V) const {
+void TrafficSimulator::reportedStateOfCharge(const AircraftRecord& r, double true_soc, double* soc,
+                                             double* soc_std) const {
+  if (r.monitor && r.monitor->estimating() && r.monitor->measurements() > 0) {
+    *soc = r.monitor->estimate().mean;
+    *soc_std = r.monitor->estimate().std;
+    return;
+  }
+  *soc = true_soc;
+  *soc_std = 0.0;
+}
+
+void TrafficSimulator::entryBatteryState(const AircraftRecord& r, double* soc, double* soc_std,
+                                         double* voltage_V) const {
+  *soc_std = 0.0;
   if (r.battery) {
     *soc = r.battery->initialStateOfCharge();
     *voltage_V = r.battery->initialPackVoltage_V();
+    if (r.monitor && r.monitor->estimating() && r.monitor->measurements() > 0) {
+      *soc = r.monitor->entryEstimate().mean;
+      *soc_std = r.monitor->entryEstimate().std;
+    }
     return;
   }
   const bool known = vehicles_.at(r.arrival.vehicle_type).battery_capacity_J > 0.0 && std::isfinite(r.arrival.initial_soc);

@@ -99,7 +99,9 @@ TEST(SimBattery, ConstantPowerHoverDrainsThePackAsSimulateCell) {
   // 5 km at 25 m/s (200 s), then hovering at MF1 without an RTA: 12 kW throughout.
   const vm::PackParams params = packParams();
   const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
-  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  ScenarioConfig no_filter = scenario();
+  no_filter.battery_telemetry.onboard_estimation = false;  // the aircraft reports its pack's true SoC
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v, no_filter);
   // Irregular ticks (0.37 s): the pack still steps on whole seconds from the entry.
   for (double t = kStart_s; t <= kStart_s + 600.0; t += 0.37) sim.advance(t);
   const AircraftRecord& a = *sim.find("a");
@@ -115,8 +117,9 @@ TEST(SimBattery, ConstantPowerHoverDrainsThePackAsSimulateCell) {
   EXPECT_FALSE(a.battery->endOfDischarge());
 
   // The entry request carries the rest state it entered with.
-  double soc0 = 0.0, v0 = 0.0;
-  sim.entryBatteryState(a, &soc0, &v0);
+  double soc0 = 0.0, soc0_std = -1.0, v0 = 0.0;
+  sim.entryBatteryState(a, &soc0, &soc0_std, &v0);
+  EXPECT_DOUBLE_EQ(soc0_std, 0.0);
   const vm::CellState rest = v.pack->cell().restState(0.9);
   EXPECT_NEAR(soc0, 0.9, 1e-12);
   EXPECT_DOUBLE_EQ(v0, 100.0 * v.pack->cell().voltage_V(rest));
@@ -124,6 +127,7 @@ TEST(SimBattery, ConstantPowerHoverDrainsThePackAsSimulateCell) {
   // The snapshot (and so every VehicleState) carries the pack's SoC, std 0 and the pack voltage.
   const AircraftSnapshot s = sim.flyingSnapshots().at(0);
   EXPECT_DOUBLE_EQ(s.state_of_charge, a.battery->stateOfCharge());
+  EXPECT_DOUBLE_EQ(s.true_state_of_charge, a.battery->stateOfCharge());
   EXPECT_DOUBLE_EQ(s.state_of_charge_std, 0.0);
   EXPECT_DOUBLE_EQ(s.battery_voltage_V, a.battery->packVoltage_V());
 }
@@ -196,9 +200,10 @@ TEST(SimBattery, VehicleWithoutPackFallsBackToEnergyCounting) {
   const AircraftSnapshot s = sim.flyingSnapshots().at(0);
   EXPECT_NEAR(s.state_of_charge, 0.9 - s.record->energy_J / 400e6, 1e-15);
   EXPECT_TRUE(std::isnan(s.battery_voltage_V));
-  double soc0 = 0.0, v0 = 0.0;
-  sim.entryBatteryState(*s.record, &soc0, &v0);
+  double soc0 = 0.0, soc0_std = -1.0, v0 = 0.0;
+  sim.entryBatteryState(*s.record, &soc0, &soc0_std, &v0);
   EXPECT_DOUBLE_EQ(soc0, 0.9);
+  EXPECT_DOUBLE_EQ(soc0_std, 0.0);
   EXPECT_TRUE(std::isnan(v0));
   std::vector<SimEvent> ev;
   sim.assign("a", assignment(1300.0, 1460.0), &ev, nullptr);
@@ -377,4 +382,139 @@ TEST(SimBattery, SummaryJsonHasTheBatteryKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j.at("min_soc_landing").is_number());  // NaN until dumped (then null)
   EXPECT_NE(j.dump().find("\"min_soc_landing\":null"), std::string::npos);
+}
+
+// ---- telemetry and the onboard filter (battery_telemetry.h) ----
+
+namespace {
+/// Hovers aircraft "a" (5 km out, SoC 0.9, 12 kW throughout) for @p duration_s in irregular 0.37 s ticks and
+/// returns every telemetry sample.
+std::vector<BatteryTelemetry> hoverTelemetry(TrafficSimulator* sim, double duration_s) {
+  std::vector<BatteryTelemetry> all;
+  for (double t = kStart_s; t <= kStart_s + duration_s; t += 0.37) {
+    sim->advance(t);
+    for (BatteryTelemetry& m : sim->takeTelemetry()) all.push_back(std::move(m));
+  }
+  return all;
+}
+}  // namespace
+
+TEST(SimBatteryTelemetry, SamplesThePackOnItsStepGridWithSeededNoise) {
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v);
+  const std::vector<BatteryTelemetry> m = hoverTelemetry(&sim, 600.0);
+  const AircraftRecord& a = *sim.find("a");
+  // one sample at entry, then one per whole second of the pack (1 Hz default)
+  ASSERT_EQ(m.size(), static_cast<std::size_t>(a.battery->time_s() - kStart_s) + 1);
+  double sum_dv = 0.0, sum_dv2 = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    EXPECT_DOUBLE_EQ(m[k].time_s, kStart_s + static_cast<double>(k));
+    ASSERT_EQ(m[k].cell_voltages_V.size(), 100u);
+    EXPECT_EQ(m[k].aircraft_id, "a");
+    const double v_true = m[k].true_pack_voltage_V / 100.0;
+    double pack = 0.0;
+    for (double vc : m[k].cell_voltages_V) {
+      sum_dv += vc - v_true;
+      sum_dv2 += (vc - v_true) * (vc - v_true);
+      pack += vc;
+      ++n;
+    }
+    EXPECT_NEAR(m[k].pack_voltage_V, pack, 1e-9);
+  }
+  // cell-voltage noise: mean 0 and std 0.01 V (60000 draws: std of the mean 4e-5 V, of the std about 0.3 %)
+  EXPECT_NEAR(sum_dv / n, 0.0, 2e-4);
+  EXPECT_NEAR(std::sqrt(sum_dv2 / n), 0.01, 0.0005);
+  // the last sample's truth is the pack now; the current is the pack's over its last step (about 12 kW / 0.9 / V)
+  EXPECT_DOUBLE_EQ(m.back().true_soc, a.battery->stateOfCharge());
+  EXPECT_NEAR(m.back().true_pack_current_A, 12000.0 / 0.9 / a.battery->packVoltage_V(), 0.5);
+  EXPECT_EQ(m.front().true_pack_current_A, 0.0);  // entry: at rest
+
+  // same seed, same numbers; another seed, other noise
+  TrafficSimulator again = make({arrival("a", 5000.0, 0.9)}, v);
+  const std::vector<BatteryTelemetry> m2 = hoverTelemetry(&again, 600.0);
+  ASSERT_EQ(m2.size(), m.size());
+  EXPECT_EQ(m2.back().cell_voltages_V, m.back().cell_voltages_V);
+  EXPECT_EQ(m2.back().soc_estimate, m.back().soc_estimate);
+  TrafficSimulator other = make({arrival("a", 5000.0, 0.9)}, v, scenario(false, 43));
+  const std::vector<BatteryTelemetry> m3 = hoverTelemetry(&other, 600.0);
+  EXPECT_NE(m3.back().cell_voltages_V, m.back().cell_voltages_V);
+  EXPECT_DOUBLE_EQ(m3.back().true_soc, m.back().true_soc);  // the pack itself does not depend on the noise
+
+  // 0.2 Hz: every 5 s
+  ScenarioConfig slow = scenario();
+  slow.battery_telemetry.rate_hz = 0.2;
+  TrafficSimulator s5 = make({arrival("a", 5000.0, 0.9)}, v, slow);
+  const std::vector<BatteryTelemetry> m5 = hoverTelemetry(&s5, 600.0);
+  ASSERT_GT(m5.size(), 100u);
+  for (std::size_t k = 1; k < m5.size(); ++k) EXPECT_DOUBLE_EQ(m5[k].time_s - m5[k - 1].time_s, 5.0);
+  // rate 0: no telemetry, and the aircraft reports the truth
+  ScenarioConfig off = scenario();
+  off.battery_telemetry.rate_hz = 0.0;
+  TrafficSimulator s0 = make({arrival("a", 5000.0, 0.9)}, v, off);
+  EXPECT_TRUE(hoverTelemetry(&s0, 100.0).empty());
+  EXPECT_FALSE(s0.find("a")->monitor.has_value());
+  EXPECT_DOUBLE_EQ(s0.flyingSnapshots().at(0).state_of_charge, s0.find("a")->battery->stateOfCharge());
+}
+
+TEST(SimBatteryTelemetry, AircraftReportTheirFilterEstimateWhichTracksTheTruth) {
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  ScenarioConfig s = scenario();
+  s.battery_telemetry.initial_soc_std = 0.05;  // the guess is drawn 0.05 (1 sigma) around the true 0.9
+  TrafficSimulator sim = make({arrival("a", 5000.0, 0.9)}, v, s);
+  const std::vector<BatteryTelemetry> m = hoverTelemetry(&sim, 900.0);
+  const AircraftRecord& a = *sim.find("a");
+  ASSERT_TRUE(a.monitor.has_value());
+  ASSERT_TRUE(a.monitor->estimating()) << a.monitor->filterFailure();
+  // entry: the filter's first estimate (its guess after one voltage update), which the entry request carries
+  double soc0 = 0.0, soc0_std = 0.0, v0 = 0.0;
+  sim.entryBatteryState(a, &soc0, &soc0_std, &v0);
+  EXPECT_DOUBLE_EQ(soc0, m.front().soc_estimate);
+  EXPECT_DOUBLE_EQ(soc0_std, m.front().soc_estimate_std);
+  EXPECT_GT(soc0_std, 0.0);
+  EXPECT_LE(soc0_std, 0.05);
+  // after 300 s the estimate is within 0.02 and 3 sigma of the truth at every sample
+  int checked = 0;
+  for (const BatteryTelemetry& k : m) {
+    if (k.time_s < kStart_s + 300.0) continue;
+    ASSERT_TRUE(std::isfinite(k.soc_estimate));
+    EXPECT_LT(std::fabs(k.soc_estimate - k.true_soc), 0.02) << "t = " << k.time_s - kStart_s;
+    EXPECT_LT(std::fabs(k.soc_estimate - k.true_soc), 3.0 * k.soc_estimate_std + 1e-3) << "t = " << k.time_s - kStart_s;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+  // the snapshot (every VehicleState) carries the estimate and its std; the truth stays beside it
+  const AircraftSnapshot snap = sim.flyingSnapshots().at(0);
+  EXPECT_DOUBLE_EQ(snap.state_of_charge, a.monitor->estimate().mean);
+  EXPECT_DOUBLE_EQ(snap.state_of_charge_std, a.monitor->estimate().std);
+  EXPECT_DOUBLE_EQ(snap.true_state_of_charge, a.battery->stateOfCharge());
+  EXPECT_GT(snap.state_of_charge_std, 0.0);
+
+  // landing: the record keeps the estimate at landing beside the true SoC
+  std::vector<SimEvent> ev;
+  ASSERT_TRUE(sim.assign("a", assignment(kStart_s + 1000.0, kStart_s + 1160.0), &ev, nullptr));
+  run(&sim, kStart_s + 1300.0);
+  ASSERT_EQ(a.status, AircraftStatus::Landed);
+  EXPECT_TRUE(std::isfinite(a.soc_landing_estimate));
+  EXPECT_LT(std::fabs(a.soc_landing_estimate - a.soc_landing), 3.0 * a.soc_landing_estimate_std + 1e-3);
+}
+
+TEST(SimBatteryTelemetry, ScenarioBlockIsValidated) {
+  BatteryTelemetryParams p;
+  EXPECT_NO_THROW(validateBatteryTelemetryParams(p));
+  p.rate_hz = 2.0;
+  EXPECT_THROW(validateBatteryTelemetryParams(p), std::invalid_argument);
+  p = BatteryTelemetryParams{};
+  p.voltage_noise_std_V = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(validateBatteryTelemetryParams(p), std::invalid_argument);
+  p = BatteryTelemetryParams{};
+  p.initial_soc_std = 0.6;
+  try {
+    validateBatteryTelemetryParams(p);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("battery_telemetry.initial_soc_std"), std::string::npos) << e.what();
+  }
 }

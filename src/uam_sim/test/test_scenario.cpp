@@ -111,6 +111,35 @@ TEST(Scenario, BatterySpreadSwitchDefaultsOff) {
   }
 }
 
+TEST(Scenario, BatteryTelemetryBlockFillsItsParamsAndRejectsBadValues) {
+  const ScenarioConfig d = loadScenarioFile(writeTemp("min.yaml", kMinimalScenario), kConfig);
+  EXPECT_DOUBLE_EQ(d.battery_telemetry.rate_hz, BatteryTelemetryParams{}.rate_hz);
+  EXPECT_TRUE(d.battery_telemetry.onboard_estimation);
+  const std::string on = std::string("battery_telemetry:\n  rate_hz: 0.5\n  voltage_noise_std_V: 0.02\n"
+                                     "  current_noise_std_A: 2.0\n  temperature_noise_std_K: 0.1\n"
+                                     "  onboard_estimation: false\n  initial_soc_std: 0.03\n") +
+                         kMinimalScenario;
+  const BatteryTelemetryParams t = loadScenarioFile(writeTemp("telemetry.yaml", on), kConfig).battery_telemetry;
+  EXPECT_DOUBLE_EQ(t.rate_hz, 0.5);
+  EXPECT_DOUBLE_EQ(t.voltage_noise_std_V, 0.02);
+  EXPECT_DOUBLE_EQ(t.current_noise_std_A, 2.0);
+  EXPECT_DOUBLE_EQ(t.temperature_noise_std_K, 0.1);
+  EXPECT_FALSE(t.onboard_estimation);
+  EXPECT_DOUBLE_EQ(t.initial_soc_std, 0.03);
+  auto expectError = [](const std::string& block, const std::string& needle) {
+    try {
+      loadScenarioFile(writeTemp("bad_telemetry.yaml", block + kMinimalScenario), kConfig);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectError("battery_telemetry:\n  rate_hz: 5\n", "battery_telemetry.rate_hz");
+  expectError("battery_telemetry:\n  voltage_noise_std_V: -0.01\n", "battery_telemetry.voltage_noise_std_V");
+  expectError("battery_telemetry:\n  noise: 1\n", "unknown key 'noise'");
+  expectError("battery_telemetry: 3\n", "battery_telemetry must be a map");
+}
+
 TEST(Scenario, ErrorsNameTheField) {
   auto expectError = [](const std::string& text, const std::string& needle) {
     try {

@@ -106,11 +106,13 @@ struct AssessedState
   std::string vehicle_type;
   double state_of_charge = std::numeric_limits<double>::quiet_NaN();  ///< [-]
   double distance_to_go_m = 0.0;                                       ///< [m]
+  double state_of_charge_std = 0.0;  ///< std of state_of_charge (the onboard estimate's; 0 = not given) [-]
 };
 
 /**
  * The newest assessment per aircraft. find() reuses it for a request with the same vehicle type, the
- * state of charge within `soc_tolerance` and the distance to go within `distance_tolerance_m` of the
+ * state of charge and its standard deviation each within `soc_tolerance` and the distance to go within
+ * `distance_tolerance_m` of the
  * state it was made for, so a burst of updates asks the battery once. Not thread-safe.
  */
 class BatteryAssessmentCache

@@ -571,6 +571,7 @@ AssessedState assessedState(const uam_msgs::EtaRequest& msg)
   s.vehicle_type = msg.vehicle_type;
   s.state_of_charge = msg.state.state_of_charge;
   s.distance_to_go_m = msg.state.distance_to_go;
+  s.state_of_charge_std = std::isfinite(msg.state.state_of_charge_std) ? msg.state.state_of_charge_std : 0.0;
   return s;
 }
 }  // namespace

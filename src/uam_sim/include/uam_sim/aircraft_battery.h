@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 
 #include <uam_vehicle_models/battery_pack.h>
@@ -20,10 +21,14 @@ struct CellSpread {
   double resistance_scale = 1.0;  ///< R_o (or R) over its nominal value [-]
 };
 
+/// Random generator of one aircraft: std::mt19937_64 seeded with (@p seed, FNV-1a hash of @p aircraft_id) and,
+/// for @p stream > 0, the stream number, so each use (cell spread: 0, telemetry noise: 2) draws its own numbers
+/// and the same seed and id give the same numbers whatever the other aircraft.
+std::mt19937_64 aircraftRng(std::uint32_t seed, const std::string& aircraft_id, std::uint32_t stream = 0);
+
 /// Seeded per-aircraft spread as the feasibility Monte Carlo draws it (docs/battery.md "Feasibility"):
 /// capacity 1 + capacity_std_fraction N(0, 1) (>= 0.01), then resistance 1 + resistance_std_fraction N(0, 1)
-/// (>= 0), from a std::mt19937_64 seeded with (@p seed, FNV-1a hash of @p aircraft_id): the same seed and
-/// id give the same cells, whatever the other aircraft.
+/// (>= 0), from aircraftRng(@p seed, @p aircraft_id).
 CellSpread drawCellSpread(const uam_vehicle_models::FeasibilityParams& spreads, std::uint32_t seed,
                           const std::string& aircraft_id);
 
@@ -37,6 +42,8 @@ class AircraftBattery {
  public:
   /// Profile power (rotor / propeller side, before the drivetrain) at an absolute time [W].
   using PowerAt = std::function<double(double time_s)>;
+  /// Called after every step with the battery in its new state.
+  using StepObserver = std::function<void(const AircraftBattery&)>;
 
   /// Cells at rest with charge fraction @p initial_charge (clipped to [0, 1]) and @p spread, at @p start_time_s.
   /// @throws std::invalid_argument for a null pack, a non-finite charge or time, or step_s outside (0, 1] s.
@@ -46,16 +53,25 @@ class AircraftBattery {
   /// Advances to @p time_s with the power @p power_W flown meanwhile: whole steps of step_s while they fit
   /// (a remainder under one step waits for the next call), and with @p exact also the shortened last step
   /// that ends at @p time_s (a landing, a diversion, or a profile about to change). Earlier times are ignored.
-  void advance(double time_s, const PowerAt& power_W, bool exact);
+  /// @p after_step (optional) sees the battery after each step (telemetry samples on the step grid).
+  void advance(double time_s, const PowerAt& power_W, bool exact, const StepObserver& after_step = {});
 
   /// Time of the cell state [s] (at most step_s before the last advance() time unless it was exact).
   double time_s() const { return time_s_; }
   /// End-of-discharge event state of the cells (docs/battery.md) [-].
   double stateOfCharge() const { return soc_; }
+  /// Cell current of the last step [A] (> 0 discharging; 0 before the first step and after end of discharge).
+  double cellCurrent_A() const { return current_A_; }
+  /// Pack current of the last step [A].
+  double packCurrent_A() const { return current_A_ * pack_->equivalentParallelCells(); }
+  /// Cell temperature [K].
+  double temperature_K() const { return pack_->cell().temperature_K(state_); }
   /// Pack terminal voltage [V].
   double packVoltage_V() const { return pack_->packVoltage_V(v_prev_); }
   /// Cell terminal voltage [V].
   double cellVoltage_V() const { return v_prev_; }
+  /// Charge fraction the cells started with (clipped to [0, 1]) [-].
+  double initialChargeFraction() const { return charge0_; }
   /// SoC and voltage at the start (rest state).
   double initialStateOfCharge() const { return soc0_; }
   double initialPackVoltage_V() const { return pack_->packVoltage_V(v0_); }
@@ -74,6 +90,8 @@ class AircraftBattery {
   double step_s_;
   double time_s_;
   double v0_, v_prev_, soc0_, soc_;
+  double current_A_ = 0.0;
+  double charge0_ = 0.0;
   bool eod_ = false;
   double eod_time_s_ = std::numeric_limits<double>::quiet_NaN();
 };

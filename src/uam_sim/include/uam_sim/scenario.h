@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "uam_sim/battery_telemetry.h"
+
 namespace uam_sim {
 
 /// Error in a scenario, vertiport or traffic file; the message names the file and field/row.
@@ -78,6 +80,8 @@ struct ScenarioConfig {
   /// pack_capacity_std_fraction / pack_resistance_std_fraction with (seed, aircraft id) (aircraft_battery.h
   /// drawCellSpread); false: every pack is the vehicle file's nominal one. YAML key battery_spread.
   bool battery_spread = false;
+  /// Pack telemetry and onboard SoC estimation (YAML block battery_telemetry; battery_telemetry.h).
+  BatteryTelemetryParams battery_telemetry;
 };
 
 /// Places num_pads pads around the centroid: point (1 pad at the centroid), line (evenly spaced

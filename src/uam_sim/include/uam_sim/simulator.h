@@ -17,6 +17,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "uam_sim/aircraft_battery.h"
+#include "uam_sim/battery_telemetry.h"
 #include "uam_sim/profile.h"
 #include "uam_sim/traffic.h"
 
@@ -95,10 +96,16 @@ struct AircraftRecord {
   std::uint32_t held_revision = 0;
   /// Its own pack when its vehicle has a pack block and its initial SoC is known; empty: energy counting.
   std::optional<AircraftBattery> battery;
+  /// Its battery management system (telemetry, onboard SoC estimate) when it has a pack and the scenario's
+  /// battery_telemetry rate is > 0.
+  std::optional<BatteryMonitor> monitor;
   bool end_of_discharge_reported = false;      ///< the EndOfDischarge event went out
   double soc_landing = std::numeric_limits<double>::quiet_NaN();        ///< SoC at landing [-] (NaN: unknown / not landed)
   double voltage_landing_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage at landing [V] (NaN: no pack)
   bool below_reserve = false;                  ///< landed with soc_landing below its vehicle's reserve_soc
+  /// Onboard SoC estimate and its std at landing [-] (NaN: no filter, or not landed).
+  double soc_landing_estimate = std::numeric_limits<double>::quiet_NaN();
+  double soc_landing_estimate_std = std::numeric_limits<double>::quiet_NaN();
   /// Priority of the newest assignment received (also one refused while descending).
   bool priority = false;
   // current flight
@@ -133,10 +140,13 @@ struct AircraftSnapshot {
   double along_track_m = 0.0;      ///< entry distance minus distance to go [m]
   double ground_speed_mps = 0.0, vertical_speed_mps = 0.0;
   double bearing_rad = 0.0;        ///< direction vertiport -> aircraft [rad]
+  /// What the aircraft reports: with an onboard filter its SoC estimate as of the last telemetry sample;
+  /// otherwise true_state_of_charge. NaN when unknown.
+  double state_of_charge = 0.0;
+  double state_of_charge_std = 0.0;  ///< std of state_of_charge: the filter's; 0 when it is the truth [-]
   /// Pack: the cells' end-of-discharge event state as of the pack's last step (at most 1 s before
   /// sample.time_s while flying). No pack: initial SoC - energy used / battery capacity. NaN when unknown.
-  double state_of_charge = 0.0;
-  double state_of_charge_std = 0.0;  ///< std of state_of_charge (0: the sim knows it exactly) [-]
+  double true_state_of_charge = 0.0;
   double battery_voltage_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage [V]; NaN without a pack
 };
 
@@ -177,6 +187,8 @@ class TrafficSimulator {
 
   /// Advances to absolute time @p time_s (>= the previous one), returning the events in order.
   std::vector<SimEvent> advance(double time_s);
+  /// The telemetry samples taken since the last call, in time order per aircraft (battery_telemetry.h).
+  std::vector<BatteryTelemetry> takeTelemetry();
   /// Applies a scheduler assignment at the current time; false (and @p why) if the aircraft is
   /// unknown, not flying, or the assignment is not newer (epoch, revision) than the one it holds
   /// (@p why then begins with "stale"). Events (a divert, a re-asserted commit) are appended to
@@ -205,9 +217,10 @@ class TrafficSimulator {
   std::vector<AircraftSnapshot> flyingSnapshots() const;
   /// State of one aircraft at @p time_s on its current profile (energy as of the last advance).
   AircraftSnapshot snapshotAt(const AircraftRecord& record, double time_s) const;
-  /// SoC and pack voltage [V] the aircraft entered with (its pack at rest; no pack: initial_soc and NaN),
-  /// for the entry request, which the record may already have flown past by a tick.
-  void entryBatteryState(const AircraftRecord& record, double* soc, double* voltage_V) const;
+  /// SoC, its std and pack voltage [V] the aircraft entered with, as it reports them (its filter's first
+  /// estimate; without a filter its pack at rest, std 0; no pack: initial_soc and NaN), for the entry request,
+  /// which the record may already have flown past by a tick.
+  void entryBatteryState(const AircraftRecord& record, double* soc, double* soc_std, double* voltage_V) const;
   const std::vector<AircraftRecord>& records() const { return records_; }
   const AircraftRecord* find(const std::string& id) const;
   const VehiclePerformance& vehicle(const std::string& type) const { return vehicles_.at(type); }
@@ -221,8 +234,12 @@ class TrafficSimulator {
   /// Energy and pack up to @p time_s on the current profile; @p exact: the pack exactly to @p time_s (the
   /// flight ends or its profile is about to change), else on its whole-step grid.
   void integrateTo(AircraftRecord* rec, double time_s, bool exact = false);
-  /// SoC and pack voltage now (the snapshot's definition).
+  /// True SoC and pack voltage now (the snapshot's definition).
   void batteryState(const AircraftRecord& rec, double* soc, double* voltage_V) const;
+  /// What the aircraft reports now: its filter's estimate and std, else the truth @p true_soc with std 0.
+  void reportedStateOfCharge(const AircraftRecord& rec, double true_soc, double* soc, double* soc_std) const;
+  /// Takes the monitor's samples due on the pack's step grid.
+  void sampleTelemetry(AircraftRecord* rec);
   double predictedEta(const AircraftRecord& rec, bool at_vmo = false) const;
   bool matchesAssignment(double trajectory_rta_s, const Assignment& a) const;
   /// The aircraft keeps its current slot (RTA at MF1 and pad).
@@ -238,6 +255,7 @@ class TrafficSimulator {
   std::map<std::string, VehiclePerformance> vehicles_;
   SimSettings settings_;
   double now_s_ = 0.0;
+  std::vector<BatteryTelemetry> telemetry_;
 };
 
 }  // namespace uam_sim

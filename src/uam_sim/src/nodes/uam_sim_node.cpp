@@ -9,6 +9,7 @@
 #include <ros/network.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/BatteryState.h>
 #include <std_msgs/String.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -170,6 +171,8 @@ class UamSimNode {
     landing_pub_ = nh_.advertise<uam_msgs::VehicleState>("/uam/landings", 100, true);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/uam/markers", 10);
     summary_pub_ = nh_.advertise<std_msgs::String>("/uam/sim_summary", 1, true);
+    battery_pub_ = nh_.advertise<sensor_msgs::BatteryState>("/uam/battery_states", 1000);
+    battery_truth_pub_ = nh_.advertise<sensor_msgs::BatteryState>("/uam/sim/battery_truth", 1000);
     rta_sub_ = nh_.subscribe("/uam/rta", params_.rta_queue_size, &UamSimNode::onRta, this);
     traj_sub_ = nh_.subscribe("/uam/trajectories", params_.trajectory_queue_size, &UamSimNode::onTrajectory, this);
     schedule_sub_ = nh_.subscribe("/uam/schedule", params_.schedule_queue_size, &UamSimNode::onSchedule, this);
@@ -204,6 +207,7 @@ class UamSimNode {
       }
       publishClock(t);
       handle(sim_->advance(t));
+      publishTelemetry();
       ros::spinOnce();  // RTAs and trajectories, applied at the current simulated time
       reannounceIfDue();
       if (ros::WallTime::now() >= next_diagnostics_) {
@@ -337,7 +341,8 @@ class UamSimNode {
     auto waiting = [&]() {
       if (eta_pub_.getNumSubscribers() < static_cast<uint32_t>(params_.min_eta_subscribers)) return true;
       if (params_.wait_for_recorder)
-        for (const ros::Publisher* pub : {&eta_pub_, &state_pub_, &landing_pub_, &marker_pub_, &summary_pub_})
+        for (const ros::Publisher* pub : {&eta_pub_, &state_pub_, &landing_pub_, &marker_pub_, &summary_pub_,
+                                          &battery_pub_, &battery_truth_pub_})
           if (pub->getNumSubscribers() == 0) return true;
       if (!params_.wait_for_service.empty() && !ros::service::exists(params_.wait_for_service, false)) return true;
       return false;
@@ -528,7 +533,8 @@ class UamSimNode {
           r.state = toState(sim_->snapshotAt(*rec, e.time_s));
           if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
             r.state.energy_used = 0.0;
-            sim_->entryBatteryState(*rec, &r.state.state_of_charge, &r.state.battery_voltage);
+            sim_->entryBatteryState(*rec, &r.state.state_of_charge, &r.state.state_of_charge_std,
+                                     &r.state.battery_voltage);
           }
           if (withdraw) withdrawn_.insert(rec->arrival.id);
           eta_pub_.publish(r);
@@ -539,7 +545,10 @@ class UamSimNode {
         }
         case SimEvent::Type::Landed:
         case SimEvent::Type::Diverted: {
-          uam_msgs::VehicleState m = toState(sim_->snapshotAt(*rec, e.time_s));
+          const AircraftSnapshot snap = sim_->snapshotAt(*rec, e.time_s);
+          uam_msgs::VehicleState m = toState(snap);
+          m.state_of_charge = snap.true_state_of_charge;  // the sim's record of the outcome: the pack's truth
+          m.state_of_charge_std = 0.0;
           m.phase = e.type == SimEvent::Type::Landed ? uam_msgs::VehicleState::PHASE_LANDED
                                                      : uam_msgs::VehicleState::PHASE_DIVERTED;
           landing_pub_.publish(m);
@@ -821,8 +830,42 @@ class UamSimNode {
     stat.add("scheduler epochs seen", epochs_seen_);
     stat.add("invalid messages", count_invalid_);
     stat.add("battery end of discharge", count_end_of_discharge_);
+    stat.add("battery telemetry samples", count_telemetry_);
     stat.add("callback errors", callback_errors_);
     stat.add("last error", last_error_);
+  }
+
+  /// sensor_msgs/BatteryState of one telemetry sample (ROS convention: current < 0 discharging, degC):
+  /// measured values and the onboard estimate as percentage, or with @p truth the simulated pack's own
+  /// values (percentage = true SoC, no cell array).
+  static sensor_msgs::BatteryState toBatteryState(const BatteryTelemetry& m, bool truth) {
+    constexpr double kKelvinAtZeroCelsius = 273.15;
+    sensor_msgs::BatteryState b;
+    b.header.stamp = safeRosTime(m.time_s);
+    b.header.frame_id = m.aircraft_id;
+    b.serial_number = m.aircraft_id;
+    b.location = m.vehicle_type;
+    b.voltage = static_cast<float>(truth ? m.true_pack_voltage_V : m.pack_voltage_V);
+    b.current = static_cast<float>(-(truth ? m.true_pack_current_A : m.pack_current_A));
+    b.temperature = static_cast<float>((truth ? m.true_temperature_K : m.temperature_K) - kKelvinAtZeroCelsius);
+    b.charge = std::numeric_limits<float>::quiet_NaN();
+    b.capacity = b.design_capacity = static_cast<float>(m.capacity_Ah);
+    b.percentage = static_cast<float>(truth ? m.true_soc : m.soc_estimate);
+    b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_DISCHARGING;
+    b.power_supply_health = m.end_of_discharge ? sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_DEAD
+                                               : sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_GOOD;
+    b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_LION;
+    b.present = true;
+    if (!truth) b.cell_voltage.assign(m.cell_voltages_V.begin(), m.cell_voltages_V.end());
+    return b;
+  }
+
+  void publishTelemetry() {
+    for (const BatteryTelemetry& m : sim_->takeTelemetry()) {
+      battery_pub_.publish(toBatteryState(m, false));
+      battery_truth_pub_.publish(toBatteryState(m, true));
+      ++count_telemetry_;
+    }
   }
 
   void publishStates(double t) {
@@ -979,6 +1022,8 @@ class UamSimNode {
   std::unique_ptr<TrafficSimulator> sim_;
   bool ok_ = false;
   ros::Publisher clock_pub_, eta_pub_, state_pub_, landing_pub_, marker_pub_, summary_pub_;
+  ros::Publisher battery_pub_, battery_truth_pub_;
+  long count_telemetry_ = 0;
   ros::Subscriber rta_sub_, traj_sub_, schedule_sub_, epoch_sub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

@@ -47,7 +47,7 @@ double perTick_s(const uam_sim::VehiclePerformance& vehicle, int aircraft, int t
   for (int i = 1; i <= ticks; ++i) sim.advance(scenario.start_time_s + i * tick_s);
   const double per_tick = (cpuSeconds() - start) / ticks;
   *min_soc = 1.0;
-  for (const uam_sim::AircraftSnapshot& s : sim.flyingSnapshots()) *min_soc = std::min(*min_soc, s.state_of_charge);
+  for (const uam_sim::AircraftSnapshot& s : sim.flyingSnapshots()) *min_soc = std::min(*min_soc, s.true_state_of_charge);
   *end_of_discharge = sim.summary().end_of_discharge;
   return per_tick;
 }
