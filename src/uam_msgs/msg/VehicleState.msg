@@ -30,3 +30,7 @@ float64 state_of_charge     # battery state of charge [-], 0..1: the pack cell m
                             # state (docs/battery.md); NaN when unknown
 float64 state_of_charge_std # standard deviation of state_of_charge [-] (0 or NaN: not given)
 float64 battery_voltage     # pack terminal voltage [V] (NaN when unknown)
+float64[] battery_cell_state            # onboard estimate of one representative cell's state, in the order q_nB,
+                                        # q_nS, q_pB, q_pS [C], V_o, V_sn, V_sp [V], t_b [K] (docs/battery_estimation.md);
+                                        # empty when the aircraft runs no filter
+float64[] battery_cell_state_covariance # its covariance, 8 x 8 row-major [units of the entries squared]; empty with it

@@ -2,7 +2,8 @@
 """Test-only stand-in for the trajectory optimizer's AssessArrival service (uam_msgs/AssessArrival.srv):
 latest_arrival = start_time + 3000 s * (SoC - 0.2), margin = 1000 s * (SoC - 0.2); below SoC 0.25 it answers
 NO_FEASIBLE_ARRIVAL; above SoC 0.98 it answers after SLOW_S (a slow optimizer). Every call is counted in the
-parameter ~calls."""
+parameter ~calls; ~last_cell_state and ~last_cell_state_covariance_size hold the last request's onboard cell
+estimate (its entries and the covariance's length)."""
 import rospy
 from uam_msgs.srv import AssessArrival, AssessArrivalResponse
 
@@ -22,6 +23,8 @@ class FakeAssessArrival(object):
 
     def handle(self, req):
         self.calls += 1
+        rospy.set_param("~last_cell_state", list(req.cell_state))
+        rospy.set_param("~last_cell_state_covariance_size", len(req.cell_state_covariance))
         rospy.set_param("~calls", self.calls)
         if req.state_of_charge > SOC_SLOW:
             rospy.sleep(SLOW_S)

@@ -106,6 +106,15 @@ TEST(NodeConversions, AssessRequestFromTheRequestState)
   EXPECT_EQ(q.start_time, msg.state.header.stamp);
   EXPECT_EQ(q.state_of_charge_std, 0.02);
   EXPECT_EQ(q.conop, 3u);
+  EXPECT_TRUE(q.cell_state.empty());
+  EXPECT_TRUE(q.cell_state_covariance.empty());
+  // the onboard estimate's cell state and covariance go to the Monte Carlo as they are
+  msg.state.battery_cell_state = { 1, 2, 3, 4, 5, 6, 7, 290 };
+  msg.state.battery_cell_state_covariance.assign(64, 0.0);
+  msg.state.battery_cell_state_covariance[9] = 0.5;
+  q = toAssessRequest(msg, 3);
+  EXPECT_EQ(q.cell_state, msg.state.battery_cell_state);
+  EXPECT_EQ(q.cell_state_covariance, msg.state.battery_cell_state_covariance);
 }
 
 TEST(NodeConversions, AssessResponseStatuses)
@@ -187,4 +196,21 @@ TEST(NodeConversions, StateOfChargeBoundary)
     msg.state.state_of_charge_std = bad;
     EXPECT_NE(toArrivalRequest(msg).boundary_error.find("state.state_of_charge_std"), std::string::npos) << bad;
   }
+}
+
+TEST(NodeConversions, VehicleStateCellEstimateIsValidated)
+{
+  uam_msgs::VehicleState s;
+  EXPECT_EQ(validateVehicleState(s), "");
+  s.battery_cell_state.assign(8, 1.0);
+  s.battery_cell_state_covariance.assign(64, 0.0);
+  EXPECT_EQ(validateVehicleState(s), "");
+  s.battery_cell_state_covariance.pop_back();
+  EXPECT_NE(validateVehicleState(s).find("battery_cell_state needs 8 entries"), std::string::npos)
+      << validateVehicleState(s);
+  s.battery_cell_state_covariance.push_back(std::numeric_limits<double>::infinity());
+  EXPECT_NE(validateVehicleState(s).find("battery_cell_state_covariance has a non-finite entry"), std::string::npos);
+  s.battery_cell_state_covariance.back() = 0.0;
+  s.battery_cell_state[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(validateVehicleState(s).find("battery_cell_state has a non-finite entry"), std::string::npos);
 }

@@ -151,6 +151,35 @@ class SchedulerBatteryTest(unittest.TestCase):
                       d.get("battery assessments from cache"), d.get("largest battery assessment call [s]"))
         self.assertEqual(d.get("battery assessments from cache"), "7")  # the burst of 5, then c and e
 
+    def test_onboard_cell_estimate_reaches_the_assessment(self):
+        """An ETA request whose state carries the onboard filter's cell state and covariance: the assessment
+        request carries both as they are; a malformed estimate is rejected at the boundary, naming the field."""
+        calls = self.calls()
+        msg = self.request("estimated", 650.0, 0.75)
+        msg.state.battery_cell_state = [4000.0, 450.0, 7300.0, 800.0, 0.01, 0.002, 0.003, 293.0]
+        msg.state.battery_cell_state_covariance = [0.0] * 64
+        for i in range(8):
+            msg.state.battery_cell_state_covariance[9 * i] = 1.0
+        a, _ = self.answer(msg)
+        self.assertEqual(a.latest_source, RtaAssignment.LATEST_BATTERY, a.message)
+        self.assertEqual(self.calls(), calls + 1)
+        self.assertEqual(rospy.get_param(FAKE + "/last_cell_state"), list(msg.state.battery_cell_state))
+        self.assertEqual(rospy.get_param(FAKE + "/last_cell_state_covariance_size"), 64)
+        bad = self.request("estimated_bad", 650.0, 0.75)
+        bad.state.battery_cell_state = [1.0] * 7
+        with self.lock:
+            start = len(self.answers["/uam"])
+        self.pubs["/uam"].publish(bad)
+        deadline, rejected = time.time() + 10.0, []
+        while time.time() < deadline and not rejected:
+            with self.lock:
+                rejected = [m for m in self.answers["/uam"][start:] if m.aircraft_id == "estimated_bad"]
+            rospy.sleep(0.02)
+        self.assertTrue(rejected, "the malformed estimate was not answered")
+        self.assertEqual(rejected[0].status, RtaAssignment.STATUS_REJECTED, rejected[0].message)
+        self.assertIn("battery_cell_state", rejected[0].message)
+        self.assertEqual(self.calls(), calls + 1)  # no assessment for it
+
     def test_first_request_waits_at_most_assess_max_wait_s(self):
         # Behind a 2 s call, another aircraft's first request waits longer than assess_max_wait_s (1 s): it is
         # answered without an assessment (nominal), which is then asked in the background for its next request.

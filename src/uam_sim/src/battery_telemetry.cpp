@@ -74,6 +74,18 @@ vm::SocEstimate BatteryMonitor::estimate() const {
   return filter_->stateOfCharge();
 }
 
+vm::InitialCellDistribution BatteryMonitor::cellDistribution() const {
+  vm::InitialCellDistribution d;
+  if (!filter_ || measurements_ == 0) return d;
+  const vm::CellStateEstimator::Vector m = filter_->mean();
+  const vm::CellStateEstimator::Covariance c = filter_->covariance();
+  d.mean.assign(m.data(), m.data() + m.size());
+  d.covariance.reserve(static_cast<std::size_t>(c.size()));
+  for (int i = 0; i < c.rows(); ++i)
+    for (int j = 0; j < c.cols(); ++j) d.covariance.push_back(0.5 * (c(i, j) + c(j, i)));
+  return d;
+}
+
 BatteryTelemetry BatteryMonitor::measure(const AircraftBattery& battery) {
   std::normal_distribution<double> normal(0.0, 1.0);
   const vm::PackParams& pp = pack_->params();
@@ -125,7 +137,10 @@ BatteryTelemetry BatteryMonitor::measure(const AircraftBattery& battery) {
   const vm::SocEstimate est = estimate();
   m.soc_estimate = est.mean;
   m.soc_estimate_std = est.std;
-  if (measurements_ == 1) entry_estimate_ = est;
+  if (measurements_ == 1) {
+    entry_estimate_ = est;
+    entry_distribution_ = cellDistribution();
+  }
   return m;
 }
 

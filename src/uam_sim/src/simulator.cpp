@@ -390,6 +390,7 @@ AircraftSnapshot TrafficSimulator::snapshotAt(const AircraftRecord& r, double ti
   s.bearing_rad = s.distance_to_go_m > 1.0 ? std::atan2(s.sample.y_m, s.sample.x_m) : r.arrival.bearing_rad;
   batteryState(r, &s.true_state_of_charge, &s.battery_voltage_V);
   reportedStateOfCharge(r, s.true_state_of_charge, &s.state_of_charge, &s.state_of_charge_std);
+  if (r.monitor) s.cell_estimate = r.monitor->cellDistribution();
   return s;
 }
 
@@ -404,9 +405,10 @@ void TrafficSimulator::reportedStateOfCharge(const AircraftRecord& r, double tru
   *soc_std = 0.0;
 }
 
-void TrafficSimulator::entryBatteryState(const AircraftRecord& r, double* soc, double* soc_std,
-                                         double* voltage_V) const {
+void TrafficSimulator::entryBatteryState(const AircraftRecord& r, double* soc, double* soc_std, double* voltage_V,
+                                         uam_vehicle_models::InitialCellDistribution* cell) const {
   *soc_std = 0.0;
+  if (cell) *cell = r.monitor ? r.monitor->entryCellDistribution() : uam_vehicle_models::InitialCellDistribution{};
   if (r.battery) {
     *soc = r.battery->initialStateOfCharge();
     *voltage_V = r.battery->initialPackVoltage_V();

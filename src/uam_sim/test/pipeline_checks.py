@@ -122,7 +122,8 @@ def check_pair_rule(test, final):
 
 def check_bag_holds_sim_counts(test, summary, counts):
     """The bag holds every message the sim published, and every upstream message the sim received."""
-    for topic in ('/uam/eta_requests', '/uam/vehicle_states', '/uam/landings', '/uam/markers'):
+    for topic in ('/uam/eta_requests', '/uam/vehicle_states', '/uam/landings', '/uam/markers',
+                  '/uam/battery_states', '/uam/sim/battery_truth'):
         test.assertEqual(counts.get(topic, 0), summary['published'][topic], topic)
     for topic in UPSTREAM_TOPICS:
         test.assertEqual(counts.get(topic, 0), summary['received'][topic], topic)
@@ -172,6 +173,45 @@ def check_battery(test, summary, analysis, landings):
         test.assertEqual(m.state_of_charge_std, 0.0, m.aircraft_id)
         if m.aircraft_id not in summary['end_of_discharge_ids']:
             test.assertGreater(m.battery_voltage, 0.0, m.aircraft_id)
+
+
+def check_battery_telemetry(test, summary, analysis, bag_path):
+    """The pack telemetry in the bag: /uam/battery_states and /uam/sim/battery_truth are sensor_msgs/BatteryState,
+    one of each per sample, from every aircraft with a pack (frame_id = serial_number = aircraft id), at most one
+    sample per simulated second per aircraft; measured percentages (the onboard estimate) in [0, 1] and within 0.05
+    of the truth at the same stamp, true currents negative (discharging) or zero; the analysis' estimation block counts
+    the telemetry and finds the estimate within 2 sigma of the truth for most samples."""
+    import rosbag
+    measured, truth = {}, {}
+    with rosbag.Bag(bag_path) as bag:
+        info = bag.get_type_and_topic_info().topics
+        for topic in ('/uam/battery_states', '/uam/sim/battery_truth'):
+            test.assertIn(topic, info)
+            test.assertEqual(info[topic].msg_type, 'sensor_msgs/BatteryState', topic)
+        for topic, m, _ in bag.read_messages(topics=['/uam/battery_states', '/uam/sim/battery_truth']):
+            test.assertEqual(m.header.frame_id, m.serial_number)
+            key = (m.header.frame_id, m.header.stamp.to_nsec())
+            (measured if topic == '/uam/battery_states' else truth)[key] = m
+    test.assertGreater(len(measured), 0)
+    test.assertEqual(sorted(measured), sorted(truth))
+    test.assertEqual(len(measured), summary['published']['/uam/battery_states'])
+    per_aircraft = {}
+    for (a, stamp), m in measured.items():
+        per_aircraft.setdefault(a, []).append(stamp)
+        test.assertGreater(len(m.cell_voltage), 0, a)
+        if not math.isnan(m.percentage):
+            test.assertGreaterEqual(m.percentage, 0.0, a)
+            test.assertLessEqual(m.percentage, 1.0, a)
+            test.assertLess(abs(m.percentage - truth[(a, stamp)].percentage), 0.05, a)
+        test.assertLessEqual(truth[(a, stamp)].current, 0.0, a)
+    for a, stamps in per_aircraft.items():
+        stamps.sort()
+        test.assertTrue(all(b - c >= 999999000 for c, b in zip(stamps, stamps[1:])), a)
+    est = analysis.get('estimation')
+    test.assertIsNotNone(est, 'no estimation block in the analysis')
+    test.assertEqual(est['telemetry_messages'], len(measured))
+    if est['samples'] >= 20:
+        test.assertGreater(est['within_2sigma'], 0.8, est)
 
 
 def check_no_violations(test, bag_path):

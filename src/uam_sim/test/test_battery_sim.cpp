@@ -455,6 +455,7 @@ TEST(SimBatteryTelemetry, SamplesThePackOnItsStepGridWithSeededNoise) {
   TrafficSimulator s0 = make({arrival("a", 5000.0, 0.9)}, v, off);
   EXPECT_TRUE(hoverTelemetry(&s0, 100.0).empty());
   EXPECT_FALSE(s0.find("a")->monitor.has_value());
+  EXPECT_TRUE(s0.flyingSnapshots().at(0).cell_estimate.empty());
   EXPECT_DOUBLE_EQ(s0.flyingSnapshots().at(0).state_of_charge, s0.find("a")->battery->stateOfCharge());
 }
 
@@ -470,7 +471,11 @@ TEST(SimBatteryTelemetry, AircraftReportTheirFilterEstimateWhichTracksTheTruth) 
   ASSERT_TRUE(a.monitor->estimating()) << a.monitor->filterFailure();
   // entry: the filter's first estimate (its guess after one voltage update), which the entry request carries
   double soc0 = 0.0, soc0_std = 0.0, v0 = 0.0;
-  sim.entryBatteryState(a, &soc0, &soc0_std, &v0);
+  vm::InitialCellDistribution cell0;
+  sim.entryBatteryState(a, &soc0, &soc0_std, &v0, &cell0);
+  ASSERT_EQ(cell0.mean.size(), 8u);
+  ASSERT_EQ(cell0.covariance.size(), 64u);
+  EXPECT_NO_THROW(vm::validateInitialCellDistribution(cell0));
   EXPECT_DOUBLE_EQ(soc0, m.front().soc_estimate);
   EXPECT_DOUBLE_EQ(soc0_std, m.front().soc_estimate_std);
   EXPECT_GT(soc0_std, 0.0);
@@ -491,6 +496,11 @@ TEST(SimBatteryTelemetry, AircraftReportTheirFilterEstimateWhichTracksTheTruth) 
   EXPECT_DOUBLE_EQ(snap.state_of_charge_std, a.monitor->estimate().std);
   EXPECT_DOUBLE_EQ(snap.true_state_of_charge, a.battery->stateOfCharge());
   EXPECT_GT(snap.state_of_charge_std, 0.0);
+  // and the filter's full cell state for the assessment's Monte Carlo: what the filter holds now
+  ASSERT_EQ(snap.cell_estimate.mean.size(), 8u);
+  EXPECT_DOUBLE_EQ(snap.cell_estimate.mean[0], a.monitor->cellDistribution().mean[0]);
+  EXPECT_EQ(snap.cell_estimate.covariance, a.monitor->cellDistribution().covariance);
+  EXPECT_NE(snap.cell_estimate.mean, cell0.mean);
 
   // landing: the record keeps the estimate at landing beside the true SoC
   std::vector<SimEvent> ev;

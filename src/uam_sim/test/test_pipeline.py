@@ -145,6 +145,7 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(a['landed_on_optimized_trajectory'], s['landed_on_optimized_trajectory'])
         self.assertEqual(sorted(a['late_ids']), sorted(s['late_ids']))
         checks.check_battery(self, s, a, self.landings)
+        checks.check_battery_telemetry(self, s, a, self.bag)
         if self.expect_late:
             self.assertGreater(s['late'], 0, 'impossible demand but no LATE aircraft: %s' % s)
         else:

@@ -127,7 +127,28 @@ std::string ArrivalAssessor::validateBatteryInput(const AssessmentRequest& r, bo
     return "reserve_soc must be in [0, 1) (0 = pack default), got " + number(r.reserve_soc);
   if (!(r.required_probability >= 0.0 && r.required_probability <= 1.0))
     return "required_probability must be in [0, 1] (0 = pack default), got " + number(r.required_probability);
+  try
+  {
+    um::validateInitialCellDistribution(r.initial_cell);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    return std::string("cell_state: ") + e.what();
+  }
   return "";
+}
+
+um::FeasibilityParams ArrivalAssessor::feasibilityFor(const um::BatteryPack& pack, const AssessmentRequest& request)
+{
+  um::FeasibilityParams f = pack.params().feasibility;
+  f.initial_charge_mean = request.state_of_charge;
+  if (request.state_of_charge_std > 0.0)
+    f.initial_charge_std = request.state_of_charge_std;
+  if (request.reserve_soc > 0.0)
+    f.reserve_soc = request.reserve_soc;
+  if (request.required_probability > 0.0)
+    f.required_probability = request.required_probability;
+  return f;
 }
 
 um::LoadProfile ArrivalAssessor::powerProfile(const std::vector<ProfilePoint>& profile)
@@ -328,14 +349,10 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   context.pack = pack(request.trajectory.vehicle_type, pack_status, pack_message, &defaults);
   if (!context.pack)
     return finish(pack_status, pack_message);
-  context.feasibility = context.pack->params().feasibility;
-  context.feasibility.initial_charge_mean = request.state_of_charge;
-  if (request.state_of_charge_std > 0.0)
-    context.feasibility.initial_charge_std = request.state_of_charge_std;
-  if (request.reserve_soc > 0.0)
-    context.feasibility.reserve_soc = request.reserve_soc;
-  if (request.required_probability > 0.0)
-    context.feasibility.required_probability = request.required_probability;
+  if (!request.initial_cell.empty() && context.pack->params().cell_model != "electrochem")
+    return finish(AssessmentStatus::BadRequest, "cell_state given, but the pack of " + request.trajectory.vehicle_type +
+                                                    " has the " + context.pack->params().cell_model + " cell model");
+  context.feasibility = feasibilityFor(*context.pack, request);
   context.seed = request.seed != 0 ? request.seed : params_.default_seed;
   out.reserve_soc = context.feasibility.reserve_soc;
   out.required_probability = context.feasibility.required_probability;
@@ -357,6 +374,7 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   um::FeasibilityOptions grid_options;
   grid_options.dt_s = params_.monte_carlo_dt_s;
   grid_options.compute_margin = false;
+  grid_options.initial_cell = request.initial_cell;
   struct Point
   {
     double t_s, energy_J, p_success;
@@ -549,17 +567,11 @@ BatteryCheck ArrivalAssessor::checkPlanned(const AssessmentRequest& request, con
   const auto battery = pack(request.trajectory.vehicle_type, status, message);
   if (!battery)
     throw std::invalid_argument("state_of_charge given but " + message);
-  um::FeasibilityParams feasibility = battery->params().feasibility;
-  feasibility.initial_charge_mean = request.state_of_charge;
-  if (request.state_of_charge_std > 0.0)
-    feasibility.initial_charge_std = request.state_of_charge_std;
-  if (request.reserve_soc > 0.0)
-    feasibility.reserve_soc = request.reserve_soc;
-  if (request.required_probability > 0.0)
-    feasibility.required_probability = request.required_probability;
+  const um::FeasibilityParams feasibility = feasibilityFor(*battery, request);
   um::FeasibilityOptions options;
   options.dt_s = params_.monte_carlo_dt_s;
   options.compute_margin = false;
+  options.initial_cell = request.initial_cell;
   const um::FeasibilityResult f = um::assessFeasibility(*battery, powerProfile(result.profile), feasibility,
                                                         request.seed != 0 ? request.seed : params_.default_seed, options);
   check.checked = true;

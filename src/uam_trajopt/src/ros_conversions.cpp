@@ -182,6 +182,8 @@ AssessmentRequest requestFromService(const uam_msgs::AssessArrival::Request& req
   a.trajectory = trajectoryFieldsOf(req, now);
   a.state_of_charge = req.state_of_charge;
   a.state_of_charge_std = req.state_of_charge_std;
+  a.initial_cell.mean.assign(req.cell_state.begin(), req.cell_state.end());
+  a.initial_cell.covariance.assign(req.cell_state_covariance.begin(), req.cell_state_covariance.end());
   a.reserve_soc = req.reserve_soc;
   a.required_probability = req.required_probability;
   a.seed = req.seed;

@@ -297,6 +297,54 @@ TEST(ArrivalAssessment, BadInputsAreRejectedNamingTheField)
   EXPECT_THROW(shared().assessor->checkPlanned(ehangRequest(1.2), optimal), std::invalid_argument);
 }
 
+namespace
+{
+/// The EHang pack's cell at rest at charge @p soc as an onboard estimate with per-entry std @p charge_std_C on
+/// the four charges (fully correlated: the SoC direction), small on the rest.
+uam_vehicle_models::InitialCellDistribution ehangCellEstimate(double soc, double charge_std_C)
+{
+  const uam_vehicle_models::VehicleConfig config = uam_vehicle_models::loadVehicleConfig("ehang184");
+  const uam_vehicle_models::BatteryPack pack(*config.pack);
+  const uam_vehicle_models::CellState rest = pack.cell().restState(soc);
+  uam_vehicle_models::InitialCellDistribution d;
+  d.mean.assign(rest.begin(), rest.begin() + uam_vehicle_models::kInitialCellStateSize);
+  d.covariance.assign(64, 0.0);
+  const double sd[8] = { charge_std_C, charge_std_C, charge_std_C, charge_std_C, 1e-4, 1e-4, 1e-4, 0.1 };
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      d.covariance[i * 8 + j] = (i < 4 && j < 4) || i == j ? sd[i] * sd[j] : 0.0;
+  return d;
+}
+}  // namespace
+
+TEST(ArrivalAssessment, AnOnboardCellEstimateStartsTheMonteCarlo)
+{
+  // at rest at 0.9 with a tight estimate: the same answer as the SoC 0.9 with a tiny std, within the grid step
+  ut::AssessmentRequest tight = ehangRequest(0.9);
+  tight.initial_cell = ehangCellEstimate(0.9, 1.0);
+  const ut::ArrivalAssessment a = shared().assessor->assess(tight);
+  ASSERT_EQ(a.status, ut::AssessmentStatus::Ok) << a.message;
+  ut::AssessmentRequest marginal = ehangRequest(0.9);
+  marginal.state_of_charge_std = 1e-4;
+  const ut::ArrivalAssessment b = shared().assessor->assess(marginal);
+  ASSERT_EQ(b.status, ut::AssessmentStatus::Ok) << b.message;
+  ASSERT_TRUE(std::isfinite(a.latest_battery_arrival_s) && std::isfinite(b.latest_battery_arrival_s));
+  EXPECT_NEAR(a.latest_battery_arrival_s, b.latest_battery_arrival_s, 10.0);
+  EXPECT_NEAR(a.soc_landing_mean, b.soc_landing_mean, 0.005);
+  // an uncertain estimate (charge std 200 C: about 0.05 of the SoC): the latest battery arrival moves earlier
+  ut::AssessmentRequest wide = ehangRequest(0.9);
+  wide.initial_cell = ehangCellEstimate(0.9, 200.0);
+  const ut::ArrivalAssessment w = shared().assessor->assess(wide);
+  ASSERT_EQ(w.status, ut::AssessmentStatus::Ok) << w.message;
+  EXPECT_LT(w.latest_battery_arrival_s, a.latest_battery_arrival_s - 20.0);
+  EXPECT_LT(w.soc_landing_p05, a.soc_landing_p05);
+  // a malformed estimate is a bad request naming cell_state
+  ut::AssessmentRequest bad = ehangRequest(0.9);
+  bad.initial_cell = ehangCellEstimate(0.9, 1.0);
+  bad.initial_cell.covariance.resize(10);
+  expectRejected(bad, "cell_state");
+}
+
 TEST(ArrivalAssessment, AVehicleWithoutAPackIsNoPack)
 {
   // a config directory whose EHang file has neither the pack_ nor the cell_ keys

@@ -1,8 +1,13 @@
 // Monte Carlo feasibility (docs/battery.md "Feasibility", after Taye & Wei): vectorized over the samples,
 // with a one-sample-at-a-time reference through simulateCell().
 #include <uam_vehicle_models/feasibility.h>
+#include <uam_vehicle_models/battery_estimator.h>
 
 #include <algorithm>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -14,11 +19,39 @@ namespace uam_vehicle_models {
 
 using Eigen::ArrayXd;
 using Mask = CellMask;
+static_assert(kInitialCellStateSize == kEstimatedCellStates, "the Monte Carlo starts from what the filter estimates");
 
-FeasibilitySamples drawFeasibilitySamples(const FeasibilityParams& params, std::uint64_t seed) {
+void validateInitialCellDistribution(const InitialCellDistribution& initial) {
+  constexpr int n = kInitialCellStateSize;
+  if (initial.empty()) {
+    if (!initial.covariance.empty()) throw std::invalid_argument("initial cell state: a covariance without a mean");
+    return;
+  }
+  if (initial.mean.size() != n || initial.covariance.size() != n * n)
+    throw std::invalid_argument("initial cell state: the mean needs " + std::to_string(n) + " entries and the covariance " +
+                                std::to_string(n * n) + " (got " + std::to_string(initial.mean.size()) + " and " +
+                                std::to_string(initial.covariance.size()) + ")");
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(initial.mean[i])) throw std::invalid_argument("initial cell state: mean entry " + std::to_string(i) + " is not finite");
+  for (int i = 0; i < 4; ++i)
+    if (initial.mean[i] < 0.0) throw std::invalid_argument("initial cell state: a negative charge (entry " + std::to_string(i) + ")");
+  if (!(initial.mean[7] > 0.0)) throw std::invalid_argument("initial cell state: the temperature (entry 7) must be > 0 K");
+  const Eigen::Map<const Eigen::Matrix<double, n, n, Eigen::RowMajor>> c(initial.covariance.data());
+  if (!c.allFinite()) throw std::invalid_argument("initial cell state: the covariance is not finite");
+  const double scale = std::max(1e-300, c.diagonal().cwiseAbs().maxCoeff());
+  if (!((c - c.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale))
+    throw std::invalid_argument("initial cell state: the covariance is not symmetric");
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> eig(c);
+  if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
+    throw std::invalid_argument("initial cell state: the covariance has a negative eigenvalue");
+}
+
+FeasibilitySamples drawFeasibilitySamples(const FeasibilityParams& params, std::uint64_t seed,
+                                          const InitialCellDistribution& initial) {
   validateFeasibilityParams(params);
+  validateInitialCellDistribution(initial);
   const int n = params.monte_carlo_samples;
-  FeasibilitySamples s{ArrayXd(n), ArrayXd(n), ArrayXd(n), ArrayXd(n)};
+  FeasibilitySamples s{ArrayXd(n), ArrayXd(n), ArrayXd(n), ArrayXd(n), Eigen::ArrayXXd()};
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < n; ++k) {
@@ -27,7 +60,50 @@ FeasibilitySamples drawFeasibilitySamples(const FeasibilityParams& params, std::
     s.resistance_scale[k] = std::max(0.0, 1.0 + params.resistance_std_fraction * unit(rng));
     s.power_scale[k] = std::max(0.0, 1.0 + params.power_error_std * unit(rng));
   }
+  if (initial.empty()) return s;
+  constexpr int m = kInitialCellStateSize;
+  using Matrix = Eigen::Matrix<double, m, m>;
+  using Vector = Eigen::Matrix<double, m, 1>;
+  const Matrix c = Eigen::Map<const Eigen::Matrix<double, m, m, Eigen::RowMajor>>(initial.covariance.data());
+  const Vector mean = Eigen::Map<const Vector>(initial.mean.data());
+  Matrix root;
+  const Eigen::LLT<Matrix> llt(c);
+  if (llt.info() == Eigen::Success) {
+    root = llt.matrixL();
+  } else {  // semi-definite (e.g. a state the estimate pins exactly): V sqrt(max(lambda, 0))
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(c);
+    root = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  }
+  s.initial_state.resize(m, n);
+  for (int k = 0; k < n; ++k) {
+    Vector z;
+    for (int i = 0; i < m; ++i) z[i] = unit(rng);
+    Vector x = mean + root * z;
+    for (int i = 0; i < 4; ++i) x[i] = std::max(0.0, x[i]);
+    x[7] = std::max(1.0, x[7]);
+    s.initial_state.col(k) = x.array();
+  }
   return s;
+}
+
+CellState initialCellState(const CellModel& cell, const FeasibilitySamples& samples, int k) {
+  CellState state = cell.restState(samples.initial_charge[k], samples.capacity_scale[k], samples.resistance_scale[k]);
+  if (samples.initial_state.size() == 0) return state;
+  if (cell.kind() != "electrochem")
+    throw std::invalid_argument("initial cell states need the electrochemistry cell (this pack's is " + cell.kind() + ")");
+  for (int i = 0; i < kInitialCellStateSize; ++i)
+    state[i] = samples.initial_state(i, k) * (i < 4 ? samples.capacity_scale[k] : 1.0);
+  return state;
+}
+
+CellStateBatch initialCellStates(const CellModel& cell, const FeasibilitySamples& samples) {
+  CellStateBatch states = cell.restStates(samples.initial_charge, samples.capacity_scale, samples.resistance_scale);
+  if (samples.initial_state.size() == 0) return states;
+  if (cell.kind() != "electrochem")
+    throw std::invalid_argument("initial cell states need the electrochemistry cell (this pack's is " + cell.kind() + ")");
+  for (int i = 0; i < kInitialCellStateSize; ++i)
+    states[i] = samples.initial_state.row(i).transpose() * (i < 4 ? samples.capacity_scale : ArrayXd::Ones(samples.capacity_scale.size()));
+  return states;
 }
 
 namespace {
@@ -49,7 +125,7 @@ Setup prepare(const BatteryPack& pack, const LoadProfile& power_profile, const F
   detail::requireNonNegative("max_margin_s", options.max_margin_s);
   const double hover_W = std::isnan(options.hover_power_W) ? power_profile.value.back() : options.hover_power_W;
   detail::requireFinite("hover_power_W", hover_W);
-  return {drawFeasibilitySamples(params, seed), pack.cellLoad(power_profile), pack.cellPower_W(hover_W),
+  return {drawFeasibilitySamples(params, seed, options.initial_cell), pack.cellLoad(power_profile), pack.cellPower_W(hover_W),
           power_profile.end_s(), pack.cell().endOfDischargeVoltage_V()};
 }
 
@@ -88,7 +164,7 @@ FeasibilityResult assessFeasibility(const BatteryPack& pack, const LoadProfile& 
   const Setup setup = prepare(pack, power_profile, params, seed, options);
   const CellModel& cell = pack.cell();
   const FeasibilitySamples& samples = setup.samples;
-  CellStateBatch states = cell.restStates(samples.initial_charge, samples.capacity_scale, samples.resistance_scale);
+  CellStateBatch states = initialCellStates(cell, samples);
   ArrayXd v = cell.voltages_V(states);
   Mask alive = v >= setup.v_eod;  // v >= V_EOD all the way so far
   std::vector<PowerStep> schedule;
@@ -130,8 +206,7 @@ FeasibilityResult assessFeasibilityPerSample(const BatteryPack& pack, const Load
   ArrayXd soc_end(n);
   std::vector<double> survive(n, -1.0);
   for (int k = 0; k < n; ++k) {
-    const CellState initial =
-        cell.restState(samples.initial_charge[k], samples.capacity_scale[k], samples.resistance_scale[k]);
+    const CellState initial = initialCellState(cell, samples, k);
     SimulationOptions flight;
     flight.dt_s = options.dt_s;
     flight.end_time_s = setup.end_s;

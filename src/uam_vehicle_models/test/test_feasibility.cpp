@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include <uam_vehicle_models/battery_estimator.h>
 #include <uam_vehicle_models/feasibility.h>
 #include <uam_vehicle_models/multirotor.h>
 #include <uam_vehicle_models/vehicle.h>
@@ -174,4 +175,120 @@ TEST(Feasibility, EhangDefaultMission) {
       (mission.value[0] * cruise_s + mission.value[1] * descent_s) / config.pack->drivetrain_efficiency;
   EXPECT_NEAR(nominal.soc_end, config.pack->feasibility.initial_charge_mean - battery_energy_J / pack.nominalEnergy_J(),
               0.05);
+}
+
+// ---- Monte Carlo from an onboard estimate (InitialCellDistribution) ----
+
+namespace {
+/// The filter's distribution after @p seconds at 2 A from rest at 0.8, driven by the true current and
+/// updated with the true voltage (zero measurement noise apart from the filter's own assumption).
+uvm::CellStateEstimator estimateAfter(double seconds, double guess, double guess_std) {
+  const uvm::ElectrochemCellParams cell_params;
+  uvm::CellStateEstimator filter(cell_params);
+  filter.initialize(guess, guess_std);
+  const uvm::BatteryPack pack{uvm::PackParams{}};
+  uvm::CellState truth = pack.cell().restState(0.8);
+  for (int k = 0; k < static_cast<int>(seconds); ++k) {
+    pack.cell().step(truth, 2.0, 1.0);
+    filter.predict(2.0, 1.0);
+    filter.update(pack.cell().voltage_V(truth), pack.cell().temperature_K(truth));
+  }
+  return filter;
+}
+
+uvm::InitialCellDistribution distributionOf(const uvm::CellStateEstimator& f) {
+  uvm::InitialCellDistribution d;
+  const uvm::CellStateEstimator::Vector m = f.mean();
+  const uvm::CellStateEstimator::Covariance c = f.covariance();
+  d.mean.assign(m.data(), m.data() + m.size());
+  for (int i = 0; i < c.rows(); ++i)
+    for (int j = 0; j < c.cols(); ++j) d.covariance.push_back(c(i, j));
+  return d;
+}
+}  // namespace
+
+TEST(FeasibilityFromEstimate, SamplesFollowTheFilterDistributionAndBothAssessmentsAgree) {
+  const uvm::BatteryPack pack{uvm::PackParams{}};
+  const uvm::CellStateEstimator filter = estimateAfter(300.0, 0.7, 0.1);
+  uvm::FeasibilityOptions options;
+  options.initial_cell = distributionOf(filter);
+  uvm::FeasibilityParams p = params(0.2, 4000);
+  p.capacity_std_fraction = 0.0;  // the states as drawn
+  const uvm::FeasibilitySamples s = uvm::drawFeasibilitySamples(p, 7, options.initial_cell);
+  ASSERT_EQ(s.initial_state.rows(), uvm::kInitialCellStateSize);
+  ASSERT_EQ(s.initial_state.cols(), 4000);
+  // sample mean and covariance of the drawn states against the filter's (4000 samples: 5 standard errors)
+  const Eigen::VectorXd mean = s.initial_state.rowwise().mean().matrix();
+  const Eigen::MatrixXd centred = (s.initial_state.matrix().colwise() - mean);
+  const Eigen::MatrixXd cov = centred * centred.transpose() / 3999.0;
+  for (int i = 0; i < uvm::kInitialCellStateSize; ++i) {
+    const double sd = std::sqrt(filter.covariance()(i, i));
+    EXPECT_NEAR(mean[i], filter.mean()[i], 5.0 * sd / std::sqrt(4000.0) + 1e-12) << "entry " << i;
+    EXPECT_NEAR(std::sqrt(cov(i, i)), sd, 0.1 * sd + 1e-12) << "entry " << i;
+  }
+  // the states start the cells: the SoC of the start states is the filter's SoC distribution
+  const uvm::CellStateBatch start = uvm::initialCellStates(pack.cell(), s);
+  const Eigen::ArrayXd soc = pack.cell().statesOfCharge(start, pack.cell().voltages_V(start));
+  const uvm::SocEstimate est = filter.stateOfCharge();
+  EXPECT_NEAR(soc.mean(), est.mean, 5.0 * est.std / std::sqrt(4000.0) + 1e-4);
+  EXPECT_NEAR(std::sqrt((soc - soc.mean()).square().mean()), est.std, 0.15 * est.std + 1e-4);
+  // vectorized = per-sample reference from the same drawn states (with the capacity spread back on)
+  uvm::FeasibilityParams spread = params(0.2, 200);
+  expectSameResult(uvm::assessFeasibility(pack, kTwoSegments, spread, 3, options),
+                   uvm::assessFeasibilityPerSample(pack, kTwoSegments, spread, 3, options), "from estimate");
+}
+
+TEST(FeasibilityFromEstimate, AnUncertainEstimateLowersTheProbabilityNearTheReserve) {
+  const uvm::BatteryPack pack{uvm::PackParams{}};
+  // the same mean, a confident and an uncertain covariance; a flight that ends near the reserve
+  const uvm::CellStateEstimator confident = estimateAfter(600.0, 0.8, 0.01);
+  uvm::InitialCellDistribution sure = distributionOf(confident), unsure = sure;
+  for (double& c : unsure.covariance) c *= 2500.0;  // 50 times the std
+  uvm::FeasibilityParams p = params(0.0, 500);
+  p.capacity_std_fraction = p.resistance_std_fraction = p.power_error_std = 0.0;
+  uvm::FeasibilityOptions a, b;
+  a.initial_cell = sure;
+  b.initial_cell = unsure;
+  a.compute_margin = b.compute_margin = false;
+  const uvm::FeasibilityResult r_sure = uvm::assessFeasibility(pack, kTwoSegments, p, 5, a);
+  const uvm::FeasibilityResult r_unsure = uvm::assessFeasibility(pack, kTwoSegments, p, 5, b);
+  // the landing SoC spreads with the estimate's std; the same mean
+  EXPECT_GT(r_unsure.soc_mean - r_unsure.soc_p05, 5.0 * (r_sure.soc_mean - r_sure.soc_p05));
+  EXPECT_NEAR(r_unsure.soc_mean, r_sure.soc_mean, 0.01);
+  // a reserve 0.03 below the confident landing SoC: go for the confident estimate, not for the uncertain one
+  p.reserve_soc = r_sure.soc_p05 - 0.03;
+  EXPECT_GT(uvm::assessFeasibility(pack, kTwoSegments, p, 5, a).p_success, 0.99);
+  EXPECT_LT(uvm::assessFeasibility(pack, kTwoSegments, p, 5, b).p_success, 0.95);
+}
+
+TEST(FeasibilityFromEstimate, BadDistributionsAreErrors) {
+  uvm::InitialCellDistribution d = distributionOf(estimateAfter(10.0, 0.8, 0.05));
+  EXPECT_NO_THROW(uvm::validateInitialCellDistribution(d));
+  uvm::InitialCellDistribution short_mean = d;
+  short_mean.mean.pop_back();
+  EXPECT_THROW(uvm::validateInitialCellDistribution(short_mean), std::invalid_argument);
+  uvm::InitialCellDistribution nan_cov = d;
+  nan_cov.covariance[3] = std::nan("");
+  EXPECT_THROW(uvm::validateInitialCellDistribution(nan_cov), std::invalid_argument);
+  uvm::InitialCellDistribution skew = d;
+  skew.covariance[1] += 1.0;
+  EXPECT_THROW(uvm::validateInitialCellDistribution(skew), std::invalid_argument);
+  uvm::InitialCellDistribution negative = d;
+  negative.covariance[0] = -1.0;
+  EXPECT_THROW(uvm::validateInitialCellDistribution(negative), std::invalid_argument);
+  uvm::InitialCellDistribution cold = d;
+  cold.mean[7] = 0.0;
+  EXPECT_THROW(uvm::validateInitialCellDistribution(cold), std::invalid_argument);
+  // a semi-definite covariance (one state pinned) is fine and draws exactly that state
+  uvm::InitialCellDistribution pinned = d;
+  for (int j = 0; j < 8; ++j) pinned.covariance[7 * 8 + j] = pinned.covariance[j * 8 + 7] = 0.0;
+  const uvm::FeasibilitySamples s = uvm::drawFeasibilitySamples(params(0.2, 50), 1, pinned);
+  EXPECT_LT((s.initial_state.row(7) - pinned.mean[7]).abs().maxCoeff(), 1e-9);
+  // the resistance cell has no such state
+  uvm::PackParams rp;
+  rp.cell_model = "resistance";
+  const uvm::BatteryPack resistance(rp);
+  uvm::FeasibilityOptions o;
+  o.initial_cell = d;
+  EXPECT_THROW(uvm::assessFeasibility(resistance, kTwoSegments, params(0.2), 1, o), std::invalid_argument);
 }

@@ -159,6 +159,16 @@ std::string validateVehicleState(const uam_msgs::VehicleState& s)
   if (std::isinf(s.state_of_charge_std) || s.state_of_charge_std < 0.0)
     return "state.state_of_charge_std must be a finite number >= 0 (got " + std::to_string(s.state_of_charge_std) +
            "; 0 or NaN: not given)";
+  const std::size_t n = s.battery_cell_state.size(), nc = s.battery_cell_state_covariance.size();
+  if (!((n == 0 && nc == 0) || (n == 8 && nc == 64)))
+    return "state.battery_cell_state needs 8 entries and battery_cell_state_covariance 64, or both none (got " +
+           std::to_string(n) + " and " + std::to_string(nc) + ")";
+  for (double v : s.battery_cell_state)
+    if (!std::isfinite(v))
+      return "state.battery_cell_state has a non-finite entry";
+  for (double v : s.battery_cell_state_covariance)
+    if (!std::isfinite(v))
+      return "state.battery_cell_state_covariance has a non-finite entry";
   return "";
 }
 
@@ -250,6 +260,8 @@ uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg
   q.initial_speed = s.ground_speed;
   q.state_of_charge = s.state_of_charge;
   q.state_of_charge_std = std::isfinite(s.state_of_charge_std) ? s.state_of_charge_std : 0.0;
+  q.cell_state = s.battery_cell_state;
+  q.cell_state_covariance = s.battery_cell_state_covariance;
   q.aircraft_id = msg.aircraft_id;
   q.start_time = s.header.stamp.isZero() ? msg.header.stamp : s.header.stamp;
   return q;

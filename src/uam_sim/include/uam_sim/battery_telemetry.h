@@ -16,6 +16,7 @@
 
 #include <uam_vehicle_models/battery_estimator.h>
 #include <uam_vehicle_models/battery_pack.h>
+#include <uam_vehicle_models/feasibility.h>
 
 #include "uam_sim/aircraft_battery.h"
 
@@ -87,6 +88,11 @@ class BatteryMonitor {
   uam_vehicle_models::SocEstimate estimate() const;
   /// The estimate after the first measurement (the aircraft's entry).
   uam_vehicle_models::SocEstimate entryEstimate() const { return entry_estimate_; }
+  /// The filter's cell-state mean and covariance now (empty without a running filter or before the first
+  /// measurement), as the feasibility Monte Carlo takes them.
+  uam_vehicle_models::InitialCellDistribution cellDistribution() const;
+  /// The same after the first measurement.
+  const uam_vehicle_models::InitialCellDistribution& entryCellDistribution() const { return entry_distribution_; }
   int measurements() const { return measurements_; }
   const std::string& filterFailure() const { return filter_failure_; }
   const BatteryTelemetryParams& params() const { return params_; }
@@ -105,6 +111,7 @@ class BatteryMonitor {
   int measurements_ = 0;
   uam_vehicle_models::SocEstimate entry_estimate_{std::numeric_limits<double>::quiet_NaN(),
                                                   std::numeric_limits<double>::quiet_NaN()};
+  uam_vehicle_models::InitialCellDistribution entry_distribution_;
   std::string filter_failure_;
 };
 

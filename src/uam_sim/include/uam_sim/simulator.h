@@ -147,6 +147,8 @@ struct AircraftSnapshot {
   /// Pack: the cells' end-of-discharge event state as of the pack's last step (at most 1 s before
   /// sample.time_s while flying). No pack: initial SoC - energy used / battery capacity. NaN when unknown.
   double true_state_of_charge = 0.0;
+  /// The onboard filter's cell-state mean and covariance (empty without a filter).
+  uam_vehicle_models::InitialCellDistribution cell_estimate;
   double battery_voltage_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage [V]; NaN without a pack
 };
 
@@ -220,7 +222,9 @@ class TrafficSimulator {
   /// SoC, its std and pack voltage [V] the aircraft entered with, as it reports them (its filter's first
   /// estimate; without a filter its pack at rest, std 0; no pack: initial_soc and NaN), for the entry request,
   /// which the record may already have flown past by a tick.
-  void entryBatteryState(const AircraftRecord& record, double* soc, double* soc_std, double* voltage_V) const;
+  /// @p cell (optional): the filter's entry cell-state distribution (empty without a filter).
+  void entryBatteryState(const AircraftRecord& record, double* soc, double* soc_std, double* voltage_V,
+                         uam_vehicle_models::InitialCellDistribution* cell = nullptr) const;
   const std::vector<AircraftRecord>& records() const { return records_; }
   const AircraftRecord* find(const std::string& id) const;
   const VehiclePerformance& vehicle(const std::string& type) const { return vehicles_.at(type); }

@@ -497,6 +497,8 @@ class UamSimNode {
     m.state_of_charge = s.state_of_charge;
     m.state_of_charge_std = s.state_of_charge_std;
     m.battery_voltage = s.battery_voltage_V;
+    m.battery_cell_state = s.cell_estimate.mean;
+    m.battery_cell_state_covariance = s.cell_estimate.covariance;
     return m;
   }
 
@@ -533,8 +535,11 @@ class UamSimNode {
           r.state = toState(sim_->snapshotAt(*rec, e.time_s));
           if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
             r.state.energy_used = 0.0;
+            uam_vehicle_models::InitialCellDistribution cell;
             sim_->entryBatteryState(*rec, &r.state.state_of_charge, &r.state.state_of_charge_std,
-                                     &r.state.battery_voltage);
+                                     &r.state.battery_voltage, &cell);
+            r.state.battery_cell_state = cell.mean;
+            r.state.battery_cell_state_covariance = cell.covariance;
           }
           if (withdraw) withdrawn_.insert(rec->arrival.id);
           eta_pub_.publish(r);
@@ -549,6 +554,8 @@ class UamSimNode {
           uam_msgs::VehicleState m = toState(snap);
           m.state_of_charge = snap.true_state_of_charge;  // the sim's record of the outcome: the pack's truth
           m.state_of_charge_std = 0.0;
+          m.battery_cell_state.clear();
+          m.battery_cell_state_covariance.clear();
           m.phase = e.type == SimEvent::Type::Landed ? uam_msgs::VehicleState::PHASE_LANDED
                                                      : uam_msgs::VehicleState::PHASE_DIVERTED;
           landing_pub_.publish(m);
@@ -961,7 +968,8 @@ class UamSimNode {
     j["timed_out"] = timed_out;
     j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
                       {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
-                      {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_}};
+                      {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
+                      {"/uam/battery_states", count_telemetry_}, {"/uam/sim/battery_truth", count_telemetry_}};
     j["commits_sent"] = count_commits_;
     j["received"] = {{"/uam/rta", count_rta_},
                      {"/uam/trajectories", count_traj_},

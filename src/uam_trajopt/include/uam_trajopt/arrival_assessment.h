@@ -9,6 +9,7 @@
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/battery_pack.h>
+#include <uam_vehicle_models/feasibility.h>
 #include <uam_vehicle_models/vehicle.h>
 
 #include <cstdint>
@@ -69,6 +70,10 @@ struct AssessmentRequest
   double reserve_soc = 0.0;           ///< SoC needed at the meter fix [-], [0, 1); 0 = pack_reserve_soc
   double required_probability = 0.0;  ///< P_success for go [-], [0, 1]; 0 = pack_required_probability
   std::uint64_t seed = 0;             ///< Monte Carlo seed; 0 = ArrivalAssessorParams::default_seed
+  /// The onboard estimate of the representative cell's state (mean and covariance, uam_vehicle_models
+  /// feasibility.h): when given, every Monte Carlo sample starts from a state drawn from it instead of the
+  /// rest state at state_of_charge +- state_of_charge_std (electrochemistry packs only). Empty: rest states.
+  uam_vehicle_models::InitialCellDistribution initial_cell;
 };
 
 /// Outcome of an assessment (AssessArrival.srv response fields).
@@ -141,6 +146,9 @@ public:
   /// The power profile of a trajectory as a pack load (LoadKind::Power, rotor / propeller side): piecewise
   /// constant, each interval at the mean of its end points (the trapezoidal energy), from t = 0 to the fix.
   static uam_vehicle_models::LoadProfile powerProfile(const std::vector<ProfilePoint>& profile);
+  /// The pack's Monte Carlo parameters with the request's SoC, std, reserve and probability (0 = the pack's).
+  static uam_vehicle_models::FeasibilityParams feasibilityFor(const uam_vehicle_models::BatteryPack& pack,
+                                                              const AssessmentRequest& request);
 
 private:
   struct PlannedProfile
