@@ -7,6 +7,7 @@ metering_gate_radius_m: 400.0   # metering gates (expanded ops) [m]
 transition_time_s: 30.0    # ETA(MF1) = ETA(MG) + transition (expanded ops) [s]
 meter_fix_altitude_m: 5.0  # end of the descent above the pad (= landing) [m]
 pad_zone_radius_m: 60.0    # "over the pads": an aircraft inside this radius occupies its pad [m]
+min_pad_spacing_m: 61.0    # smallest centre-to-centre distance of two pads [m] (200 ft)
 map_x_m: 0.0               # vertiport origin in the map frame [m]
 map_y_m: 0.0
 map_z_m: 0.0

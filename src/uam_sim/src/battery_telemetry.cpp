@@ -126,6 +126,8 @@ BatteryTelemetry BatteryMonitor::measure(const AircraftBattery& battery) {
         for (int k = 0; k < steps; ++k) filter_->predict(cell_current_A, dt / steps);
       }
       if (std::isfinite(v_mean) && v_mean > 0.0) filter_->update(v_mean, m.temperature_K);
+      if (!filter_->mean().allFinite() || !filter_->covariance().allFinite())
+        throw std::runtime_error("the estimate is no longer finite");
     } catch (const std::exception& e) {
       filter_failure_ = e.what();
       filter_.reset();

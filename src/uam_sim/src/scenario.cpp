@@ -134,6 +134,19 @@ void layoutPads(VertiportConfig* v) {
   }
 }
 
+void validatePadSpacing(const VertiportConfig& v) {
+  const std::string where = "vertiport '" + v.name + "'";
+  check(v.min_pad_spacing_m >= 0.0 && std::isfinite(v.min_pad_spacing_m), where, "min_pad_spacing_m must be >= 0");
+  for (std::size_t i = 0; i < v.pad_x_m.size(); ++i)
+    for (std::size_t j = i + 1; j < v.pad_x_m.size(); ++j) {
+      const double d = std::hypot(v.pad_x_m[i] - v.pad_x_m[j], v.pad_y_m[i] - v.pad_y_m[j]);
+      std::ostringstream msg;
+      msg << "pads " << i << " and " << j << " are " << d << " m apart, closer than min_pad_spacing_m "
+          << v.min_pad_spacing_m << " m (a larger pad_radius_m or other pad_positions)";
+      check(d >= v.min_pad_spacing_m - 1e-6, where, msg.str());
+    }
+}
+
 VertiportConfig loadVertiportFile(const std::string& path) {
   const YAML::Node y = loadYaml(path);
   VertiportConfig v;
@@ -145,6 +158,7 @@ VertiportConfig loadVertiportFile(const std::string& path) {
   v.transition_time_s = get<double>(y, "transition_time_s", v.transition_time_s, path);
   v.meter_fix_altitude_m = get<double>(y, "meter_fix_altitude_m", v.meter_fix_altitude_m, path);
   v.pad_zone_radius_m = get<double>(y, "pad_zone_radius_m", v.pad_zone_radius_m, path);
+  v.min_pad_spacing_m = get<double>(y, "min_pad_spacing_m", v.min_pad_spacing_m, path);
   v.map_x_m = get<double>(y, "map_x_m", v.map_x_m, path);
   v.map_y_m = get<double>(y, "map_y_m", v.map_y_m, path);
   v.map_z_m = get<double>(y, "map_z_m", v.map_z_m, path);
@@ -163,6 +177,11 @@ VertiportConfig loadVertiportFile(const std::string& path) {
   check(v.meter_fix_altitude_m >= 0.0, path, "meter_fix_altitude_m must be >= 0");
   check(v.pad_zone_radius_m > 0.0, path, "pad_zone_radius_m must be > 0");
   layoutPads(&v);
+  try {
+    validatePadSpacing(v);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(path + ": " + e.what());
+  }
   return v;
 }
 

@@ -401,6 +401,10 @@ void TrafficSimulator::reportedStateOfCharge(const AircraftRecord& r, double tru
     *soc_std = r.monitor->estimate().std;
     return;
   }
+  if (r.monitor && !r.monitor->filterFailure().empty()) {  // its filter stopped: the aircraft no longer knows
+    *soc = *soc_std = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   *soc = true_soc;
   *soc_std = 0.0;
 }

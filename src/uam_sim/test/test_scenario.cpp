@@ -197,6 +197,35 @@ TEST(Vertiport, PolygonLayoutIsRegular) {
   EXPECT_THROW(layoutPads(&bad), ScenarioError);
 }
 
+TEST(Vertiport, PadsKeepTheMinimumSpacing) {
+  // the shipped 4-pad vertiport keeps 61 m (200 ft) between pads
+  const VertiportConfig four = loadVertiportFile(kConfig + "/vertiports/four_pads.yaml");
+  double closest = 1e9;
+  for (int i = 0; i < four.num_pads; ++i)
+    for (int j = i + 1; j < four.num_pads; ++j)
+      closest = std::min(closest, std::hypot(four.pad_x_m[i] - four.pad_x_m[j], four.pad_y_m[i] - four.pad_y_m[j]));
+  EXPECT_GE(closest, 61.0);
+  EXPECT_DOUBLE_EQ(four.min_pad_spacing_m, 61.0);
+  // a square of radius 30 m (42.4 m sides) is refused, naming the pads and the distance
+  const std::string tight = writeTemp("tight.yaml", "name: tight\nlayout: polygon\nnum_pads: 4\npad_radius_m: 30.0\n");
+  try {
+    loadVertiportFile(tight);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("tight.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("pads 0 and 1 are 42.42"), std::string::npos) << what;
+    EXPECT_NE(what.find("min_pad_spacing_m 61"), std::string::npos) << what;
+  }
+  // the minimum is configurable; explicit positions are checked too
+  EXPECT_NO_THROW(loadVertiportFile(writeTemp("small.yaml", "name: small\nlayout: polygon\nnum_pads: 4\n"
+                                                            "pad_radius_m: 30.0\nmin_pad_spacing_m: 40.0\n")));
+  EXPECT_THROW(loadVertiportFile(writeTemp("explicit.yaml", "name: e\nlayout: explicit\n"
+                                                            "pad_positions: [[0, 0], [60, 0]]\n")),
+               ScenarioError);
+  EXPECT_THROW(loadVertiportFile(writeTemp("negative.yaml", "name: n\nmin_pad_spacing_m: -1\n")), ScenarioError);
+}
+
 TEST(Scenario, DuplicateKeysAndNonFiniteNumbersAreErrors) {
   // An airway with its count given twice: yaml-cpp alone would keep one silently.
   const std::string twice = std::string(kMinimalScenario) + "    count: 5\n";

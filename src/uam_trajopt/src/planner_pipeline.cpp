@@ -91,6 +91,33 @@ PlanStatus statusOf(const OcpSolution& s)
 }
 
 /// Fill the result from a solved flight problem.
+/// Clamps the point @p w (states, controls, algebraic variables) of @p phase to its path bounds; returns the
+/// largest excursion beyond a bound as a fraction of that variable's bound range (its scale when a side is open).
+double clampToBounds(const PhaseSpec& phase, int nx, int nu, Eigen::VectorXd& w)
+{
+  double worst = 0.0;
+  auto clampPart = [&](int offset, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                       const Eigen::VectorXd& scale) {
+    for (int k = 0; k < lower.size(); ++k)
+    {
+      double& v = w[offset + k];
+      const double range = std::isfinite(upper[k] - lower[k]) && upper[k] > lower[k]
+                               ? upper[k] - lower[k]
+                               : (scale.size() > k ? std::fabs(scale[k]) : 1.0);
+      const double excess = std::max(lower[k] - v, v - upper[k]);
+      if (excess > 0.0)
+      {
+        worst = std::max(worst, excess / std::max(range, 1e-12));
+        v = std::clamp(v, lower[k], upper[k]);
+      }
+    }
+  };
+  clampPart(0, phase.state_lower, phase.state_upper, phase.state_scale);
+  clampPart(nx, phase.control_lower, phase.control_upper, phase.control_scale);
+  clampPart(nx + nu, phase.algebraic_lower, phase.algebraic_upper, phase.algebraic_scale);
+  return worst;
+}
+
 void postProcess(const FlightOcp& f, const OcpSolution& sol, double x_fix_m, double h_fix_m, double step_s,
                  TrajectoryResult& res)
 {
@@ -99,6 +126,7 @@ void postProcess(const FlightOcp& f, const OcpSolution& sol, double x_fix_m, dou
                            std::to_string(f.problem.phases.size()) + " phases");
   res.phases.clear();
   res.profile.clear();
+  res.max_interpolant_bound_excursion = 0.0;
   res.energy_J = 0.0;
   res.reintegrated_energy_J = 0.0;
   double e0 = 0.0;
@@ -158,6 +186,9 @@ void postProcess(const FlightOcp& f, const OcpSolution& sol, double x_fix_m, dou
         {
           const double tau = (t - ps.start_time) / ps.duration;
           pointAt(tau, w);
+          // between collocation points the interpolant may cross a bound the points keep: clamp the sample
+          res.max_interpolant_bound_excursion =
+              std::max(res.max_interpolant_bound_excursion, clampToBounds(f.problem.phases[i], nx, nu, w));
           emit(tau, false, w);
         }
     }

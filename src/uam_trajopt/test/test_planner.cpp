@@ -121,6 +121,29 @@ TEST(Planner, Conop0IsALowerBoundAndBookkeepingIsConsistent)
   EXPECT_GT(c4.phaseDuration(FlightPhase::Hover), 300.0);  // the delay is hovered away
 }
 
+// Output samples between collocation points come from the collocation interpolant, which can cross a bound
+// the points keep (CONOP 0 at 30 min: V_x down to -0.35 m/s over a 44 s cruise interval where the aircraft
+// climbs vertically). The samples are clamped to the phase's bounds; the excursion is reported.
+TEST(Planner, EveryOutputSampleKeepsThePathBounds)
+{
+  bool crossed = false;
+  for (int conop = 0; conop <= 5; ++conop)
+  {
+    const TrajectoryResult r = planner().plan(ehang(conop, 1800));
+    if (r.status != PlanStatus::Optimal)
+      continue;
+    for (const ProfilePoint& p : r.profile)
+    {
+      EXPECT_GE(p.vx, 0.0) << "CONOP " << conop << " t = " << p.t;
+      EXPECT_GE(p.h, 0.0) << "CONOP " << conop << " t = " << p.t;
+      EXPECT_GE(p.thrust, 0.0) << "CONOP " << conop << " t = " << p.t;
+    }
+    EXPECT_LT(r.max_interpolant_bound_excursion, 0.05) << "CONOP " << conop;
+    crossed = crossed || (conop == 0 && r.max_interpolant_bound_excursion > 0.0);
+  }
+  EXPECT_TRUE(crossed) << "CONOP 0 at 30 min: its interpolant crosses V_x >= 0 (the case this test covers)";
+}
+
 // CONOP 2 at 25 min on a mesh twice as coarse as the default (30 s intervals): the 10 m/s glide and
 // its flare to the fix leave the RK4 re-integration (docs/transcription.md: within 2 m of the fix altitude and 1 % of
 // the distance) off by about 28 m on the uniform mesh; mesh refinement brings it within both, at the

@@ -60,6 +60,9 @@ struct VertiportConfig {
   double transition_time_s = 30.0;       ///< early expanded ops: ETA(MF1) = ETA(MG) + transition [s]
   double meter_fix_altitude_m = 5.0;     ///< end of the descent above the pad (= landing) [m]
   double pad_zone_radius_m = 60.0;       ///< horizontal radius around the centroid that counts as "over the pads" [m]
+  /// Smallest allowed centre-to-centre distance of two pads [m]: 61 m (200 ft), the spacing Pradeep's
+  /// dissertation uses for a multi-pad vertiport (docs/scheduling.md "Vertiport").
+  double min_pad_spacing_m = 61.0;
   double map_x_m = 0.0, map_y_m = 0.0, map_z_m = 0.0;  ///< position of `vertiport` in `map` [m]
 };
 
@@ -89,7 +92,12 @@ struct ScenarioConfig {
 /// pad_radius_m: triangle .. hexagon), explicit (keeps pad_x_m/pad_y_m). Throws on bad input.
 void layoutPads(VertiportConfig* vertiport);
 
-/// Reads config/vertiports/<name>.yaml (keys = VertiportConfig field names, pad_positions as [[x, y], ...]).
+/// Throws ScenarioError naming the vertiport, the two closest pads and their distance when two pads are closer
+/// than min_pad_spacing_m (1e-6 m tolerance).
+void validatePadSpacing(const VertiportConfig& vertiport);
+
+/// Reads config/vertiports/<name>.yaml (keys = VertiportConfig field names, pad_positions as [[x, y], ...]);
+/// the pads must keep min_pad_spacing_m (validatePadSpacing).
 VertiportConfig loadVertiportFile(const std::string& path);
 
 /// Reads a scenario file (keys: src/uam_sim/README.md "Scenario files"). The scenario names its scheduler

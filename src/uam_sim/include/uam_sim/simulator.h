@@ -140,8 +140,8 @@ struct AircraftSnapshot {
   double along_track_m = 0.0;      ///< entry distance minus distance to go [m]
   double ground_speed_mps = 0.0, vertical_speed_mps = 0.0;
   double bearing_rad = 0.0;        ///< direction vertiport -> aircraft [rad]
-  /// What the aircraft reports: with an onboard filter its SoC estimate as of the last telemetry sample;
-  /// otherwise true_state_of_charge. NaN when unknown.
+  /// What the aircraft reports: with an onboard filter its SoC estimate as of the last telemetry sample
+  /// (NaN once the filter has stopped on an input it rejects); otherwise true_state_of_charge. NaN when unknown.
   double state_of_charge = 0.0;
   double state_of_charge_std = 0.0;  ///< std of state_of_charge: the filter's; 0 when it is the truth [-]
   /// Pack: the cells' end-of-discharge event state as of the pack's last step (at most 1 s before

@@ -838,6 +838,7 @@ class UamSimNode {
     stat.add("invalid messages", count_invalid_);
     stat.add("battery end of discharge", count_end_of_discharge_);
     stat.add("battery telemetry samples", count_telemetry_);
+    stat.add("onboard SoC filters stopped", stopped_filters_.size());
     stat.add("callback errors", callback_errors_);
     stat.add("last error", last_error_);
   }
@@ -869,6 +870,10 @@ class UamSimNode {
 
   void publishTelemetry() {
     for (const BatteryTelemetry& m : sim_->takeTelemetry()) {
+      const AircraftRecord* rec = sim_->find(m.aircraft_id);
+      if (rec && rec->monitor && !rec->monitor->filterFailure().empty() && stopped_filters_.insert(m.aircraft_id).second)
+        ROS_WARN_NAMED(kLog, "%s: onboard SoC filter stopped (%s); it reports its SoC as unknown from now on",
+                       m.aircraft_id.c_str(), rec->monitor->filterFailure().c_str());
       battery_pub_.publish(toBatteryState(m, false));
       battery_truth_pub_.publish(toBatteryState(m, true));
       ++count_telemetry_;
@@ -966,6 +971,10 @@ class UamSimNode {
     j["time_factor"] = scenario_.time_factor;
     j["wall_time_s"] = wall_s;
     j["timed_out"] = timed_out;
+    // the true entry charge per aircraft (its reports carry the onboard estimate): the traffic as flown
+    nlohmann::json initial_soc = nlohmann::json::object();
+    for (const AircraftRecord& r : sim_->records()) initial_soc[r.arrival.id] = r.arrival.initial_soc;
+    j["initial_soc"] = initial_soc;
     j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
                       {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
                       {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
@@ -1032,6 +1041,7 @@ class UamSimNode {
   ros::Publisher clock_pub_, eta_pub_, state_pub_, landing_pub_, marker_pub_, summary_pub_;
   ros::Publisher battery_pub_, battery_truth_pub_;
   long count_telemetry_ = 0;
+  std::set<std::string> stopped_filters_;  ///< aircraft whose onboard filter stopped (warned once each)
   ros::Subscriber rta_sub_, traj_sub_, schedule_sub_, epoch_sub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

@@ -137,6 +137,11 @@ struct TrajectoryResult
   double tod_x_m = 0.0, tod_time_s = 0.0;  ///< top of descent
   std::vector<PhaseSummary> phases;         ///< in flight order (a kind may repeat)
   double max_defect = 0.0;
+  /// Largest excursion of the collocation interpolant beyond a state, control or algebraic bound between
+  /// collocation points, as a fraction of that variable's bound range (upper - lower, or its scale when one
+  /// side is open) [-]. The fixed-step samples of `profile` are clamped to the bounds, so every sample
+  /// satisfies them; this says how far the interpolant itself strayed.
+  double max_interpolant_bound_excursion = 0.0;
   double reintegration_error_distance_m = 0.0;  ///< |x_RK4(tf) - x_fix|
   double reintegration_error_altitude_m = 0.0;  ///< |h_RK4(tf) - h_fix|
   double reintegrated_energy_J = 0.0;

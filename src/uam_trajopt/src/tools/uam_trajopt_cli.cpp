@@ -157,6 +157,7 @@ int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& o
   summary["earliest_feasible_arrival_s"] = json::number(res.earliest_feasible_arrival_s);
   summary["latest_feasible_arrival_s"] = json::number(res.latest_feasible_arrival_s);
   summary["max_defect"] = json::number(res.max_defect);
+  summary["max_interpolant_bound_excursion"] = json::number(res.max_interpolant_bound_excursion);
   summary["reintegration_error_distance_m"] = json::number(res.reintegration_error_distance_m);
   summary["reintegration_error_altitude_m"] = json::number(res.reintegration_error_altitude_m);
   summary["reintegrated_energy_J"] = json::number(res.reintegrated_energy_J);
