@@ -196,7 +196,7 @@ void MultifrontalLdl::order(const double* values)
   for (size_t k = 0; k < row_.size(); ++k)
   {
     const int i = row_[k], j = col_[k];
-    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back(static_cast<int>(k));
+    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back({static_cast<int>(k), i, j, 0, 0, 0});
   }
   // where each entry lands in its front: columns first, then (delayed pivots), then static rows
   std::vector<int> column_at(n, -1), static_at(n, -1);
@@ -206,18 +206,15 @@ void MultifrontalLdl::order(const double* values)
       column_at[sn.columns[t]] = static_cast<int>(t);
     for (size_t t = 0; t < sn.static_rows.size(); ++t)
       static_at[sn.static_rows[t]] = static_cast<int>(t);
-    sn.entry_column.resize(sn.entries.size());
-    sn.entry_row.resize(sn.entries.size());
-    sn.entry_global.resize(2 * sn.entries.size());
-    for (size_t t = 0; t < sn.entries.size(); ++t)
+    const int columns = static_cast<int>(sn.columns.size());
+    const size_t nf = sn.columns.size() + sn.static_rows.size();
+    for (Supernode::Entry& e : sn.entries)
     {
-      const int k = sn.entries[t], i = row_[k], j = col_[k];
-      const int owner = pos[i] < pos[j] ? i : j, other = owner == i ? j : i;
-      sn.entry_column[t] = column_at[owner];
-      sn.entry_global[2 * t] = i;
-      sn.entry_global[2 * t + 1] = j;
-      sn.entry_row[t] = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
-                                                                                   : -1 - static_at[other];
+      const int owner = pos[e.row] < pos[e.col] ? e.row : e.col, other = owner == e.row ? e.col : e.row;
+      e.column = column_at[owner];
+      e.code = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other] : -1 - static_at[other];
+      const int b = e.code >= 0 ? e.code : columns - 1 - e.code;
+      e.offset = static_cast<int>(std::max(e.column, b) + static_cast<size_t>(std::min(e.column, b)) * nf);
     }
     for (const int g : sn.columns)
       column_at[g] = -1;
@@ -282,27 +279,41 @@ void MultifrontalLdl::equilibrate(const double* values)
 {
   // symmetric Ruiz scaling in the max norm, three passes: s_i /= sqrt(max_j |s_i a_ij s_j|).
   // The entries are walked column by column of the lower triangle, so a column's maximum stays in
-  // a register and the absolute values are read in order.
-  const int nnz = static_cast<int>(by_column_entry_.size());
-  for (int t = 0; t < nnz; ++t)
-    by_column_abs_[t] = std::fabs(values[by_column_entry_[t]]);
+  // a register and the absolute values are read in order. The first pass (S = I) takes the
+  // absolute values as they are.
+  largest_.assign(n_, 0.0);
+  for (int j = 0; j < n_; ++j)
+  {
+    double column_max = largest_[j];
+    for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
+    {
+      const int i = by_column_row_[t];
+      const double v = std::fabs(values[by_column_entry_[t]]);
+      by_column_abs_[t] = v;
+      column_max = std::max(column_max, v);
+      largest_[i] = std::max(largest_[i], v);
+    }
+    largest_[j] = std::max(largest_[j], column_max);
+  }
   scale_.assign(n_, 1.0);
-  largest_.resize(n_);
   for (int pass = 0; pass < 3; ++pass)
   {
-    std::fill(largest_.begin(), largest_.end(), 0.0);
-    for (int j = 0; j < n_; ++j)
+    if (pass > 0)
     {
-      const double sj = scale_[j];
-      double column_max = largest_[j];
-      for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
+      std::fill(largest_.begin(), largest_.end(), 0.0);
+      for (int j = 0; j < n_; ++j)
       {
-        const int i = by_column_row_[t];
-        const double v = by_column_abs_[t] * scale_[i] * sj;
-        column_max = std::max(column_max, v);
-        largest_[i] = std::max(largest_[i], v);
+        const double sj = scale_[j];
+        double column_max = largest_[j];
+        for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
+        {
+          const int i = by_column_row_[t];
+          const double v = by_column_abs_[t] * scale_[i] * sj;
+          column_max = std::max(column_max, v);
+          largest_[i] = std::max(largest_[i], v);
+        }
+        largest_[j] = std::max(largest_[j], column_max);
       }
-      largest_[j] = std::max(largest_[j], column_max);
     }
     for (int i = 0; i < n_; ++i)
       if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
@@ -350,13 +361,17 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     double* F = front_.data();
     for (int q = 0; q < nf; ++q)
       std::fill(F + static_cast<size_t>(q) * nf + q, F + static_cast<size_t>(q + 1) * nf, 0.0);
-    for (size_t t = 0; t < s.entries.size(); ++t)
-    {
-      const int a = s.entry_column[t], code = s.entry_row[t];
-      const int b = code >= 0 ? code : first_static - 1 - code;
-      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] +=
-          values[s.entries[t]] * scale_[s.entry_global[2 * t]] * scale_[s.entry_global[2 * t + 1]];
-    }
+    const double* scale = scale_.data();
+    if (first_static == static_cast<int>(s.columns.size()) &&
+        nf == first_static + static_cast<int>(s.static_rows.size()))
+      for (const Supernode::Entry& e : s.entries)  // no pivot delayed into this front: offsets as analysed
+        F[e.offset] += values[e.value] * scale[e.row] * scale[e.col];
+    else
+      for (const Supernode::Entry& e : s.entries)
+      {
+        const int a = e.column, b = e.code >= 0 ? e.code : first_static - 1 - e.code;
+        F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[e.value] * scale[e.row] * scale[e.col];
+      }
     for (const int c : s.children)
     {
       Supernode& child = nodes_[c];
@@ -415,6 +430,13 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
   // max over rows i in [k, nf), i != j (and != skip) of |a_ij|; r: the fully-summed row attaining it
   auto columnMax = [&](int k, int j, int skip, int* r, double* rmax) {
     double cmax = 0.0;
+    if (j == k && skip < 0 && !r)  // the leading column: contiguous below its diagonal
+    {
+      const double* column = &at(0, k);
+      for (int i = k + 1; i < nf; ++i)
+        cmax = std::max(cmax, std::fabs(column[i]));
+      return cmax;
+    }
     for (int i = k; i < nf; ++i)
     {
       if (i == j || i == skip)
@@ -500,11 +522,8 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
     bool done = false;
     for (int j = k; j < nfs && !done; ++j)
     {
-      double rmax = 0.0;
-      int r = -1;
-      const double cmax = columnMax(k, j, -1, &r, &rmax);
       const double ajj = std::fabs(at(j, j));
-      if (ajj > 0.0 && ajj >= u * cmax)
+      if (ajj > 0.0 && ajj >= u * columnMax(k, j, -1, nullptr, nullptr))
       {
         swapIndex(j, k);
         eliminate1(k);
@@ -512,7 +531,12 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
         done = true;
         break;
       }
-      if (r < 0 || k + 1 >= nfs)
+      if (k + 1 >= nfs)
+        continue;
+      double rmax = 0.0;
+      int r = -1;
+      columnMax(k, j, -1, &r, &rmax);
+      if (r < 0)
         continue;
       const double a = at(j, j), b = sym(r, j), c = at(r, r), det = a * c - b * b;
       if (!(std::fabs(det) > 1e-14 * std::max(std::fabs(a * c), b * b)))

@@ -57,11 +57,20 @@ private:
     std::vector<int> static_rows;  ///< global indices of the front below the columns
     int parent = -1;
     std::vector<int> children;
-    std::vector<int> entries;  ///< pattern entries assembled here (owned by one of the columns)
-    /// per entry: local position of its column, and of its row (>= 0 one of the columns, < 0
-    /// static row -1 - code, placed after the fully-summed block)
-    std::vector<int> entry_column, entry_row;
-    std::vector<int> entry_global;  ///< per entry: its global row and column (for the scaling)
+    /// A pattern entry assembled here (owned by one of the columns).
+    struct Entry
+    {
+      int value;   ///< index in the pattern (and in factorize()'s values)
+      int row;     ///< its global row and column (for the scaling)
+      int col;
+      /// its place in the front when no child delays a pivot here (columns, then static rows)
+      int offset;
+      int column;  ///< local position of its column
+      /// local position of its row: >= 0 one of the columns, < 0 static row -1 - code, placed
+      /// after the fully-summed block
+      int code;
+    };
+    std::vector<Entry> entries;
     // numeric data of the last factorization
     std::vector<int> index;      ///< front indices in pivot order (pivots first)
     int pivots = 0;              ///< eliminated here

@@ -246,6 +246,10 @@ int main(int argc, char** argv)
   app.add_option("--derivative-test", derivative_test, "Ipopt derivative test (e.g. second-order); no iterations");
   app.add_option("--mu-strategy", options.solver.mu_strategy, "Ipopt mu_strategy (monotone | adaptive)");
   app.add_option("--tol", options.solver.tolerance, "Ipopt tolerance [-]")->check(cli::finiteRange(1e-14, 1.0));
+  app.add_option("--max-solve-time", options.solver.max_cpu_time_s,
+                 "wall-time limit of each Ipopt solve [s] (raise it under a profiler)")
+      ->check(cli::finiteRange(0.001, 3600.0, "s"))
+      ->capture_default_str();
   app.add_option("--target-interval", options.target_interval_s, "mesh interval target [s]")
       ->check(cli::finiteRange(0.01, 3600.0, "s"))
       ->capture_default_str();
