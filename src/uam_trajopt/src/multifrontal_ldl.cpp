@@ -7,6 +7,24 @@
 
 namespace uam_trajopt
 {
+namespace
+{
+// The front updates of eliminateFront: y[i] -= x[i] a, and y[i] -= x1[i] a1 + x2[i] a2. The front
+// column and the new L column never overlap; saying so spares the short loops their alias checks.
+void subtractScaled(double* __restrict y, const double* __restrict x, double a, int n)
+{
+  for (int i = 0; i < n; ++i)
+    y[i] -= x[i] * a;
+}
+
+void subtractScaled2(double* __restrict y, const double* __restrict x1, double a1, const double* __restrict x2,
+                     double a2, int n)
+{
+  for (int i = 0; i < n; ++i)
+    y[i] -= x1[i] * a1 + x2[i] * a2;
+}
+}  // namespace
+
 void MultifrontalLdl::analyse(int n, const std::vector<int>& row, const std::vector<int>& col)
 {
   n_ = n;
@@ -468,9 +486,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       const double wq = Fk[q];
       if (wq == 0.0)
         continue;
-      double* Fq = &at(0, q);
-      for (int p = q; p < nf; ++p)
-        Fq[p] -= l1[p] * wq;
+      subtractScaled(&at(q, q), l1 + q, wq, nf - q);
     }
     for (int i = k + 1; i < nf; ++i)
       Fk[i] = l1[i];
@@ -494,9 +510,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       const double w1 = Fk[q], w2 = Fk1[q];
       if (w1 == 0.0 && w2 == 0.0)
         continue;
-      double* Fq = &at(0, q);
-      for (int p = q; p < nf; ++p)
-        Fq[p] -= l1[p] * w1 + l2[p] * w2;
+      subtractScaled2(&at(q, q), l1 + q, w1, l2 + q, w2, nf - q);
     }
     for (int i = k + 2; i < nf; ++i)
     {
