@@ -523,25 +523,29 @@ void ReducedMultirotorDynamics::evaluate(const double* w, double* out, double* j
   double wf[kFullVars], of[kFullOutputs], jf[kFullOutputs * kFullVars];
   expand(w, wf);
   full_->evaluate(wf, of, jacobian ? jf : nullptr);
-  const std::vector<int>&rows = output_rows_, &cols = point_columns_;
-  for (size_t r = 0; r < rows.size(); ++r)
+  const int* const rows = output_rows_.data();
+  const int* const cols = point_columns_.data();
+  const int m = static_cast<int>(output_rows_.size()), n = numPointVariables();
+  for (int r = 0; r < m; ++r)
     out[r] = of[rows[r]];
   if (!jacobian)
     return;
   // d full point / d w: identity on the mapped entries, plus dT/dtheta in level flight
-  const int n = numPointVariables();
-  const int theta_col = stateIndex(4);
-  const double dthrust_dtheta = shape_ == MultirotorPhaseShape::Level
-                                    ? full_->model().weight_N() * std::sin(wf[4]) / std::pow(std::cos(wf[4]), 2)
-                                    : 0.0;
-  for (size_t r = 0; r < rows.size(); ++r)
+  for (int r = 0; r < m; ++r)
+  {
+    const double* const full_row = jf + rows[r] * kFullVars;
+    double* const row = jacobian + r * n;
     for (int c = 0; c < n; ++c)
-    {
-      double d = jf[rows[r] * kFullVars + cols[c]];
-      if (c == theta_col && shape_ == MultirotorPhaseShape::Level)
-        d += jf[rows[r] * kFullVars + 5] * dthrust_dtheta;
-      jacobian[r * n + c] = d;
-    }
+      row[c] = full_row[cols[c]];
+  }
+  if (shape_ == MultirotorPhaseShape::Level)
+  {
+    const int theta_col = stateIndex(4);
+    const double dthrust_dtheta = full_->model().weight_N() * std::sin(wf[4]) / std::pow(std::cos(wf[4]), 2);
+    if (theta_col >= 0)
+      for (int r = 0; r < m; ++r)
+        jacobian[r * n + theta_col] += jf[rows[r] * kFullVars + 5] * dthrust_dtheta;
+  }
 }
 
 void ReducedMultirotorDynamics::toProfile(const double* w, const double*, ProfilePoint& pt) const

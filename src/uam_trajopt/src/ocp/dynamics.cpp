@@ -24,14 +24,22 @@ void PhaseDynamics::differenceHessian(const double* w, const double* weights, do
 {
   const int n = numEvaluationInputs(), m = numOutputs();
   std::fill(H, H + n * n, 0.0);
-  std::vector<double> wp(w, w + n), out(m), jp(m * n), jm(m * n);
+  // the perturbed point, the outputs and the two Jacobians; on the stack for the usual sizes (this
+  // runs at every collocation point of every Hessian evaluation)
+  const size_t need = static_cast<size_t>(n) + m + 2 * static_cast<size_t>(m) * n;
+  constexpr size_t kStackDoubles = 512;
+  double stack[kStackDoubles];
+  std::vector<double> heap(need > kStackDoubles ? need : 0);
+  double* const wp = need > kStackDoubles ? heap.data() : stack;
+  double *const out = wp + n, *const jp = out + m, *const jm = jp + static_cast<size_t>(m) * n;
+  std::copy(w, w + n, wp);
   for (const int c : columns)
   {
     const double step = 1e-6 * std::max(1.0, std::fabs(w[c]));
     wp[c] = w[c] + step;
-    evaluate(wp.data(), out.data(), jp.data());
+    evaluate(wp, out, jp);
     wp[c] = w[c] - step;
-    evaluate(wp.data(), out.data(), jm.data());
+    evaluate(wp, out, jm);
     wp[c] = w[c];
     for (const int r : columns)
     {
