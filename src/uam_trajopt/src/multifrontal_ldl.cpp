@@ -635,29 +635,35 @@ void MultifrontalLdl::solve(double* b) const
   // A x = b  <=>  (S A S) (S^-1 x) = S b
   for (int i = 0; i < n_; ++i)
     b[i] *= scale_[i];
+  // each front works on its entries of b gathered into y (same operations, in the same order)
+  size_t largest = 1;
+  for (const Supernode& s : nodes_)
+    largest = std::max(largest, s.index.size());
+  std::vector<double> front_rhs(largest);
+  double* const y = front_rhs.data();
   for (const Supernode& s : nodes_)
   {
     const int nf = static_cast<int>(s.index.size());
     const int* idx = s.index.data();
+    for (int i = 0; i < nf; ++i)
+      y[i] = b[idx[i]];
     for (int k = 0; k < s.pivots; ++k)
     {
       const double* Lk = &s.L[static_cast<size_t>(k) * nf];
       if (s.block[k] == 1)
       {
-        const double x = b[idx[k]];
+        const double x = y[k];
         if (x != 0.0)
-          for (int i = k + 1; i < nf; ++i)
-            b[idx[i]] -= Lk[i] * x;
+          subtractScaled(y + k + 1, Lk + k + 1, x, nf - k - 1);
       }
       else
       {
-        const double* Lk1 = Lk + nf;
-        const double x1 = b[idx[k]], x2 = b[idx[k + 1]];
-        for (int i = k + 2; i < nf; ++i)
-          b[idx[i]] -= Lk[i] * x1 + Lk1[i] * x2;
+        subtractScaled2(y + k + 2, Lk + k + 2, y[k], Lk + nf + k + 2, y[k + 1], nf - k - 2);
         ++k;
       }
     }
+    for (int i = 0; i < nf; ++i)
+      b[idx[i]] = y[i];
   }
   for (const Supernode& s : nodes_)
     for (int k = 0; k < s.pivots; ++k)
@@ -680,6 +686,8 @@ void MultifrontalLdl::solve(double* b) const
     const Supernode& s = *it;
     const int nf = static_cast<int>(s.index.size());
     const int* idx = s.index.data();
+    for (int i = 0; i < nf; ++i)
+      y[i] = b[idx[i]];
     for (int k = s.pivots - 1; k >= 0; --k)
     {
       const bool second = s.block[k] == 0;
@@ -690,11 +698,13 @@ void MultifrontalLdl::solve(double* b) const
         const double* Lc = &s.L[static_cast<size_t>(c) * nf];
         double sum = 0.0;
         for (int i = below; i < nf; ++i)
-          sum += Lc[i] * b[idx[i]];
-        b[idx[c]] -= sum;
+          sum += Lc[i] * y[i];
+        y[c] -= sum;
       }
       k = first;
     }
+    for (int k = 0; k < s.pivots; ++k)
+      b[idx[k]] = y[k];
   }
   for (int i = 0; i < n_; ++i)
     b[i] *= scale_[i];
