@@ -214,7 +214,7 @@ void MultifrontalLdl::order(const double* values)
   for (size_t k = 0; k < row_.size(); ++k)
   {
     const int i = row_[k], j = col_[k];
-    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back({static_cast<int>(k), i, j, 0, 0, 0});
+    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back({static_cast<int>(k), i, j, 0});
   }
   // where each entry lands in its front: columns first, then (delayed pivots), then static rows
   std::vector<int> column_at(n, -1), static_at(n, -1);
@@ -229,10 +229,10 @@ void MultifrontalLdl::order(const double* values)
     for (Supernode::Entry& e : sn.entries)
     {
       const int owner = pos[e.row] < pos[e.col] ? e.row : e.col, other = owner == e.row ? e.col : e.row;
-      e.column = column_at[owner];
-      e.code = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other] : -1 - static_at[other];
-      const int b = e.code >= 0 ? e.code : columns - 1 - e.code;
-      e.offset = static_cast<int>(std::max(e.column, b) + static_cast<size_t>(std::min(e.column, b)) * nf);
+      const int a = column_at[owner];
+      const int b = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
+                                                                               : columns + static_at[other];
+      e.offset = static_cast<int>(std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf);
     }
     for (const int g : sn.columns)
       column_at[g] = -1;
@@ -380,16 +380,21 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     for (int q = 0; q < nf; ++q)
       std::fill(F + static_cast<size_t>(q) * nf + q, F + static_cast<size_t>(q + 1) * nf, 0.0);
     const double* scale = scale_.data();
-    if (first_static == static_cast<int>(s.columns.size()) &&
-        nf == first_static + static_cast<int>(s.static_rows.size()))
+    const int columns = static_cast<int>(s.columns.size()), analysed_nf = columns + static_cast<int>(s.static_rows.size());
+    if (first_static == columns && nf == analysed_nf)
       for (const Supernode::Entry& e : s.entries)  // no pivot delayed into this front: offsets as analysed
         F[e.offset] += values[e.value] * scale[e.row] * scale[e.col];
     else
+    {
+      // delayed pivots sit between the columns and the static rows, which move down by their number
+      const int shift = first_static - columns;
+      auto moved = [&](int p) { return p < columns ? p : p + shift; };
       for (const Supernode::Entry& e : s.entries)
       {
-        const int a = e.column, b = e.code >= 0 ? e.code : first_static - 1 - e.code;
-        F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] += values[e.value] * scale[e.row] * scale[e.col];
+        const int row = moved(e.offset % analysed_nf), column = moved(e.offset / analysed_nf);
+        F[row + static_cast<size_t>(column) * nf] += values[e.value] * scale[e.row] * scale[e.col];
       }
+    }
     for (const int c : s.children)
     {
       Supernode& child = nodes_[c];

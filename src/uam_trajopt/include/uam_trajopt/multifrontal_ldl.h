@@ -63,12 +63,9 @@ private:
       int value;   ///< index in the pattern (and in factorize()'s values)
       int row;     ///< its global row and column (for the scaling)
       int col;
-      /// its place in the front when no child delays a pivot here (columns, then static rows)
+      /// its place in the front's lower triangle (column major) when no child delays a pivot
+      /// here: the columns, then the static rows
       int offset;
-      int column;  ///< local position of its column
-      /// local position of its row: >= 0 one of the columns, < 0 static row -1 - code, placed
-      /// after the fully-summed block
-      int code;
     };
     std::vector<Entry> entries;
     // numeric data of the last factorization
