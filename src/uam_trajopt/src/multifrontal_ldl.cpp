@@ -299,6 +299,11 @@ void MultifrontalLdl::equilibrate(const double* values)
   // The entries are walked column by column of the lower triangle, so a column's maximum stays in
   // a register and the absolute values are read in order. The first pass (S = I) takes the
   // absolute values as they are.
+  auto rescale = [&]() {
+    for (int i = 0; i < n_; ++i)
+      if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
+        scale_[i] /= std::sqrt(largest_[i]);
+  };
   largest_.assign(n_, 0.0);
   for (int j = 0; j < n_; ++j)
   {
@@ -314,28 +319,24 @@ void MultifrontalLdl::equilibrate(const double* values)
     largest_[j] = std::max(largest_[j], column_max);
   }
   scale_.assign(n_, 1.0);
-  for (int pass = 0; pass < 3; ++pass)
+  rescale();
+  for (int pass = 1; pass < 3; ++pass)
   {
-    if (pass > 0)
+    std::fill(largest_.begin(), largest_.end(), 0.0);
+    for (int j = 0; j < n_; ++j)
     {
-      std::fill(largest_.begin(), largest_.end(), 0.0);
-      for (int j = 0; j < n_; ++j)
+      const double sj = scale_[j];
+      double column_max = largest_[j];
+      for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
       {
-        const double sj = scale_[j];
-        double column_max = largest_[j];
-        for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
-        {
-          const int i = by_column_row_[t];
-          const double v = by_column_abs_[t] * scale_[i] * sj;
-          column_max = std::max(column_max, v);
-          largest_[i] = std::max(largest_[i], v);
-        }
-        largest_[j] = std::max(largest_[j], column_max);
+        const int i = by_column_row_[t];
+        const double v = by_column_abs_[t] * scale_[i] * sj;
+        column_max = std::max(column_max, v);
+        largest_[i] = std::max(largest_[i], v);
       }
+      largest_[j] = std::max(largest_[j], column_max);
     }
-    for (int i = 0; i < n_; ++i)
-      if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
-        scale_[i] /= std::sqrt(largest_[i]);
+    rescale();
   }
 }
 
