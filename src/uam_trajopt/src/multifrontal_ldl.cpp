@@ -7,6 +7,24 @@
 
 namespace uam_trajopt
 {
+namespace
+{
+// The front updates of eliminateFront: y[i] -= x[i] a, and y[i] -= x1[i] a1 + x2[i] a2. The front
+// column and the new L column never overlap; saying so spares the short loops their alias checks.
+void subtractScaled(double* __restrict y, const double* __restrict x, double a, int n)
+{
+  for (int i = 0; i < n; ++i)
+    y[i] -= x[i] * a;
+}
+
+void subtractScaled2(double* __restrict y, const double* __restrict x1, double a1, const double* __restrict x2,
+                     double a2, int n)
+{
+  for (int i = 0; i < n; ++i)
+    y[i] -= x1[i] * a1 + x2[i] * a2;
+}
+}  // namespace
+
 void MultifrontalLdl::analyse(int n, const std::vector<int>& row, const std::vector<int>& col)
 {
   n_ = n;
@@ -196,7 +214,7 @@ void MultifrontalLdl::order(const double* values)
   for (size_t k = 0; k < row_.size(); ++k)
   {
     const int i = row_[k], j = col_[k];
-    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back(static_cast<int>(k));
+    nodes_[node_of[pos[i] < pos[j] ? i : j]].entries.push_back({static_cast<int>(k), i, j, 0});
   }
   // where each entry lands in its front: columns first, then (delayed pivots), then static rows
   std::vector<int> column_at(n, -1), static_at(n, -1);
@@ -206,18 +224,15 @@ void MultifrontalLdl::order(const double* values)
       column_at[sn.columns[t]] = static_cast<int>(t);
     for (size_t t = 0; t < sn.static_rows.size(); ++t)
       static_at[sn.static_rows[t]] = static_cast<int>(t);
-    sn.entry_column.resize(sn.entries.size());
-    sn.entry_row.resize(sn.entries.size());
-    sn.entry_global.resize(2 * sn.entries.size());
-    for (size_t t = 0; t < sn.entries.size(); ++t)
+    const int columns = static_cast<int>(sn.columns.size());
+    const size_t nf = sn.columns.size() + sn.static_rows.size();
+    for (Supernode::Entry& e : sn.entries)
     {
-      const int k = sn.entries[t], i = row_[k], j = col_[k];
-      const int owner = pos[i] < pos[j] ? i : j, other = owner == i ? j : i;
-      sn.entry_column[t] = column_at[owner];
-      sn.entry_global[2 * t] = i;
-      sn.entry_global[2 * t + 1] = j;
-      sn.entry_row[t] = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
-                                                                                   : -1 - static_at[other];
+      const int owner = pos[e.row] < pos[e.col] ? e.row : e.col, other = owner == e.row ? e.col : e.row;
+      const int a = column_at[owner];
+      const int b = column_at[other] >= 0 && node_of[other] == node_of[owner] ? column_at[other]
+                                                                               : columns + static_at[other];
+      e.offset = static_cast<int>(std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf);
     }
     for (const int g : sn.columns)
       column_at[g] = -1;
@@ -282,13 +297,30 @@ void MultifrontalLdl::equilibrate(const double* values)
 {
   // symmetric Ruiz scaling in the max norm, three passes: s_i /= sqrt(max_j |s_i a_ij s_j|).
   // The entries are walked column by column of the lower triangle, so a column's maximum stays in
-  // a register and the absolute values are read in order.
-  const int nnz = static_cast<int>(by_column_entry_.size());
-  for (int t = 0; t < nnz; ++t)
-    by_column_abs_[t] = std::fabs(values[by_column_entry_[t]]);
+  // a register and the absolute values are read in order. The first pass (S = I) takes the
+  // absolute values as they are.
+  auto rescale = [&]() {
+    for (int i = 0; i < n_; ++i)
+      if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
+        scale_[i] /= std::sqrt(largest_[i]);
+  };
+  largest_.assign(n_, 0.0);
+  for (int j = 0; j < n_; ++j)
+  {
+    double column_max = largest_[j];
+    for (int t = by_column_start_[j]; t < by_column_start_[j + 1]; ++t)
+    {
+      const int i = by_column_row_[t];
+      const double v = std::fabs(values[by_column_entry_[t]]);
+      by_column_abs_[t] = v;
+      column_max = std::max(column_max, v);
+      largest_[i] = std::max(largest_[i], v);
+    }
+    largest_[j] = std::max(largest_[j], column_max);
+  }
   scale_.assign(n_, 1.0);
-  largest_.resize(n_);
-  for (int pass = 0; pass < 3; ++pass)
+  rescale();
+  for (int pass = 1; pass < 3; ++pass)
   {
     std::fill(largest_.begin(), largest_.end(), 0.0);
     for (int j = 0; j < n_; ++j)
@@ -304,9 +336,7 @@ void MultifrontalLdl::equilibrate(const double* values)
       }
       largest_[j] = std::max(largest_[j], column_max);
     }
-    for (int i = 0; i < n_; ++i)
-      if (largest_[i] > 0.0 && std::isfinite(largest_[i]))
-        scale_[i] /= std::sqrt(largest_[i]);
+    rescale();
   }
 }
 
@@ -350,12 +380,21 @@ MultifrontalLdl::Status MultifrontalLdl::factorize(const double* values, double 
     double* F = front_.data();
     for (int q = 0; q < nf; ++q)
       std::fill(F + static_cast<size_t>(q) * nf + q, F + static_cast<size_t>(q + 1) * nf, 0.0);
-    for (size_t t = 0; t < s.entries.size(); ++t)
+    const double* scale = scale_.data();
+    const int columns = static_cast<int>(s.columns.size()), analysed_nf = columns + static_cast<int>(s.static_rows.size());
+    if (first_static == columns && nf == analysed_nf)
+      for (const Supernode::Entry& e : s.entries)  // no pivot delayed into this front: offsets as analysed
+        F[e.offset] += values[e.value] * scale[e.row] * scale[e.col];
+    else
     {
-      const int a = s.entry_column[t], code = s.entry_row[t];
-      const int b = code >= 0 ? code : first_static - 1 - code;
-      F[std::max(a, b) + static_cast<size_t>(std::min(a, b)) * nf] +=
-          values[s.entries[t]] * scale_[s.entry_global[2 * t]] * scale_[s.entry_global[2 * t + 1]];
+      // delayed pivots sit between the columns and the static rows, which move down by their number
+      const int shift = first_static - columns;
+      auto moved = [&](int p) { return p < columns ? p : p + shift; };
+      for (const Supernode::Entry& e : s.entries)
+      {
+        const int row = moved(e.offset % analysed_nf), column = moved(e.offset / analysed_nf);
+        F[row + static_cast<size_t>(column) * nf] += values[e.value] * scale[e.row] * scale[e.col];
+      }
     }
     for (const int c : s.children)
     {
@@ -415,6 +454,13 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
   // max over rows i in [k, nf), i != j (and != skip) of |a_ij|; r: the fully-summed row attaining it
   auto columnMax = [&](int k, int j, int skip, int* r, double* rmax) {
     double cmax = 0.0;
+    if (j == k && skip < 0 && !r)  // the leading column: contiguous below its diagonal
+    {
+      const double* column = &at(0, k);
+      for (int i = k + 1; i < nf; ++i)
+        cmax = std::max(cmax, std::fabs(column[i]));
+      return cmax;
+    }
     for (int i = k; i < nf; ++i)
     {
       if (i == j || i == skip)
@@ -446,9 +492,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       const double wq = Fk[q];
       if (wq == 0.0)
         continue;
-      double* Fq = &at(0, q);
-      for (int p = q; p < nf; ++p)
-        Fq[p] -= l1[p] * wq;
+      subtractScaled(&at(q, q), l1 + q, wq, nf - q);
     }
     for (int i = k + 1; i < nf; ++i)
       Fk[i] = l1[i];
@@ -472,9 +516,7 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
       const double w1 = Fk[q], w2 = Fk1[q];
       if (w1 == 0.0 && w2 == 0.0)
         continue;
-      double* Fq = &at(0, q);
-      for (int p = q; p < nf; ++p)
-        Fq[p] -= l1[p] * w1 + l2[p] * w2;
+      subtractScaled2(&at(q, q), l1 + q, w1, l2 + q, w2, nf - q);
     }
     for (int i = k + 2; i < nf; ++i)
     {
@@ -500,11 +542,8 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
     bool done = false;
     for (int j = k; j < nfs && !done; ++j)
     {
-      double rmax = 0.0;
-      int r = -1;
-      const double cmax = columnMax(k, j, -1, &r, &rmax);
       const double ajj = std::fabs(at(j, j));
-      if (ajj > 0.0 && ajj >= u * cmax)
+      if (ajj > 0.0 && ajj >= u * columnMax(k, j, -1, nullptr, nullptr))
       {
         swapIndex(j, k);
         eliminate1(k);
@@ -512,7 +551,12 @@ bool MultifrontalLdl::eliminateFront(Supernode& s, int nf, int nfs, bool all_sum
         done = true;
         break;
       }
-      if (r < 0 || k + 1 >= nfs)
+      if (k + 1 >= nfs)
+        continue;
+      double rmax = 0.0;
+      int r = -1;
+      columnMax(k, j, -1, &r, &rmax);
+      if (r < 0)
         continue;
       const double a = at(j, j), b = sym(r, j), c = at(r, r), det = a * c - b * b;
       if (!(std::fabs(det) > 1e-14 * std::max(std::fabs(a * c), b * b)))
@@ -597,29 +641,35 @@ void MultifrontalLdl::solve(double* b) const
   // A x = b  <=>  (S A S) (S^-1 x) = S b
   for (int i = 0; i < n_; ++i)
     b[i] *= scale_[i];
+  // each front works on its entries of b gathered into y (same operations, in the same order)
+  size_t largest = 1;
+  for (const Supernode& s : nodes_)
+    largest = std::max(largest, s.index.size());
+  std::vector<double> front_rhs(largest);
+  double* const y = front_rhs.data();
   for (const Supernode& s : nodes_)
   {
     const int nf = static_cast<int>(s.index.size());
     const int* idx = s.index.data();
+    for (int i = 0; i < nf; ++i)
+      y[i] = b[idx[i]];
     for (int k = 0; k < s.pivots; ++k)
     {
       const double* Lk = &s.L[static_cast<size_t>(k) * nf];
       if (s.block[k] == 1)
       {
-        const double x = b[idx[k]];
+        const double x = y[k];
         if (x != 0.0)
-          for (int i = k + 1; i < nf; ++i)
-            b[idx[i]] -= Lk[i] * x;
+          subtractScaled(y + k + 1, Lk + k + 1, x, nf - k - 1);
       }
       else
       {
-        const double* Lk1 = Lk + nf;
-        const double x1 = b[idx[k]], x2 = b[idx[k + 1]];
-        for (int i = k + 2; i < nf; ++i)
-          b[idx[i]] -= Lk[i] * x1 + Lk1[i] * x2;
+        subtractScaled2(y + k + 2, Lk + k + 2, y[k], Lk + nf + k + 2, y[k + 1], nf - k - 2);
         ++k;
       }
     }
+    for (int i = 0; i < nf; ++i)
+      b[idx[i]] = y[i];
   }
   for (const Supernode& s : nodes_)
     for (int k = 0; k < s.pivots; ++k)
@@ -642,6 +692,8 @@ void MultifrontalLdl::solve(double* b) const
     const Supernode& s = *it;
     const int nf = static_cast<int>(s.index.size());
     const int* idx = s.index.data();
+    for (int i = 0; i < nf; ++i)
+      y[i] = b[idx[i]];
     for (int k = s.pivots - 1; k >= 0; --k)
     {
       const bool second = s.block[k] == 0;
@@ -652,11 +704,13 @@ void MultifrontalLdl::solve(double* b) const
         const double* Lc = &s.L[static_cast<size_t>(c) * nf];
         double sum = 0.0;
         for (int i = below; i < nf; ++i)
-          sum += Lc[i] * b[idx[i]];
-        b[idx[c]] -= sum;
+          sum += Lc[i] * y[i];
+        y[c] -= sum;
       }
       k = first;
     }
+    for (int k = 0; k < s.pivots; ++k)
+      b[idx[k]] = y[k];
   }
   for (int i = 0; i < n_; ++i)
     b[i] *= scale_[i];
