@@ -728,6 +728,16 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const um::MultirotorModel> model,
   return conop.build(kit);
 }
 
+FlightOcp buildFixedTodDescent(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
+                               OcpObjective objective, double duration_s, const MeshSizes& mesh)
+{
+  MultirotorMission descent = m;  // the same geometry from the TOD on
+  descent.distance_m = std::min(m.fixedTodDistance(), m.distance_m);
+  MultirotorConopKit kit(std::move(model), descent, objective, duration_s, mesh);
+  kit.addFixedTodDescent(duration_s > 0.0 ? duration_s : 3600.0);  // min time: the guess is the steady glide
+  return kit.assemble();
+}
+
 FlightOcp buildVerticalDescent(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,
                                OcpObjective objective, double duration_s, const MeshSizes& mesh)
 {

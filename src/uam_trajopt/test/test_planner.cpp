@@ -54,8 +54,7 @@ TEST(Planner, TooEarlyRtaIsInfeasibleWithEarliestArrival)
 }
 
 // The fixed-TOD CONOPs' earliest arrival does not depend on the mesh it was found on (within 1 %
-// of a twice-finer mesh's; the guess-sized mesh alone said 1785 s for CONOP 5, finer meshes
-// 1910-1914 s), and an RTA 30 s after CONOP 2's earliest solves.
+// of a twice-finer mesh's), and an RTA 30 s after the earliest solves.
 TEST(Planner, FixedTodEarliestArrivalIsMeshConsistent)
 {
   PlannerOptions fine_options;
@@ -70,10 +69,36 @@ TEST(Planner, FixedTodEarliestArrivalIsMeshConsistent)
     EXPECT_NEAR(coarse.earliest_feasible_arrival_s, fine.earliest_feasible_arrival_s,
                 0.01 * fine.earliest_feasible_arrival_s)
         << "CONOP " << conop;
-    if (conop == 5)
-      EXPECT_EQ(planner().plan(ehang(5, 1800)).status, PlanStatus::InfeasibleRta);
-    else
-      EXPECT_EQ(planner().plan(ehang(2, coarse.earliest_feasible_arrival_s + 30.0)).status, PlanStatus::Optimal);
+    EXPECT_EQ(planner().plan(ehang(conop, coarse.earliest_feasible_arrival_s + 30.0)).status, PlanStatus::Optimal)
+        << "CONOP " << conop;
+  }
+}
+
+// CONOP 5 splits the delay beyond its nominal time equally between cruise and descent, the nominal descent
+// being the fastest feasible one from the 3 deg TOD (docs/conops.md "Nominal time and delay"): at 21 min it
+// is infeasible with its earliest arrival about 22 min (nominal cruise 380 s + fastest descent about 940 s);
+// at 23-30 min it solves, between CONOP 3 and CONOP 1 in energy. Reference: an outside re-computation of the
+// same formulation, 38.40 / 39.62 / 43.07 / 46.06 MJ at 23 / 25 / 28 / 30 min (0.5 % tolerance).
+TEST(Planner, Conop5SplitsTheDelayBeyondItsFastestFeasibleFlight)
+{
+  const TrajectoryResult early = planner().plan(ehang(5, 1260));
+  ASSERT_EQ(early.status, PlanStatus::InfeasibleRta) << early.message;
+  EXPECT_GT(early.earliest_feasible_arrival_s, 1290.0);
+  EXPECT_LT(early.earliest_feasible_arrival_s, 1350.0);
+  const std::pair<double, double> reference[] = {{1380, 38.40e6}, {1500, 39.62e6}, {1680, 43.07e6}, {1800, 46.06e6}};
+  for (const auto& [rta, energy] : reference)
+  {
+    const TrajectoryResult c5 = planner().plan(ehang(5, rta));
+    ASSERT_EQ(c5.status, PlanStatus::Optimal) << rta << " s: " << c5.message;
+    EXPECT_NEAR(c5.energy_J, energy, 0.005 * energy) << rta << " s";
+    const TrajectoryResult c3 = planner().plan(ehang(3, rta)), c1 = planner().plan(ehang(1, rta));
+    EXPECT_GT(c5.energy_J, c3.energy_J) << rta << " s";
+    EXPECT_LT(c5.energy_J, c1.energy_J) << rta << " s";
+    // equal split: the cruise beyond 380 s (10555 m at 27.78 m/s) equals the descent and hold beyond the fastest
+    const double cruise = c5.phaseDuration(FlightPhase::Cruise);
+    const double descent = rta - cruise;
+    EXPECT_NEAR(cruise - 10555.0 / 27.78, descent - (early.earliest_feasible_arrival_s - 10555.0 / 27.78), 15.0)
+        << rta << " s";
   }
 }
 

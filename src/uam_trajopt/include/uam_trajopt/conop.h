@@ -33,6 +33,9 @@ public:
   /// True if the problem uses MultirotorMission::vertical_descent_s, the minimum-energy vertical
   /// descent duration the planner solves (and caches) before building.
   virtual bool needsVerticalDescent() const { return false; }
+  /// True if the problem uses MultirotorMission::fastest_tod_descent_s, the fastest feasible descent from the
+  /// 3 deg top of descent to the fix (the nominal descent time), which the planner solves (and caches) first.
+  virtual bool needsFastestTodDescent() const { return false; }
   /// True if early RTAs are typically infeasible (a fixed top of descent): the planner computes the
   /// earliest feasible arrival before every RTA solve and answers INFEASIBLE_RTA at once.
   virtual bool earliestArrivalFirst() const { return false; }

@@ -134,6 +134,9 @@ struct MultirotorMission
   double vertical_descent_s = 0.0;
   /// Duration of the CONOP 4 deceleration to hover [s].
   double transition_s = 0.0;
+  /// Fastest feasible descent from the 3 deg TOD (at the initial speed) to the fix [s] (minimum-time
+  /// sub-problem; CONOP 5's nominal descent time, docs/conops.md "Nominal time and delay"); 0 = not solved.
+  double fastest_tod_descent_s = 0.0;
   /// Along-track distance of the 3 deg TOD before the fix: (h0 - hf) / tan(angle) [m].
   double fixedTodDistance() const;
 };
@@ -248,6 +251,13 @@ private:
 FlightOcp buildMultirotorConop(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
                                const MultirotorMission& mission, const ConopBuilder& conop, OcpObjective objective,
                                double time_to_arrival_s, const MeshSizes& mesh);
+
+/// The fixed-TOD descent alone: from the 3 deg top of descent at the initial speed and altitude to the fix,
+/// as CONOP 2 flies it (free speed and path, the descending-flow bound); minimum time, or fixed duration
+/// @p duration_s (Energy, with the hold over the fix of addFixedTodDescent).
+FlightOcp buildFixedTodDescent(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
+                               const MultirotorMission& mission, OcpObjective objective, double duration_s,
+                               const MeshSizes& mesh);
 
 /// Vertical descent h0 -> hf from hover to hover above the pad; fixed duration (Energy) or
 /// minimum time.

@@ -72,11 +72,20 @@ public:
 
   std::string prepare(SubproblemSolver& solver) override
   {
-    if (!conop_.needsVerticalDescent())
-      return "";
     std::string error;
-    mission_.vertical_descent_s = minimumEnergyVerticalDescent(solver, error);
-    return mission_.vertical_descent_s < 0 ? error : "";
+    if (conop_.needsVerticalDescent())
+    {
+      mission_.vertical_descent_s = minimumEnergyVerticalDescent(solver, error);
+      if (mission_.vertical_descent_s < 0)
+        return error;
+    }
+    if (conop_.needsFastestTodDescent())
+    {
+      mission_.fastest_tod_descent_s = fastestTodDescent(solver, error);
+      if (mission_.fastest_tod_descent_s < 0)
+        return error;
+    }
+    return "";
   }
 
   std::string cacheKey() const override
@@ -143,6 +152,31 @@ private:
       return -1.0;
     }
     const double duration = sol.phases[0].duration;
+    solver.store(key, duration);
+    return duration;
+  }
+
+  /// Fastest feasible descent from the 3 deg TOD to the fix [s]: the minimum-time problem of the fixed-TOD
+  /// descent alone (CONOP 2's descent, from the TOD at the initial speed). Cached per planner.
+  double fastestTodDescent(SubproblemSolver& solver, std::string& error) const
+  {
+    const MultirotorMission& m = mission_;
+    const std::string key = geometryKey("tod-descent|" + request_.vehicle_type + (request_.fixed_pitch ? "|fp" : ""),
+                                        {m.initial_altitude_m, m.final_altitude_m, m.fixedTodDistance(),
+                                         m.initial_speed_mps});
+    double cached = 0.0;
+    if (solver.cached(key, cached))
+      return cached;
+    const OcpSolution sol = solver.solve(buildFixedTodDescent(model_, m, OcpObjective::MinimumTime, 0.0,
+                                                              solver.mesh()).problem);
+    if (!sol.ok())
+    {
+      error = std::string("fastest descent from the 3 deg top of descent: ") + sol.message;
+      return -1.0;
+    }
+    double duration = 0.0;
+    for (const PhaseSolution& ps : sol.phases)
+      duration += ps.duration;
     solver.store(key, duration);
     return duration;
   }

@@ -16,12 +16,16 @@ public:
   std::string summary() const override { return "3 deg TOD, delay split equally between cruise and descent"; }
   std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
   bool earliestArrivalFirst() const override { return true; }
+  bool needsFastestTodDescent() const override { return true; }
   FlightOcp build(MultirotorConopKit& kit) const override
   {
     const MultirotorMission& m = kit.mission();
     const double d3 = kit.fixedTodDistance_m(), T = kit.totalTime_s(), x_tod = m.distance_m - d3;
-    // nominal cruise and descent times at V_nom, from which the delay is split equally
-    const double t_nc = x_tod / std::max(1.0, m.nominal_speed_mps), t_nd = d3 / std::max(1.0, m.nominal_speed_mps);
+    // nominal times (docs/conops.md "Nominal time and delay"): the cruise at the nominal speed, the descent its
+    // fastest feasible flight from the TOD (the descending-flow bound makes it far longer than d3 / V_nom);
+    // the delay beyond them is split equally
+    const double t_nc = x_tod / std::max(1.0, m.nominal_speed_mps);
+    const double t_nd = m.fastest_tod_descent_s > 0.0 ? m.fastest_tod_descent_s : d3 / std::max(1.0, m.nominal_speed_mps);
     const double delay_half = 0.5 * (T - t_nc - t_nd);
     kit.addCruise(MultirotorSegment::LevelFree, x_tod, m.initial_speed_mps, std::max(10.0, t_nc + delay_half));
     kit.addFixedTodDescent(std::max(60.0, t_nd + delay_half));
