@@ -4,7 +4,8 @@
 # The instances are traffic CSVs of `uam_traffic` (uam_sim's Poisson process; ETA = entry time):
 # config/scenarios/emergent.yaml (seeds 1..20), config/scenarios/expanded.yaml (seed 1) and
 # benchmarks/scenarios/*.yaml (seed 1), written to build/scheduler_bench_instances/ first.
-# Writes benchmarks/results/scheduler_bench.md, scheduler_pads.csv and scheduler_pads.png.
+# Writes benchmarks/results/scheduler_bench.md, scheduler_pads.csv, scheduler_pads.png and scheduler_studies.md (the
+# dissertation's landing-pad and window-size studies on 5 seeds beside its published numbers).
 #   benchmarks/scheduler_bench.sh [--quick]      (needs the workspace built; uses devel_*/ or devel/)
 set -euo pipefail
 export PATH=/usr/bin:$PATH
@@ -21,8 +22,14 @@ write_instance() {  # CASE SCENARIO SEED
 for seed in $(seq 1 20); do write_instance emergent_10 emergent "$seed"; done
 write_instance expanded_100 expanded 1
 for case in emergent_100 expanded_1000 pads_80; do write_instance "$case" "$here/scenarios/$case.yaml" 1; done
+studies_seeds=5  # the dissertation's studies (scheduler_studies.md) on seeds 1..5
+for seed in $(seq 1 $studies_seeds); do
+  write_instance pads_80 "$here/scenarios/pads_80.yaml" "$seed"
+  write_instance window_8 "$here/scenarios/window_8.yaml" "$seed"
+  write_instance expanded_100 expanded "$seed"
+done
 out="$here/results"
 mkdir -p "$out"
-"$bin" "$out" --instances "$instances" "$@"
+"$bin" "$out" --instances "$instances" --studies "$studies_seeds" "$@"
 /usr/bin/python3 "$here/scheduler_pads_plot.py" "$out/scheduler_pads.csv" "$out/scheduler_pads.png"
-echo "wrote $out/scheduler_bench.md $out/scheduler_pads.csv $out/scheduler_pads.png"
+echo "wrote $out/scheduler_bench.md $out/scheduler_pads.csv $out/scheduler_pads.png $out/scheduler_studies.md"

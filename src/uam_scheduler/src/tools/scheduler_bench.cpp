@@ -107,6 +107,116 @@ std::string table(const Scenario& sc, const std::vector<Row>& rows)
   os << "\n";
   return os.str();
 }
+/// Mean, smallest and largest of @p v as "mean (min-max)".
+std::string spread(const std::vector<double>& v, int precision = 2)
+{
+  if (v.empty())
+    return "-";
+  double sum = 0.0;
+  for (double x : v)
+    sum += x;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return fmt(sum / v.size(), precision) + " (" + fmt(*lo, precision) + "-" + fmt(*hi, precision) + ")";
+}
+
+/// One method on one problem: its schedule and wall time [ms].
+Schedule timedSolve(const Problem& p, const SolverOptions& o, double* ms)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  Schedule s = solve(p, o);
+  *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+/// Pradeep's dissertation (Iowa State 2019) scheduling studies on traffic drawn from the same statistics, several
+/// seeds, beside the published numbers: the landing-pad study (Table 5.7) and the window-size studies (Tables 5.8,
+/// 5.9). Published values are the dissertation's; ours are mean (min-max) over seeds 1..seeds.
+std::string publishedStudies(const std::string& dir, int seeds)
+{
+  std::ostringstream os;
+  os << "## The dissertation's scheduling studies beside its published numbers\n\n"
+     << "Traffic drawn from the dissertation's statistics by `uam_traffic` (Poisson arrivals conditioned on their "
+        "count, uniform in the window; seeds 1.." << seeds << "; ETA = entry time), our scheduler (docs/scheduling.md). "
+        "Ours: mean (smallest-largest) over the seeds. The dissertation's numbers are for its own traffic draw, so "
+        "single values are not expected to match; the trends are.\n\n";
+  // Table 5.7: 80 arrivals in an hour, mixed fleet, early expanded ops, ILS-TA k = 5, separation max(45 s, t_v / N)
+  const double published_pads[] = { 12836, 6443, 4311, 3604, 3604, 3604 };
+  os << "### Landing pads (Table 5.7): 80 arrivals in 1 h (40 + 40), early expanded ops, ILS-TA k = 5, min sep 45 s\n\n"
+     << "| pads N | dissertation makespan [s] | ours: makespan [s] | ours: LATE | ours: time [ms] |\n|---|---|---|---|---|\n";
+  for (int n_pads = 1; n_pads <= 6; ++n_pads)
+  {
+    SeparationRules r;
+    r.mode = OperationsMode::EarlyExpanded;
+    r.num_pads = n_pads;
+    r.min_separation_s = 45.0;
+    SolverOptions o;
+    o.method = Method::IlsTa;
+    o.window_k = 5;
+    std::vector<double> makespan, late, ms;
+    for (int seed = 1; seed <= seeds; ++seed)
+    {
+      double t = 0.0;
+      const Schedule s = timedSolve(loadInstance(dir, "pads_80", seed, r), o, &t);
+      makespan.push_back(s.makespan_s);
+      late.push_back(s.num_late);
+      ms.push_back(t);
+    }
+    os << "| " << n_pads << " | " << fmt(published_pads[n_pads - 1], 0) << " | " << spread(makespan) << " | "
+       << spread(late, 1) << " | " << spread(ms, 3) << " |\n";
+  }
+  // Tables 5.8 / 5.9: window size k
+  struct WindowStudy
+  {
+    std::string title, instance;
+    SeparationRules rules;
+    int k_min, k_max;
+    std::vector<std::pair<int, std::string>> published;  ///< k -> "makespan s / time"
+  };
+  WindowStudy emergent{ "Window size, emergent ops (Table 5.8): 8 arrivals (4 + 4) at one per 180 s, 1 pad",
+                        "window_8",
+                        {},
+                        3,
+                        8,
+                        { { 3, "1170.44 s / 8.93 ms" }, { 8, "1170.44 s / 47.0 s" } } };
+  WindowStudy expanded{ "Window size, early expanded ops (Table 5.9): 100 arrivals in 1 h (50 + 50), 4 pads, min sep 30 s",
+                        "expanded_100",
+                        {},
+                        2,
+                        7,
+                        { { 2, "3203.18 s / 0.71 s" }, { 6, "3162.34 s / -" }, { 7, "3162.34 s / 1479 s" } } };
+  expanded.rules.mode = OperationsMode::EarlyExpanded;
+  expanded.rules.num_pads = 4;
+  expanded.rules.min_separation_s = 30.0;
+  for (const WindowStudy* w : { &emergent, &expanded })
+  {
+    os << "\n### " << w->title << "\n\n"
+       << "| k | dissertation makespan / time | ours: makespan [s] | ours: LATE | ours: time [ms] |\n|---|---|---|---|---|\n";
+    for (int k = w->k_min; k <= w->k_max; ++k)
+    {
+      SolverOptions o;
+      o.method = Method::IlsTa;
+      o.window_k = k;
+      std::vector<double> makespan, late, ms;
+      for (int seed = 1; seed <= seeds; ++seed)
+      {
+        double t = 0.0;
+        const Schedule s = timedSolve(loadInstance(dir, w->instance, seed, w->rules), o, &t);
+        makespan.push_back(s.makespan_s);
+        late.push_back(s.num_late);
+        ms.push_back(t);
+      }
+      std::string published = "-";
+      for (const auto& [pk, text] : w->published)
+        if (pk == k)
+          published = text;
+      os << "| " << k << " | " << published << " | " << spread(makespan) << " | " << spread(late, 1) << " | "
+         << spread(ms, 3) << " |\n";
+    }
+    std::cerr << w->instance << " done" << std::endl;
+  }
+  os << "\n";
+  return os.str();
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -123,6 +233,11 @@ int main(int argc, char** argv)
       ->required();
   app.add_flag("--quick", quick, "5 seeds instead of 20, fewer cases");
   app.add_flag("--pads-only", pads_only, "only the landing-pad study");
+  int studies_seeds = 0;
+  app.add_option("--studies", studies_seeds,
+                 "also the dissertation's studies beside its published numbers on this many seeds "
+                 "(scheduler_studies.md; instances pads_80, window_8, expanded_100 for seeds 1..N)")
+      ->check(CLI::Range(0, 20));
   const int parsed = cli::parse(app, argc, argv);
   if (parsed >= 0)
     return parsed;
@@ -225,5 +340,11 @@ int main(int argc, char** argv)
   md += pads_md.str();
   std::ofstream(out_dir + "/scheduler_bench.md") << md;
   std::ofstream(out_dir + "/scheduler_pads.csv") << pads_csv.str();
+  if (studies_seeds > 0)
+  {
+    const std::string studies = publishedStudies(instance_dir, studies_seeds);
+    std::cout << studies;
+    std::ofstream(out_dir + "/scheduler_studies.md") << studies;
+  }
   return 0;
 }
