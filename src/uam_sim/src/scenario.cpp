@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 namespace uam_sim {
 namespace {
@@ -204,21 +205,22 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
   s.battery_spread = get<bool>(y, "battery_spread", s.battery_spread, path);
   if (const YAML::Node t = y["battery_telemetry"]) {
     const std::string where = path + ": battery_telemetry";
+    BatteryTelemetryParams& b = s.battery_telemetry;
+    const std::pair<const char*, double*> numbers[] = {{"rate_hz", &b.rate_hz},
+                                                       {"voltage_noise_std_V", &b.voltage_noise_std_V},
+                                                       {"current_noise_std_A", &b.current_noise_std_A},
+                                                       {"temperature_noise_std_K", &b.temperature_noise_std_K},
+                                                       {"initial_soc_std", &b.initial_soc_std}};
     check(t.IsMap(), path, "battery_telemetry must be a map of rate_hz, voltage_noise_std_V, current_noise_std_A, "
                            "temperature_noise_std_K, onboard_estimation, initial_soc_std");
     for (const auto& kv : t) {
       const std::string key = kv.first.as<std::string>();
-      static const char* const known[] = {"rate_hz", "voltage_noise_std_V", "current_noise_std_A",
-                                          "temperature_noise_std_K", "onboard_estimation", "initial_soc_std"};
-      check(std::find(std::begin(known), std::end(known), key) != std::end(known), where, "unknown key '" + key + "'");
+      const bool known = key == "onboard_estimation" ||
+                         std::any_of(std::begin(numbers), std::end(numbers), [&](const auto& n) { return key == n.first; });
+      check(known, where, "unknown key '" + key + "'");
     }
-    BatteryTelemetryParams& b = s.battery_telemetry;
-    b.rate_hz = get<double>(t, "rate_hz", b.rate_hz, where);
-    b.voltage_noise_std_V = get<double>(t, "voltage_noise_std_V", b.voltage_noise_std_V, where);
-    b.current_noise_std_A = get<double>(t, "current_noise_std_A", b.current_noise_std_A, where);
-    b.temperature_noise_std_K = get<double>(t, "temperature_noise_std_K", b.temperature_noise_std_K, where);
+    for (const auto& [key, field] : numbers) *field = get<double>(t, key, *field, where);
     b.onboard_estimation = get<bool>(t, "onboard_estimation", b.onboard_estimation, where);
-    b.initial_soc_std = get<double>(t, "initial_soc_std", b.initial_soc_std, where);
     try {
       validateBatteryTelemetryParams(b);
     } catch (const std::invalid_argument& e) {
