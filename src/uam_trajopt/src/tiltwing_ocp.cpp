@@ -22,8 +22,7 @@ void cruiseRow(double* row, const um::TiltWingScalar& s)
 }
 /// Initial guess of the vertical descent h0 -> hf lasting duration_s: a smooth trapezoidal
 /// descent-rate profile (cubic smoothstep ramps over 15 % of the motion at each end) lasting
-/// motion_s, then hover at hf (the energy optimum descends at about the VRS-limited rate and
-/// hovers the remaining delay away at hf, where the air is denser). Thrust by inverse dynamics
+/// motion_s, then hover at hf for the rest of duration_s, if any. Thrust by inverse dynamics
 /// T = W + m dV_c/dt + D(V_c), its rate by central differences: the guess nearly satisfies the
 /// dynamics.
 void descentGuess(const um::TiltWingModel& model, double h0, double hf, double motion_s, double duration_s,
@@ -249,14 +248,15 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   const double D = m.distance_m, h0 = m.initial_altitude_m, hf = m.final_altitude_m, V0 = m.initial_speed_mps;
   const double Tmax = objective == OcpObjective::Energy ? time_to_arrival_s : 1e5;
   const double t_tr = model->transitionTime_s(V0, h0), x_tr = model->transitionDistance_m(V0, h0);
-  const double t_desc = 1.3 * model->fastestVerticalDescentTime(h0, hf);
+  // the vertical descent lasts at most 5 % longer than its fastest (VRS-limited) one: delay waits at cruise
+  // altitude, above the pad, not low over it (docs/conops.md "Tilt-wing")
+  constexpr double kDescentTimeFactor = 1.05;
+  const double t_desc = kDescentTimeFactor * model->fastestVerticalDescentTime(h0, hf);
   const double x_cruise = std::max(1.0, D - x_tr);
   const double t_cruise = x_cruise / V0;
   const double t_total = objective == OcpObjective::Energy ? time_to_arrival_s : t_cruise + t_tr + t_desc;
-  // the energy optimum puts the remaining delay into the descent phase (descending at about the
-  // VRS-limited rate, then hovering at hf): sized by that duration, its mesh resolves the
-  // braking above hf, whose velocity error an open-loop hover integrates for the rest of the delay
-  const double t_desc_guess = std::max(t_desc, t_total - t_cruise - t_tr);
+  // delay the cruise does not absorb is held in the hover at cruise altitude after the conversion
+  const double t_desc_guess = t_desc;
   FlightOcp f;
   f.tod_phase = 3;
   const double hover_power = model->hoverPower(h0);
@@ -347,8 +347,8 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
     descentGuess(*model, h0, hf, t_desc, t_desc_guess, tau, x, u);
     z.resize(0);
   };
-  d.duration_lower = 1.0;
-  d.duration_upper = Tmax;
+  // the descent lasts t_desc, also for the earliest arrival (a fixed duration: the phases sum to the RTA exactly)
+  d.duration_lower = d.duration_upper = t_desc;
   d.guess_duration = t_desc_guess;
   d.state_scale << std::max(10.0, h0), 3.0, W;
   d.control_lower << -p.thrust_rate_max_g_per_s * W;  // vehicle's thrust-rate limit

@@ -125,11 +125,31 @@ TEST(TiltWing, ReferenceCasePhasesAndBookkeeping)
   EXPECT_GT(slow.phases[3].duration_s, 150.0);
 }
 
+// Delay the cruise does not absorb waits in the hover at cruise altitude after the conversion, not low over the
+// pad: at every constant cruise speed the aircraft is below cruise altitude only for its vertical descent, at
+// most 5 % longer than the fastest VRS-limited one (about 151 s from 500 m, docs/vehicle_models.md).
+TEST(TiltWing, DelayWaitsAtCruiseAltitudeNotOverThePad)
+{
+  for (double speed : {45.5, 60.0, 80.0})
+  {
+    const TrajectoryResult& r = referenceCase(speed);
+    ASSERT_EQ(r.status, PlanStatus::Optimal) << speed << " m/s: " << r.message;
+    double first_low = r.profile.back().t;
+    for (const ProfilePoint& p : r.profile)
+      if (p.h < 500.0 - 1.0)
+      {
+        first_low = p.t;
+        break;
+      }
+    const double low_s = r.profile.back().t - first_low;
+    EXPECT_GT(low_s, 150.0) << speed << " m/s";
+    EXPECT_LT(low_s, 1.05 * 152.0 + 1.0) << speed << " m/s";
+    EXPECT_GT(r.phaseDuration(FlightPhase::Hover), 0.0) << speed << " m/s: the delay is hovered at cruise altitude";
+  }
+}
+
 // docs/transcription.md mesh accuracy at every constant cruise speed of the reference case: open-loop RK4 from
 // the optimal controls lands within 2 m of the fix altitude and 1 % (500 m) of the distance.
-// The long descents of the fast cruises (up to 745 s, most of it hovering at 5 m, where any
-// velocity error is integrated open loop) missed by up to 50 m with thrust as a plain control
-// and a descent mesh sized for the fastest descent.
 TEST(TiltWing, ReintegrationLandsWithinSpecAtEveryCruiseSpeed)
 {
   for (double speed : {45.5, 50.0, 60.0, 70.0, 80.0})
