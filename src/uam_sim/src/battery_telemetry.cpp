@@ -75,15 +75,8 @@ vm::SocEstimate BatteryMonitor::estimate() const {
 }
 
 vm::InitialCellDistribution BatteryMonitor::cellDistribution() const {
-  vm::InitialCellDistribution d;
-  if (!filter_ || measurements_ == 0) return d;
-  const vm::CellStateEstimator::Vector m = filter_->mean();
-  const vm::CellStateEstimator::Covariance c = filter_->covariance();
-  d.mean.assign(m.data(), m.data() + m.size());
-  d.covariance.reserve(static_cast<std::size_t>(c.size()));
-  for (int i = 0; i < c.rows(); ++i)
-    for (int j = 0; j < c.cols(); ++j) d.covariance.push_back(0.5 * (c(i, j) + c(j, i)));
-  return d;
+  if (!filter_ || measurements_ == 0) return {};
+  return filter_->distribution();
 }
 
 BatteryTelemetry BatteryMonitor::measure(const AircraftBattery& battery) {

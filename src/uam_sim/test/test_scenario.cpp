@@ -28,6 +28,15 @@ airways:
     count: 3
     bearing_deg: 90
 )";
+/// Loading @p text as a scenario fails with a ScenarioError whose message contains @p needle.
+void expectScenarioError(const std::string& text, const std::string& needle) {
+  try {
+    loadScenarioFile(writeTemp("bad.yaml", text), kConfig);
+    ADD_FAILURE() << "no error for " << needle;
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
 }  // namespace
 
 TEST(Scenario, LoadsShippedScenarios) {
@@ -126,44 +135,28 @@ TEST(Scenario, BatteryTelemetryBlockFillsItsParamsAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(t.temperature_noise_std_K, 0.1);
   EXPECT_FALSE(t.onboard_estimation);
   EXPECT_DOUBLE_EQ(t.initial_soc_std, 0.03);
-  auto expectError = [](const std::string& block, const std::string& needle) {
-    try {
-      loadScenarioFile(writeTemp("bad_telemetry.yaml", block + kMinimalScenario), kConfig);
-      ADD_FAILURE() << "no error for " << needle;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
-  expectError("battery_telemetry:\n  rate_hz: 5\n", "battery_telemetry.rate_hz");
-  expectError("battery_telemetry:\n  voltage_noise_std_V: -0.01\n", "battery_telemetry.voltage_noise_std_V");
-  expectError("battery_telemetry:\n  noise: 1\n", "unknown key 'noise'");
-  expectError("battery_telemetry: 3\n", "battery_telemetry must be a map");
+  expectScenarioError(std::string("battery_telemetry:\n  rate_hz: 5\n") + kMinimalScenario, "battery_telemetry.rate_hz");
+  expectScenarioError(std::string("battery_telemetry:\n  voltage_noise_std_V: -0.01\n") + kMinimalScenario, "battery_telemetry.voltage_noise_std_V");
+  expectScenarioError(std::string("battery_telemetry:\n  noise: 1\n") + kMinimalScenario, "unknown key 'noise'");
+  expectScenarioError(std::string("battery_telemetry: 3\n") + kMinimalScenario, "battery_telemetry must be a map");
 }
 
 TEST(Scenario, ErrorsNameTheField) {
-  auto expectError = [](const std::string& text, const std::string& needle) {
-    try {
-      loadScenarioFile(writeTemp("bad.yaml", text), kConfig);
-      ADD_FAILURE() << "no error for " << needle;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
   std::string no_type = kMinimalScenario;
   no_type.replace(no_type.find("vehicle_type: ehang184"), 22, "foo: 1");
-  expectError(no_type, "vehicle_type");
+  expectScenarioError(no_type, "vehicle_type");
   std::string both = std::string(kMinimalScenario) + "    rate_per_hour: 3\n";
-  expectError(both, "exactly one of rate_per_hour");
+  expectScenarioError(both, "exactly one of rate_per_hour");
   std::string bad_class = kMinimalScenario;
   bad_class.replace(bad_class.find("wingless"), 8, "flying");
-  expectError(bad_class, "unknown vehicle class 'flying'");
+  expectScenarioError(bad_class, "unknown vehicle class 'flying'");
   std::string bad_number = kMinimalScenario;
   bad_number.replace(bad_number.find("bearing_deg: 90"), 15, "bearing_deg: east");
-  expectError(bad_number, "'bearing_deg'");
+  expectScenarioError(bad_number, "'bearing_deg'");
   std::string bad_vp = kMinimalScenario;
   bad_vp.replace(bad_vp.find("single_pad"), 10, "nowhere");
-  expectError(bad_vp, "nowhere.yaml");
-  expectError("name: x\n", "'vertiport'");
+  expectScenarioError(bad_vp, "nowhere.yaml");
+  expectScenarioError("name: x\n", "'vertiport'");
 }
 
 TEST(Vertiport, PolygonLayoutIsRegular) {

@@ -255,8 +255,6 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   const double x_cruise = std::max(1.0, D - x_tr);
   const double t_cruise = x_cruise / V0;
   const double t_total = objective == OcpObjective::Energy ? time_to_arrival_s : t_cruise + t_tr + t_desc;
-  // delay the cruise does not absorb is held in the hover at cruise altitude after the conversion
-  const double t_desc_guess = t_desc;
   FlightOcp f;
   f.tod_phase = 3;
   const double hover_power = model->hoverPower(h0);
@@ -320,7 +318,7 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   hv.guess_final_state << D;
   hv.duration_lower = 0.0;
   hv.duration_upper = Tmax;
-  hv.guess_duration = std::max(0.0, t_total - t_cruise - t_tr - t_desc_guess);
+  hv.guess_duration = std::max(0.0, t_total - t_cruise - t_tr - t_desc);  // the delay the cruise does not absorb
   hv.state_scale << std::max(1000.0, D);
   hv.duration_scale = std::max(10.0, hv.guess_duration);
   f.addPhase(hv, FlightPhase::Hover, hover);
@@ -331,7 +329,7 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   PhaseSpec d;
   const auto descent =
       std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Descent, h0, D, thrust_rate_weight);
-  d.initialize(descent, "descent", mesh.intervalsFor(t_desc_guess, 3));
+  d.initialize(descent, "descent", mesh.intervalsFor(t_desc, 3));
   d.state_lower << std::min(p.altitude_min_m, hf), -p.descent_rate_max_mps, 0.05 * W;
   d.state_upper << p.altitude_max_m, p.climb_rate_max_mps, p.thrust_max_N;
   d.initial_state_lower << h0, 0.0, 0.05 * W;
@@ -342,20 +340,20 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   d.path_upper << 0.0, p.max_power_W;
   d.guess_initial_state << h0, 0.0, W;
   d.guess_final_state << hf, 0.0, W;
-  d.guess_function = [model, h0, hf, t_desc, t_desc_guess](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
+  d.guess_function = [model, h0, hf, t_desc](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u,
                                                             Eigen::VectorXd& z) {
-    descentGuess(*model, h0, hf, t_desc, t_desc_guess, tau, x, u);
+    descentGuess(*model, h0, hf, t_desc, t_desc, tau, x, u);
     z.resize(0);
   };
   // the descent lasts t_desc, also for the earliest arrival (a fixed duration: the phases sum to the RTA exactly)
   d.duration_lower = d.duration_upper = t_desc;
-  d.guess_duration = t_desc_guess;
+  d.guess_duration = t_desc;
   d.state_scale << std::max(10.0, h0), 3.0, W;
   d.control_lower << -p.thrust_rate_max_g_per_s * W;  // vehicle's thrust-rate limit
   d.control_upper << p.thrust_rate_max_g_per_s * W;
   d.control_scale << 0.01 * W;
   d.path_scale << 0.3, hover_power;
-  d.duration_scale = t_desc_guess;
+  d.duration_scale = t_desc;
   f.addPhase(d, FlightPhase::Descent, descent);
 
   f.problem.linkages = {{0, {0, 1}, {}}, {1, {0}, {}}};

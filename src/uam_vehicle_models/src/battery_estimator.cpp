@@ -277,6 +277,17 @@ CellStateEstimator::Covariance CellStateEstimator::covariance() const {
   return scale_.asDiagonal() * p_ * scale_.asDiagonal();
 }
 
+InitialCellDistribution CellStateEstimator::distribution() const {
+  InitialCellDistribution d;
+  const Vector m = mean();
+  const Covariance c = covariance();
+  d.mean.assign(m.data(), m.data() + m.size());
+  d.covariance.reserve(static_cast<std::size_t>(c.size()));
+  for (int i = 0; i < c.rows(); ++i)
+    for (int j = 0; j < c.cols(); ++j) d.covariance.push_back(0.5 * (c(i, j) + c(j, i)));
+  return d;
+}
+
 double CellStateEstimator::voltage_V() const { return cell_->voltage_V(state_); }
 
 SocEstimate CellStateEstimator::stateOfCharge() const {

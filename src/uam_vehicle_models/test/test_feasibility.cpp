@@ -196,22 +196,13 @@ uvm::CellStateEstimator estimateAfter(double seconds, double guess, double guess
   return filter;
 }
 
-uvm::InitialCellDistribution distributionOf(const uvm::CellStateEstimator& f) {
-  uvm::InitialCellDistribution d;
-  const uvm::CellStateEstimator::Vector m = f.mean();
-  const uvm::CellStateEstimator::Covariance c = f.covariance();
-  d.mean.assign(m.data(), m.data() + m.size());
-  for (int i = 0; i < c.rows(); ++i)
-    for (int j = 0; j < c.cols(); ++j) d.covariance.push_back(c(i, j));
-  return d;
-}
 }  // namespace
 
 TEST(FeasibilityFromEstimate, SamplesFollowTheFilterDistributionAndBothAssessmentsAgree) {
   const uvm::BatteryPack pack{uvm::PackParams{}};
   const uvm::CellStateEstimator filter = estimateAfter(300.0, 0.7, 0.1);
   uvm::FeasibilityOptions options;
-  options.initial_cell = distributionOf(filter);
+  options.initial_cell = filter.distribution();
   uvm::FeasibilityParams p = params(0.2, 4000);
   p.capacity_std_fraction = 0.0;  // the states as drawn
   const uvm::FeasibilitySamples s = uvm::drawFeasibilitySamples(p, 7, options.initial_cell);
@@ -242,7 +233,7 @@ TEST(FeasibilityFromEstimate, AnUncertainEstimateLowersTheProbabilityNearTheRese
   const uvm::BatteryPack pack{uvm::PackParams{}};
   // the same mean, a confident and an uncertain covariance; a flight that ends near the reserve
   const uvm::CellStateEstimator confident = estimateAfter(600.0, 0.8, 0.01);
-  uvm::InitialCellDistribution sure = distributionOf(confident), unsure = sure;
+  uvm::InitialCellDistribution sure = confident.distribution(), unsure = sure;
   for (double& c : unsure.covariance) c *= 2500.0;  // 50 times the std
   uvm::FeasibilityParams p = params(0.0, 500);
   p.capacity_std_fraction = p.resistance_std_fraction = p.power_error_std = 0.0;
@@ -262,7 +253,7 @@ TEST(FeasibilityFromEstimate, AnUncertainEstimateLowersTheProbabilityNearTheRese
 }
 
 TEST(FeasibilityFromEstimate, BadDistributionsAreErrors) {
-  uvm::InitialCellDistribution d = distributionOf(estimateAfter(10.0, 0.8, 0.05));
+  uvm::InitialCellDistribution d = estimateAfter(10.0, 0.8, 0.05).distribution();
   EXPECT_NO_THROW(uvm::validateInitialCellDistribution(d));
   uvm::InitialCellDistribution short_mean = d;
   short_mean.mean.pop_back();

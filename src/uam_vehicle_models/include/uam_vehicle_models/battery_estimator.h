@@ -19,6 +19,7 @@
 
 #include <uam_vehicle_models/battery_pack.h>
 #include <uam_vehicle_models/cell_model.h>
+#include <uam_vehicle_models/feasibility.h>
 
 namespace uam_vehicle_models {
 
@@ -98,6 +99,8 @@ class CellStateEstimator {
   Vector mean() const;
   /// Covariance of the estimated states [physical units].
   Covariance covariance() const;
+  /// Mean and (symmetrized) covariance as the feasibility Monte Carlo's start-state distribution.
+  InitialCellDistribution distribution() const;
   /// SoC mean and std from the sigma points of the current distribution (2n + 1 = 17 points).
   SocEstimate stateOfCharge() const;
   /// Terminal voltage of the mean [V].
