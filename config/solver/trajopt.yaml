@@ -3,7 +3,7 @@
 num_threads: 2                 # planning threads = concurrent solves (service calls: as many AsyncSpinner threads) [2];
                                # with linear_solver mumps the solves still run one at a time (MUMPS is not thread-safe)
 default_conop: 1               # CONOP for trajectories planned from /uam/rta (0..5) [1]: nominal level
-                               # cruise, delay in the descent (CONOP 0 climbs to ~3 km at late RTAs)
+                               # cruise, delay in the descent (docs/conops.md)
 fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg) variant [false]
 frame_id: vertiport            # frame of Trajectory4D / Path [vertiport]
 # Trajectory workers (docs/reliability.md): N nodes share /uam/rta by rendezvous hashing of the

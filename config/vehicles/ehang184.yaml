@@ -32,7 +32,7 @@ thrust_rate_max_g_per_s: 1.0 # |dT/dt| bound [weights per second], assumed
 default_distance_m: 20000.0
 default_cruise_altitude_m: 500.0
 default_final_altitude_m: 5.0
-sea_level_density: true       # the docs/vehicle_models.md numbers (36.4 kW hover, 39.3 kW trim, 3.06 m/s) are sea-level numbers
+sea_level_density: false      # ISA; the docs/vehicle_models.md sea-level numbers (36.4 kW hover, 39.3 kW trim, 3.06 m/s) are its h = 0 values
 abs_smoothing_mps: 0.01       # eps of the smooth |V_h| in D_h
 # Battery pack (docs/vehicle_models.md "Battery"): 14.4 kWh; the cell layout, resistance and uncertainties are assumed.
 battery_series_cells: 100

@@ -1,9 +1,12 @@
 // TrajectoryPlanner on the EHang 184 (docs/vehicle_models.md, docs/conops.md): statuses, CONOP ordering, bookkeeping.
 #include <gtest/gtest.h>
 #include <uam_trajopt/trajectory_planner.h>
+#include <uam_vehicle_models/multirotor.h>
+#include <uam_vehicle_models/vehicle.h>
 
 #include "ehang_request.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -16,6 +19,17 @@ using uam_trajopt_test::ehang;
 const TrajectoryPlanner& planner()
 {
   static const TrajectoryPlanner p{PlannerOptions()};
+  return p;
+}
+
+/// The planner on the EHang with sea-level density, as the published and re-computed reference energies are.
+const TrajectoryPlanner& seaLevelPlanner()
+{
+  static const TrajectoryPlanner p{[] {
+    PlannerOptions o;
+    o.config_dir = uam_trajopt_test::seaLevelConfigDir();
+    return o;
+  }()};
   return p;
 }
 
@@ -78,20 +92,20 @@ TEST(Planner, FixedTodEarliestArrivalIsMeshConsistent)
 // being the fastest feasible one from the 3 deg TOD (docs/conops.md "Nominal time and delay"): at 21 min it
 // is infeasible with its earliest arrival about 22 min (nominal cruise 380 s + fastest descent about 940 s);
 // at 23-30 min it solves, between CONOP 3 and CONOP 1 in energy. Reference: an outside re-computation of the
-// same formulation, 38.40 / 39.62 / 43.07 / 46.06 MJ at 23 / 25 / 28 / 30 min (0.5 % tolerance).
+// same formulation at sea-level density, 38.40 / 39.62 / 43.07 / 46.06 MJ at 23 / 25 / 28 / 30 min (0.5 % tolerance).
 TEST(Planner, Conop5SplitsTheDelayBeyondItsFastestFeasibleFlight)
 {
-  const TrajectoryResult early = planner().plan(ehang(5, 1260));
+  const TrajectoryResult early = seaLevelPlanner().plan(ehang(5, 1260));
   ASSERT_EQ(early.status, PlanStatus::InfeasibleRta) << early.message;
   EXPECT_GT(early.earliest_feasible_arrival_s, 1290.0);
   EXPECT_LT(early.earliest_feasible_arrival_s, 1350.0);
   const std::pair<double, double> reference[] = {{1380, 38.40e6}, {1500, 39.62e6}, {1680, 43.07e6}, {1800, 46.06e6}};
   for (const auto& [rta, energy] : reference)
   {
-    const TrajectoryResult c5 = planner().plan(ehang(5, rta));
+    const TrajectoryResult c5 = seaLevelPlanner().plan(ehang(5, rta));
     ASSERT_EQ(c5.status, PlanStatus::Optimal) << rta << " s: " << c5.message;
     EXPECT_NEAR(c5.energy_J, energy, 0.005 * energy) << rta << " s";
-    const TrajectoryResult c3 = planner().plan(ehang(3, rta)), c1 = planner().plan(ehang(1, rta));
+    const TrajectoryResult c3 = seaLevelPlanner().plan(ehang(3, rta)), c1 = seaLevelPlanner().plan(ehang(1, rta));
     EXPECT_GT(c5.energy_J, c3.energy_J) << rta << " s";
     EXPECT_LT(c5.energy_J, c1.energy_J) << rta << " s";
     // equal split: the cruise beyond 380 s (10555 m at 27.78 m/s) equals the descent and hold beyond the fastest
@@ -146,27 +160,75 @@ TEST(Planner, Conop0IsALowerBoundAndBookkeepingIsConsistent)
   EXPECT_GT(c4.phaseDuration(FlightPhase::Hover), 300.0);  // the delay is hovered away
 }
 
+// The trajectory's power column is the vehicle model's power at each sample's own altitude in the ISA
+// (config/vehicles/ehang184.yaml): P = T v_i k + T (V_x sin theta + V_h cos theta), v_i the momentum-theory root
+// at (T, V_x, V_h, theta, h) (docs/vehicle_models.md). At collocation points the NLP holds v_i's residual, so
+// the match is tight (1e-6 relative). The 1 s samples between them interpolate the states, controls and v_i,
+// which departs from the model's root in the short transients (top of descent, flare: up to ~7 %): 95 % of them
+// within 1 %, and the time integral of |P - P_model| over them within 0.5 % of the energy. The same
+// points with sea-level density are off by more than 1 % at cruise altitude: the density is the ISA's.
+TEST(Planner, PowerColumnIsTheModelAtEachSamplesAltitude)
+{
+  namespace um = uam_vehicle_models;
+  const um::MultirotorModel isa(um::loadVehicleConfig("ehang184").multirotor());
+  ASSERT_FALSE(isa.params().sea_level_density);
+  um::MultirotorParams sea_params = isa.params();
+  sea_params.sea_level_density = true;
+  const um::MultirotorModel sea(sea_params);
+  const TrajectoryResult r = planner().plan(ehang(1, 1500));
+  ASSERT_EQ(r.status, PlanStatus::Optimal) << r.message;
+  const auto modelPower = [](const um::MultirotorModel& m, const ProfilePoint& p) {
+    const double vi = m.inducedVelocity(p.thrust, p.vx, p.vh, p.pitch, p.h).value;
+    return m.power(p.thrust, vi, p.vx, p.vh, p.pitch).value;
+  };
+  int collocation = 0, samples = 0, samples_within_1pct = 0;
+  double sample_deviation_J = 0.0, worst_sea_at_cruise = 0.0;
+  for (const ProfilePoint& p : r.profile)
+  {
+    const double model_W = modelPower(isa, p);
+    if (p.collocation)
+    {
+      ++collocation;
+      EXPECT_NEAR(p.power, model_W, 1e-6 * model_W + 1.0) << "t = " << p.t << " s, h = " << p.h << " m";
+      if (p.h > 400.0)
+        worst_sea_at_cruise = std::max(worst_sea_at_cruise, std::fabs(modelPower(sea, p) - p.power) / p.power);
+    }
+    else
+    {
+      ++samples;
+      samples_within_1pct += std::fabs(p.power - model_W) <= 0.01 * model_W ? 1 : 0;
+      sample_deviation_J += std::fabs(p.power - model_W) * 1.0;  // 1 s output step
+    }
+  }
+  EXPECT_GT(collocation, 50);
+  EXPECT_GT(samples, 1000);
+  EXPECT_GE(samples_within_1pct, 0.95 * samples);
+  EXPECT_LT(sample_deviation_J, 0.005 * r.energy_J);
+  EXPECT_GT(worst_sea_at_cruise, 0.01);
+}
+
 // Output samples between collocation points come from the collocation interpolant, which can cross a bound
-// the points keep (CONOP 0 at 30 min: V_x down to -0.35 m/s over a 44 s cruise interval where the aircraft
-// climbs vertically). The samples are clamped to the phase's bounds; the excursion is reported.
+// the points keep (CONOP 0 at 21 and 23 min: by about 0.004 and 0.001 in the bound's unit). The samples are
+// clamped to the phase's bounds; the excursion is reported. Over the grid (every CONOP, 21-30 min).
 TEST(Planner, EveryOutputSampleKeepsThePathBounds)
 {
   bool crossed = false;
   for (int conop = 0; conop <= 5; ++conop)
-  {
-    const TrajectoryResult r = planner().plan(ehang(conop, 1800));
-    if (r.status != PlanStatus::Optimal)
-      continue;
-    for (const ProfilePoint& p : r.profile)
+    for (double rta_s : {1260.0, 1380.0, 1500.0, 1680.0, 1800.0})
     {
-      EXPECT_GE(p.vx, 0.0) << "CONOP " << conop << " t = " << p.t;
-      EXPECT_GE(p.h, 0.0) << "CONOP " << conop << " t = " << p.t;
-      EXPECT_GE(p.thrust, 0.0) << "CONOP " << conop << " t = " << p.t;
+      const TrajectoryResult r = planner().plan(ehang(conop, rta_s));
+      if (r.status != PlanStatus::Optimal)
+        continue;
+      for (const ProfilePoint& p : r.profile)
+      {
+        EXPECT_GE(p.vx, 0.0) << "CONOP " << conop << " at " << rta_s << " s, t = " << p.t;
+        EXPECT_GE(p.h, 0.0) << "CONOP " << conop << " at " << rta_s << " s, t = " << p.t;
+        EXPECT_GE(p.thrust, 0.0) << "CONOP " << conop << " at " << rta_s << " s, t = " << p.t;
+      }
+      EXPECT_LT(r.max_interpolant_bound_excursion, 0.05) << "CONOP " << conop << " at " << rta_s << " s";
+      crossed = crossed || r.max_interpolant_bound_excursion > 1e-6;
     }
-    EXPECT_LT(r.max_interpolant_bound_excursion, 0.05) << "CONOP " << conop;
-    crossed = crossed || (conop == 0 && r.max_interpolant_bound_excursion > 0.0);
-  }
-  EXPECT_TRUE(crossed) << "CONOP 0 at 30 min: its interpolant crosses V_x >= 0 (the case this test covers)";
+  EXPECT_TRUE(crossed) << "no interpolant crosses a bound on the grid: the clamping this test covers is not exercised";
 }
 
 // CONOP 2 at 25 min on a mesh twice as coarse as the default (30 s intervals): the 10 m/s glide and

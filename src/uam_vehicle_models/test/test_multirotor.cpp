@@ -15,7 +15,13 @@ using uvm_test::expectPartial;
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
-uvm::MultirotorModel ehang() { return uvm::MultirotorModel(uvm_test::loadTestVehicle("ehang184").multirotor()); }
+/// The EHang of config/vehicles/ehang184.yaml with its density pinned to sea level: the published numbers
+/// (docs/vehicle_models.md) are the sea-level (h = 0) values of the ISA the file uses.
+uvm::MultirotorModel ehang() {
+  uvm::MultirotorParams p = uvm_test::loadTestVehicle("ehang184").multirotor();
+  p.sea_level_density = true;
+  return uvm::MultirotorModel(p);
+}
 
 uvm::MultirotorModel withIsa(const std::string& name) {
   uvm::MultirotorParams p = uvm_test::loadTestVehicle(name).multirotor();
@@ -24,8 +30,17 @@ uvm::MultirotorModel withIsa(const std::string& name) {
 }
 }  // namespace
 
-// ---- docs/vehicle_models.md known consequences (EHang 184). All of them are sea-level numbers: the YAML pins
-// sea_level_density: true, and the ISA comparisons below show that ISA at 500 m does not reproduce them.
+// ---- docs/vehicle_models.md known consequences (EHang 184). All of them are sea-level numbers: ehang() pins the
+// density to sea level, and the ISA comparisons below show that ISA at 500 m does not reproduce them.
+
+TEST(EhangKnownNumbers, TheVehicleFileUsesIsaDensity) {
+  const uvm::MultirotorModel file(uvm_test::loadTestVehicle("ehang184").multirotor());
+  EXPECT_FALSE(file.params().sea_level_density);
+  EXPECT_NEAR(file.density(500.0), uvm::isaDensity(500.0), 1e-12);
+  // at h = 0 the ISA is the sea-level atmosphere: the published hover power holds there
+  EXPECT_NEAR(file.hoverPower(0.0), ehang().hoverPower(0.0), 1e-9 * ehang().hoverPower(0.0));
+  EXPECT_GT(file.hoverPower(500.0), ehang().hoverPower(500.0));
+}
 
 TEST(EhangKnownNumbers, HoverAtSeaLevel) {
   const uvm::MultirotorModel model = ehang();

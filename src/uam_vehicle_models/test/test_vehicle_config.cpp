@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <uam_vehicle_models/atmosphere.h>
 #include <uam_vehicle_models/vehicle.h>
 
 #include "test_helpers.h"
@@ -211,7 +213,8 @@ double jsonNumber(const std::string& json, const std::string& key) {
 }  // namespace
 
 TEST(VehicleInfoCli, EhangJsonMatchesTheLibrary) {
-  const RunResult r = runCli("--vehicle ehang184 --config-dir " + uvm_test::configDir());
+  // --altitude 0: the ISA at h = 0 is the sea-level atmosphere of the published numbers
+  const RunResult r = runCli("--vehicle ehang184 --altitude 0 --config-dir " + uvm_test::configDir());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string json = lastLine(r.out);
   ASSERT_EQ(json.front(), '{');
@@ -226,8 +229,19 @@ TEST(VehicleInfoCli, EhangJsonMatchesTheLibrary) {
   EXPECT_NEAR(jsonNumber(json, "parasite_W"), 27.7e3, 0.05e3);
   EXPECT_NEAR(jsonNumber(json, "max_level_speed_6deg_mps"), 13.8, 0.05);
   EXPECT_NEAR(jsonNumber(json, "max_descent_rate_mps"), 3.06, 0.005);
-  EXPECT_GT(jsonNumber(json, "vertical_descent_time_500_to_5_s"), 160.0);
+  // the 500 -> 5 m descent integrates the ISA rate over the altitudes it passes (159.8 s, test_multirotor.cpp)
+  EXPECT_NEAR(jsonNumber(json, "vertical_descent_time_500_to_5_s"), 159.8, 0.05);
   EXPECT_GT(jsonNumber(json, "min_power_speed_mps"), 5.0);
+  // The default operating point is the cruise altitude (500 m) in the ISA: hover power and the VRS-safe rate scale
+  // with sqrt(rho(0) / rho(500 m)) (momentum theory, docs/vehicle_models.md).
+  const RunResult cruise = runCli("--vehicle ehang184 --config-dir " + uvm_test::configDir());
+  ASSERT_EQ(cruise.exit_code, 0) << cruise.err;
+  const std::string at500 = lastLine(cruise.out);
+  const double scale = std::sqrt(uvm::isaDensity(0.0) / uvm::isaDensity(500.0));
+  EXPECT_DOUBLE_EQ(jsonNumber(at500, "altitude_m"), 500.0);
+  EXPECT_NEAR(jsonNumber(at500, "hover_power_W"), jsonNumber(json, "hover_power_W") * scale, 1e-6 * 36.4e3);
+  EXPECT_NEAR(jsonNumber(at500, "max_descent_rate_mps"), jsonNumber(json, "max_descent_rate_mps") * scale, 1e-9);
+  EXPECT_LT(jsonNumber(at500, "parasite_W"), jsonNumber(json, "parasite_W"));  // thinner air, less drag
   // --speed changes the trim.
   const RunResult slow = runCli("--vehicle ehang184 --speed 10 --config-dir " + uvm_test::configDir());
   ASSERT_EQ(slow.exit_code, 0) << slow.err;

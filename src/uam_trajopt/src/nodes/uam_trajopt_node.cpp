@@ -636,8 +636,7 @@ private:
   ros::Subscriber rta_sub_, schedule_sub_, trajectory_sub_, worker_sub_;
   ros::WallTimer heartbeat_timer_;
   /// CONOP 1 (nominal level cruise, delay absorbed by the descent): the conventional arrival
-  /// profile. CONOP 0, the free relaxation, climbs far above the cruise altitude at late RTAs
-  /// (README "Vehicle problems").
+  /// profile (docs/conops.md).
   static constexpr int kDefaultConop = 1;
   int default_conop_ = kDefaultConop;
   bool fixed_pitch_ = false;

@@ -40,9 +40,9 @@ struct MultirotorParams {
   double default_distance_m = 20000.0;        ///< default along-track distance to go [m]
   double default_cruise_altitude_m = 500.0;   ///< default cruise / metering-fix altitude [m]
   double default_final_altitude_m = 5.0;      ///< default final altitude of the descent [m]
-  /// Pin the density to 1.225 kg/m^3 (true) or use the ISA troposphere (false). The docs/vehicle_models.md
-  /// EHang numbers are sea-level numbers.
-  bool sea_level_density = true;
+  /// Pin the density to 1.225 kg/m^3 (true, for comparisons) or use the ISA troposphere (false, the default).
+  /// The docs/vehicle_models.md EHang numbers are sea-level numbers: the ISA's h = 0 values.
+  bool sea_level_density = false;
   /// eps of the smooth |V_h| ~ sqrt(V_h^2 + eps^2) used in D_h [m/s] (optional key, default 0.01).
   double abs_smoothing_mps = 0.01;
 };
@@ -179,7 +179,7 @@ class MultirotorModel {
   /// Fastest vertical descent time from @p h_from_m down to @p h_to_m [s]: the integral of
   /// dh / min(maxVrsSafeDescentRate(h), descent_rate_max_mps). Acceleration and deceleration
   /// transients are NOT included (the rate changes instantly at both ends); the density varies
-  /// with altitude unless sea_level_density. EHang 500 -> 5 m at sea level: 161.8 s.
+  /// with altitude unless sea_level_density. EHang 500 -> 5 m: 159.8 s (ISA), 161.8 s at sea level.
   /// @throws std::invalid_argument if h_to_m > h_from_m.
   double fastestVerticalDescentTime(double h_from_m, double h_to_m) const;
 
