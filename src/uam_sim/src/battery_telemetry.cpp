@@ -114,7 +114,8 @@ BatteryTelemetry BatteryMonitor::measure(const AircraftBattery& battery) {
       } else {
         // predict over the time since the last sample at the measured mean current of that interval, in steps <= 1 s
         const double dt = m.time_s - last_time_s_;
-        const int steps = static_cast<int>(std::ceil(dt - 1e-9));
+        int steps = std::max(1, static_cast<int>(std::ceil(dt)));
+        if (dt / steps > 1.0) ++steps;  // a sample interval of 1 s plus round-off (e.g. 1.0000000002 s)
         const double cell_current_A = pack_->cellCurrent_A(m.pack_current_A);
         for (int k = 0; k < steps; ++k) filter_->predict(cell_current_A, dt / steps);
       }

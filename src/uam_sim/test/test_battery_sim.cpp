@@ -511,6 +511,27 @@ TEST(SimBatteryTelemetry, AircraftReportTheirFilterEstimateWhichTracksTheTruth) 
   EXPECT_LT(std::fabs(a.soc_landing_estimate - a.soc_landing), 3.0 * a.soc_landing_estimate_std + 1e-3);
 }
 
+// An entry time that is not a whole second puts the pack's 1 s grid on values like 1123.456 + k, whose differences
+// are 1 s plus round-off (1.0000000000002 s): the filter's prediction still takes steps of at most 1 s and keeps
+// estimating over a long flight.
+TEST(SimBatteryTelemetry, SampleIntervalsWithRoundOffKeepTheFilterRunning) {
+  const vm::PackParams params = packParams();
+  const VehiclePerformance v = vehicle(12000.0, 12000.0, &params);
+  Arrival a = arrival("a", 5000.0, 0.9);
+  a.entry_time_s = 123.456;
+  TrafficSimulator sim = make({a}, v);
+  std::vector<BatteryTelemetry> m;
+  for (double t = kStart_s; t <= kStart_s + 3000.0; t += 0.37) {
+    sim.advance(t);
+    for (BatteryTelemetry& k : sim.takeTelemetry()) m.push_back(std::move(k));
+  }
+  ASSERT_GT(m.size(), 1000u);
+  const AircraftRecord& rec = *sim.find("a");
+  ASSERT_TRUE(rec.monitor.has_value());
+  EXPECT_TRUE(rec.monitor->estimating()) << rec.monitor->filterFailure();
+  EXPECT_TRUE(std::isfinite(m.back().soc_estimate));
+}
+
 TEST(SimBatteryTelemetry, ScenarioBlockIsValidated) {
   BatteryTelemetryParams p;
   EXPECT_NO_THROW(validateBatteryTelemetryParams(p));
