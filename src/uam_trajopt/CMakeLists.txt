@@ -54,6 +54,7 @@ add_library(uam_trajopt_core
   src/ipopt_linear_solver.cpp
   src/worker_pool.cpp
   src/arrival_assessment.cpp
+  src/lateral_ocp.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -96,6 +97,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_assessment_test test/test_arrival_assessment.cpp)
   if(TARGET ${PROJECT_NAME}_assessment_test)
     target_link_libraries(${PROJECT_NAME}_assessment_test uam_trajopt_core gtest_main)
+  endif()
+  catkin_add_gtest(${PROJECT_NAME}_lateral_test test/test_lateral_ocp.cpp)
+  if(TARGET ${PROJECT_NAME}_lateral_test)
+    target_link_libraries(${PROJECT_NAME}_lateral_test uam_trajopt_core gtest_main)
   endif()
   catkin_add_gtest(${PROJECT_NAME}_ros_conversions_test test/test_ros_conversions.cpp)
   if(TARGET ${PROJECT_NAME}_ros_conversions_test)
