@@ -32,6 +32,10 @@ add_library(uam_vehicle_models
   src/battery_estimator.cpp
   src/text_input.cpp
   src/yaml_util.cpp
+  src/wind.cpp
+  src/wind_grid.cpp
+  src/wind_turbulence.cpp
+  src/wind_config.cpp
 )
 target_include_directories(uam_vehicle_models PUBLIC include ${EIGEN3_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_link_libraries(uam_vehicle_models PUBLIC yaml-cpp PRIVATE ${NLOPT_LIBRARIES})
@@ -65,6 +69,11 @@ add_executable(uam_battery_estimator_bench src/tools/battery_estimator_bench.cpp
 target_link_libraries(uam_battery_estimator_bench uam_vehicle_models)
 target_compile_options(uam_battery_estimator_bench PRIVATE -Wall -Wextra)
 
+# ---- CLI: rosrun uam_vehicle_models uam_wind_sample --wind FILE --x X --y Y --h H (docs/wind.md) ----
+add_executable(uam_wind_sample src/tools/uam_wind_sample.cpp)
+target_link_libraries(uam_wind_sample uam_vehicle_models nlohmann_json::nlohmann_json)
+target_compile_options(uam_wind_sample PRIVATE -Wall -Wextra)
+
 # ---- benchmark table: rosrun uam_vehicle_models uam_vehicle_models_bench ----
 add_executable(uam_vehicle_models_bench src/tools/vehicle_models_bench.cpp)
 target_link_libraries(uam_vehicle_models_bench uam_vehicle_models)
@@ -88,6 +97,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_text_input.cpp
     test/test_cli_util.cpp
     test/test_json_util.cpp
+    test/test_wind.cpp
+    test/test_wind_cli.cpp
   )
   if(TARGET ${PROJECT_NAME}_test)
     target_link_libraries(${PROJECT_NAME}_test uam_vehicle_models uam_vehicle_models_ros yaml-cpp nlohmann_json::nlohmann_json)
@@ -97,6 +108,8 @@ if(CATKIN_ENABLE_TESTING)
       UAM_BATTERY_EXE="$<TARGET_FILE:uam_battery>")
     add_dependencies(${PROJECT_NAME}_test uam_vehicle_info)
     add_dependencies(${PROJECT_NAME}_test uam_battery)
+    target_compile_definitions(${PROJECT_NAME}_test PRIVATE UAM_WIND_SAMPLE_EXE="$<TARGET_FILE:uam_wind_sample>")
+    add_dependencies(${PROJECT_NAME}_test uam_wind_sample)
   endif()
 
   # rosparam loader against a real parameter server (rostest starts its own master).
