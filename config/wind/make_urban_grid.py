@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes urban_grid.csv: an urban-like gridded wind over the 20 km approach (docs/wind.md "Examples").
 
-Grid: x, y in [-25, 25] km every 2 km, h in [0, 1000] m every 250 m (26 x 26 x 5 nodes), ENU metres
+Grid: x, y in [-26, 26] km every 2 km, h in [0, 1000] m every 250 m (27 x 27 x 5 nodes), ENU metres
 in the vertiport frame. Air velocity (east, north, up) in m/s:
   background  a westerly (air moving east) of 4 m/s at the ground rising linearly to 6 m/s at 1000 m;
   channel     a street-canyon-like band 20 degrees north of east through (0, -4 km): inside it the air
@@ -13,7 +13,7 @@ Run: python3 make_urban_grid.py  (standard library only; rewrites urban_grid.csv
 import math
 import os
 
-X_NODES_M = [-25000.0 + 2000.0 * i for i in range(26)]
+X_NODES_M = [-26000.0 + 2000.0 * i for i in range(27)]
 Y_NODES_M = X_NODES_M
 H_NODES_M = [250.0 * k for k in range(5)]
 BAND_ANGLE_RAD = math.radians(20.0)     # ENU, counter-clockwise from east

@@ -2,20 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "model_util.h"
 
 namespace uam_vehicle_models {
 
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
-
-void requireWind(bool ok, const std::string& field, const std::string& condition, double value) {
-  if (ok) return;
-  std::ostringstream out;
-  out << field << " must be " << condition << " (got " << value << ")";
-  throw WindConfigError(out.str());
-}
 
 }  // namespace
 
@@ -45,13 +39,13 @@ double crossTrack_mps(const WindField& field, double x_m, double y_m, double h_m
 Eigen::Vector3d CalmWind::windAt(double, double, double, double) const { return Eigen::Vector3d::Zero(); }
 
 void validate(const PowerLawWindParams& p) {
-  requireWind(std::isfinite(p.speed_mps) && p.speed_mps >= 0.0, "speed_mps", ">= 0", p.speed_mps);
-  requireWind(std::isfinite(p.from_deg), "from_deg", "finite", p.from_deg);
-  requireWind(std::isfinite(p.reference_height_m) && p.reference_height_m > 0.0, "reference_height_m", "> 0",
+  detail::require(std::isfinite(p.speed_mps) && p.speed_mps >= 0.0, "speed_mps", ">= 0", p.speed_mps);
+  detail::require(std::isfinite(p.from_deg), "from_deg", "finite", p.from_deg);
+  detail::require(std::isfinite(p.reference_height_m) && p.reference_height_m > 0.0, "reference_height_m", "> 0",
               p.reference_height_m);
-  requireWind(std::isfinite(p.shear_exponent) && p.shear_exponent >= 0.0, "shear_exponent", ">= 0",
+  detail::require(std::isfinite(p.shear_exponent) && p.shear_exponent >= 0.0, "shear_exponent", ">= 0",
               p.shear_exponent);
-  requireWind(std::isfinite(p.floor_height_m) && p.floor_height_m >= 0.0, "floor_height_m", ">= 0",
+  detail::require(std::isfinite(p.floor_height_m) && p.floor_height_m >= 0.0, "floor_height_m", ">= 0",
               p.floor_height_m);
 }
 
@@ -66,13 +60,13 @@ Eigen::Vector3d PowerLawWind::windAt(double, double, double h_m, double) const {
 }
 
 SnapshotWind::SnapshotWind(std::vector<WindSnapshot> snapshots) : snapshots_(std::move(snapshots)) {
-  if (snapshots_.empty()) throw WindConfigError("wind snapshots: the list is empty");
+  if (snapshots_.empty()) throw std::invalid_argument("wind snapshots: the list is empty");
   for (std::size_t k = 0; k < snapshots_.size(); ++k) {
     const std::string where = "wind snapshot " + std::to_string(k);
-    if (!snapshots_[k].field) throw WindConfigError(where + ": no field");
-    requireWind(std::isfinite(snapshots_[k].time_s), where + " time_s", "finite", snapshots_[k].time_s);
+    if (!snapshots_[k].field) throw std::invalid_argument(where + ": no field");
+    detail::require(std::isfinite(snapshots_[k].time_s), where + " time_s", "finite", snapshots_[k].time_s);
     if (k > 0)
-      requireWind(snapshots_[k].time_s > snapshots_[k - 1].time_s, where + " time_s",
+      detail::require(snapshots_[k].time_s > snapshots_[k - 1].time_s, where + " time_s",
                   "> the previous snapshot's time", snapshots_[k].time_s);
   }
 }

@@ -86,12 +86,12 @@ class KeyReader {
   std::set<std::string> known_;
 };
 
-/// Runs a validate() and rethrows its WindConfigError with the source and key prefix.
+/// Runs a validate() and rethrows its std::invalid_argument as a WindConfigError with the source and key prefix.
 template <class Params>
 void validateIn(const KeyReader& keys, const std::string& prefix, const Params& params) {
   try {
     validate(params);
-  } catch (const WindConfigError& e) {
+  } catch (const std::invalid_argument& e) {
     throw WindConfigError(keys.source() + ": " + (prefix.empty() ? "" : prefix + ".") + e.what());
   }
 }

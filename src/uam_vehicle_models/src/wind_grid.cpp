@@ -136,12 +136,12 @@ WindGrid loadWindGridCsv(const std::string& path) {
 
 GriddedWind::GriddedWind(WindGrid grid, OutsideGrid outside) : grid_(std::move(grid)), outside_(outside) {
   for (const auto* axis : {&grid_.x_m, &grid_.y_m, &grid_.h_m}) {
-    if (axis->empty()) throw WindConfigError("wind grid: an axis has no nodes");
+    if (axis->empty()) throw std::invalid_argument("wind grid: an axis has no nodes");
     for (std::size_t i = 1; i < axis->size(); ++i)
-      if (!((*axis)[i] > (*axis)[i - 1])) throw WindConfigError("wind grid: axis nodes are not increasing");
+      if (!((*axis)[i] > (*axis)[i - 1])) throw std::invalid_argument("wind grid: axis nodes are not increasing");
   }
   if (grid_.wind_mps.size() != grid_.x_m.size() * grid_.y_m.size() * grid_.h_m.size())
-    throw WindConfigError("wind grid: " + std::to_string(grid_.wind_mps.size()) + " values for " +
+    throw std::invalid_argument("wind grid: " + std::to_string(grid_.wind_mps.size()) + " values for " +
                           std::to_string(grid_.x_m.size() * grid_.y_m.size() * grid_.h_m.size()) + " nodes");
 }
 

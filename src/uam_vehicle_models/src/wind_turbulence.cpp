@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model_util.h"
+
 namespace uam_vehicle_models {
 
 namespace {
@@ -18,16 +20,11 @@ std::mt19937_64 seededEngine(std::uint64_t seed, std::uint64_t stream) {
 }  // namespace
 
 void validate(const TurbulenceParams& p) {
-  static const char* const kComponent[3] = {"east", "north", "up"};
+  static const char* const kComponent[3] = {" (east)", " (north)", " (up)"};
   for (int c = 0; c < 3; ++c) {
-    const auto fail = [&](const char* name, const char* condition, double value) {
-      std::ostringstream out;
-      out << name << " (" << kComponent[c] << ") must be " << condition << " (got " << value << ")";
-      throw WindConfigError(out.str());
-    };
-    if (!std::isfinite(p.bias_mps[c])) fail("bias_mps", "finite", p.bias_mps[c]);
-    if (!(std::isfinite(p.sigma_mps[c]) && p.sigma_mps[c] >= 0.0)) fail("sigma_mps", ">= 0", p.sigma_mps[c]);
-    if (!(std::isfinite(p.tau_s[c]) && p.tau_s[c] > 0.0)) fail("tau_s", "> 0", p.tau_s[c]);
+    detail::requireFinite(std::string("bias_mps") + kComponent[c], p.bias_mps[c]);
+    detail::requireNonNegative(std::string("sigma_mps") + kComponent[c], p.sigma_mps[c]);
+    detail::requirePositive(std::string("tau_s") + kComponent[c], p.tau_s[c]);
   }
 }
 
@@ -36,7 +33,7 @@ TurbulentWind::TurbulentWind(WindFieldPtr base, const TurbulenceParams& params, 
       params_(params),
       rng_(seededEngine(params.seed, stream)),
       time_s_(std::numeric_limits<double>::quiet_NaN()) {
-  if (!base_) throw WindConfigError("turbulence: no base wind field");
+  if (!base_) throw std::invalid_argument("turbulence: no base wind field");
   validate(params_);
 }
 

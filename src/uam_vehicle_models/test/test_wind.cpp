@@ -117,7 +117,7 @@ TEST(WindShear, RejectsOutOfRangeParameters) {
   const auto expectRejected = [](const std::function<void(uvm::PowerLawWindParams&)>& spoil, const std::string& field) {
     uvm::PowerLawWindParams p;
     spoil(p);
-    expectThrowNaming<uvm::WindConfigError>([&] { uvm::PowerLawWind wind(p); }, {field});
+    expectThrowNaming<std::invalid_argument>([&] { uvm::PowerLawWind wind(p); }, {field});
   };
   expectRejected([](auto& p) { p.speed_mps = -1.0; }, "speed_mps");
   expectRejected([](auto& p) { p.from_deg = NAN; }, "from_deg");
@@ -263,10 +263,10 @@ TEST(WindSnapshots, LinearInTimeAndHeldOutside) {
 
 TEST(WindSnapshots, RejectsBadLists) {
   const auto a = uniformWind(5.0, 270.0);
-  expectThrowNaming<uvm::WindConfigError>([] { uvm::SnapshotWind w({}); }, {"empty"});
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::SnapshotWind w({{0.0, a}, {0.0, a}}); },
+  expectThrowNaming<std::invalid_argument>([] { uvm::SnapshotWind w({}); }, {"empty"});
+  expectThrowNaming<std::invalid_argument>([&] { uvm::SnapshotWind w({{0.0, a}, {0.0, a}}); },
                                           {"snapshot 1 time_s", "previous"});
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::SnapshotWind w({{0.0, a}, {10.0, nullptr}}); },
+  expectThrowNaming<std::invalid_argument>([&] { uvm::SnapshotWind w({{0.0, a}, {10.0, nullptr}}); },
                                           {"snapshot 1", "no field"});
 }
 
@@ -364,14 +364,14 @@ TEST(WindTurbulence, RejectsOutOfRangeParameters) {
   const auto calm = std::make_shared<uvm::CalmWind>();
   uvm::TurbulenceParams p = testTurbulence(1);
   p.sigma_mps[1] = -0.1;
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::TurbulentWind w(calm, p); }, {"sigma_mps (north)", ">= 0"});
+  expectThrowNaming<std::invalid_argument>([&] { uvm::TurbulentWind w(calm, p); }, {"sigma_mps (north)", ">= 0"});
   p = testTurbulence(1);
   p.tau_s[2] = 0.0;
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::TurbulentWind w(calm, p); }, {"tau_s (up)", "> 0"});
+  expectThrowNaming<std::invalid_argument>([&] { uvm::TurbulentWind w(calm, p); }, {"tau_s (up)", "> 0"});
   p = testTurbulence(1);
   p.bias_mps[0] = NAN;
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::TurbulentWind w(calm, p); }, {"bias_mps (east)", "finite"});
-  expectThrowNaming<uvm::WindConfigError>([&] { uvm::TurbulentWind w(nullptr, testTurbulence(1)); }, {"no base"});
+  expectThrowNaming<std::invalid_argument>([&] { uvm::TurbulentWind w(calm, p); }, {"bias_mps (east)", "finite"});
+  expectThrowNaming<std::invalid_argument>([&] { uvm::TurbulentWind w(nullptr, testTurbulence(1)); }, {"no base"});
 }
 
 // ---- YAML files ----
@@ -427,8 +427,9 @@ TEST(WindExamples, ExamplesGiveTheirStatedWinds) {
 
   const auto urban = uvm::loadWindField(windConfigDir() + "/urban_grid.yaml");
   const auto grid = uvm::loadWindGridCsv(windConfigDir() + "/urban_grid.csv");
-  EXPECT_EQ(grid.x_m.front(), -25000.0);
-  EXPECT_EQ(grid.x_m.back(), 25000.0);
+  EXPECT_EQ(grid.x_m.front(), -26000.0);
+  EXPECT_EQ(grid.x_m.back(), 26000.0);
+  EXPECT_EQ(grid.x_m.size(), 27u);
   EXPECT_EQ(grid.h_m.back(), 1000.0);
   double strongest = 0.0, weakest = 1e9;
   for (std::size_t n = 0; n < grid.wind_mps.size(); ++n) {
@@ -440,6 +441,12 @@ TEST(WindExamples, ExamplesGiveTheirStatedWinds) {
   EXPECT_GE(weakest, 3.9);  // the background westerly, 4 m/s at the ground
   expectVectorNear(urban.field->windAt(grid.x_m[3], grid.y_m[20], grid.h_m[2], 0), grid.value(3, 20, 2), kExact,
                    "urban grid node");
+  // make_urban_grid.py, values written to 1e-4 m/s: the channel axis 20 deg north of east through (0, -4 km) at
+  // 14 m/s below 500 m; far from it the background westerly, 6 m/s at 1000 m.
+  const double band_rad = 20.0 * M_PI / 180.0;
+  expectVectorNear(urban.field->windAt(0.0, -4000.0, 250.0, 0), {14.0 * std::cos(band_rad), 14.0 * std::sin(band_rad), 0.0},
+                   1e-4, "channel axis");
+  expectVectorNear(urban.field->windAt(0.0, 20000.0, 1000.0, 0), {6.0, 0.0, 0.0}, 1e-4, "background aloft");
 
   const auto turbulent = uvm::loadWindField(windConfigDir() + "/turbulent_urban.yaml");
   ASSERT_TRUE(turbulent.turbulence);

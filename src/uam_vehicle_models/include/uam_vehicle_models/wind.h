@@ -72,7 +72,7 @@ struct PowerLawWindParams {
   double floor_height_m = 0.0;       ///< heights below this use the value at it [m], >= 0
 };
 
-/// Throws WindConfigError naming the field unless every parameter is in its stated range.
+/// Throws std::invalid_argument naming the field unless every parameter is in its stated range.
 void validate(const PowerLawWindParams& params);
 
 /**
@@ -83,7 +83,7 @@ void validate(const PowerLawWindParams& params);
  */
 class PowerLawWind : public WindField {
  public:
-  /// @throws WindConfigError for a parameter out of range.
+  /// @throws std::invalid_argument for a parameter out of range.
   explicit PowerLawWind(const PowerLawWindParams& params);
   Eigen::Vector3d windAt(double x_m, double y_m, double h_m, double t_s) const override;
   const PowerLawWindParams& params() const { return params_; }
@@ -127,7 +127,7 @@ WindGrid loadWindGridCsv(const std::string& path);
 /// Trilinear interpolation of a WindGrid (steady in time). An axis with one node is constant along it.
 class GriddedWind : public WindField {
  public:
-  /// @throws WindConfigError if the grid is empty or inconsistent (sizes, unsorted axes).
+  /// @throws std::invalid_argument if the grid is empty or inconsistent (sizes, unsorted axes).
   GriddedWind(WindGrid grid, OutsideGrid outside = OutsideGrid::Clamp);
   /// @throws std::out_of_range "wind grid: point (x, y, h) m is outside ..." under OutsideGrid::Error.
   Eigen::Vector3d windAt(double x_m, double y_m, double h_m, double t_s) const override;
@@ -148,7 +148,7 @@ struct WindSnapshot {
 /// Linear interpolation in time between snapshots; the first is held before its time, the last after.
 class SnapshotWind : public WindField {
  public:
-  /// @throws WindConfigError if empty, a field is null, or the times are not finite and strictly increasing.
+  /// @throws std::invalid_argument if empty, a field is null, or the times are not finite and strictly increasing.
   explicit SnapshotWind(std::vector<WindSnapshot> snapshots);
   Eigen::Vector3d windAt(double x_m, double y_m, double h_m, double t_s) const override;
   const std::vector<WindSnapshot>& snapshots() const { return snapshots_; }

@@ -27,7 +27,7 @@ struct TurbulenceParams {
   std::uint64_t seed = 0;                                      ///< random seed (with the stream of TurbulentWind)
 };
 
-/// Throws WindConfigError naming the parameter and component unless every value is in its stated range.
+/// Throws std::invalid_argument naming the parameter and component unless every value is in its stated range.
 void validate(const TurbulenceParams& params);
 
 /**
@@ -39,7 +39,7 @@ void validate(const TurbulenceParams& params);
 class TurbulentWind {
  public:
   /// @param stream selects an independent random sequence for the same seed (e.g. one per aircraft).
-  /// @throws WindConfigError for a null field or a parameter out of range.
+  /// @throws std::invalid_argument for a null field or a parameter out of range.
   TurbulentWind(WindFieldPtr base, const TurbulenceParams& params, std::uint64_t stream = 0);
 
   /// Advances the gust to @p t_s and returns base->windAt(x, y, h, t) + bias + gust [m/s]; if the base field
