@@ -34,6 +34,7 @@ class KeyReader {
     return node_[key];
   }
 
+
   double number(const std::string& key) { return scalarNumber(require(key), path(key)); }
   double number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
 
@@ -80,7 +81,7 @@ class KeyReader {
   const std::string& source() const { return source_; }
 
  private:
-  YAML::Node node_;
+  const YAML::Node node_;  // const: lookups of absent keys leave the caller's tree unchanged
   std::string source_;
   std::string prefix_;
   std::set<std::string> known_;
@@ -186,7 +187,7 @@ WindModel windFieldFromYaml(const YAML::Node& node, const std::string& source, c
   if (keys.has("description")) model.description = keys.text("description");
   model.field = fieldFromKeys(keys, "", base_dir, true);
   if (keys.has("turbulence")) {
-    KeyReader turbulence(node["turbulence"], source, "turbulence");
+    KeyReader turbulence(keys.require("turbulence"), source, "turbulence");
     model.turbulence = turbulenceFromKeys(turbulence);
     turbulence.rejectUnknownKeys();
   }
