@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <yaml-cpp/yaml.h>
+
 namespace uam_trajopt
 {
 namespace um = uam_vehicle_models;
@@ -202,6 +204,189 @@ HorizontalWindField linearHorizontalWind(const Eigen::Vector2d& p0_m, const Eige
   };
 }
 
+HorizontalWindField horizontalWindAt(std::shared_ptr<const um::WindField> field, double altitude_m, double t_s,
+                                     double step_m)
+{
+  if (!field)
+    throw std::invalid_argument("horizontalWindAt: no wind field");
+  if (!std::isfinite(altitude_m) || !std::isfinite(t_s) || !std::isfinite(step_m) || step_m <= 0.0)
+    throw std::invalid_argument("horizontalWindAt: altitude, time and a step > 0 must be finite");
+  return [field, altitude_m, t_s, step_m](double x, double y) {
+    const auto w = [&](double px, double py) { return Eigen::Vector2d(field->windAt(px, py, altitude_m, t_s).head<2>()); };
+    const auto jacobian = [&](double px, double py) {
+      Eigen::Matrix2d J;
+      J.col(0) = (w(px + step_m, py) - w(px - step_m, py)) / (2.0 * step_m);
+      J.col(1) = (w(px, py + step_m) - w(px, py - step_m)) / (2.0 * step_m);
+      return J;
+    };
+    HorizontalWindSample s;
+    s.velocity_mps = w(x, y);
+    s.jacobian = jacobian(x, y);
+    const Eigen::Matrix2d dJ_dx = (jacobian(x + step_m, y) - jacobian(x - step_m, y)) / (2.0 * step_m);
+    const Eigen::Matrix2d dJ_dy = (jacobian(x, y + step_m) - jacobian(x, y - step_m)) / (2.0 * step_m);
+    for (int i = 0; i < 2; ++i)
+    {
+      s.hessian[i] << dJ_dx(i, 0), dJ_dy(i, 0), dJ_dx(i, 1), dJ_dy(i, 1);
+      s.hessian[i](0, 1) = s.hessian[i](1, 0) = 0.5 * (dJ_dy(i, 0) + dJ_dx(i, 1));  // symmetric
+    }
+    return s;
+  };
+}
+
+NoFlyZones loadNoFlyZones(const std::string& path)
+{
+  YAML::Node root;
+  try
+  {
+    root = YAML::LoadFile(path);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::invalid_argument("no-fly file " + path + ": cannot be read as YAML (" + e.what() + ")");
+  }
+  const auto fail = [&](const std::string& what) { throw std::invalid_argument("no-fly file " + path + ": " + what); };
+  if (!root.IsMap() || !root["no_fly"] || !root["no_fly"].IsSequence())
+    fail("needs a list under the key 'no_fly'");
+  for (const auto& kv : root)
+    if (kv.first.as<std::string>() != "no_fly" && kv.first.as<std::string>() != "description")
+      fail("unknown key '" + kv.first.as<std::string>() + "' (known: no_fly, description)");
+  const auto number = [&](const YAML::Node& n, const std::string& where) {
+    double v = 0.0;
+    try
+    {
+      v = n.as<double>();
+    }
+    catch (const std::exception&)
+    {
+      fail(where + " is not a number");
+    }
+    if (!std::isfinite(v))
+      fail(where + " is not finite");
+    return v;
+  };
+  const auto point = [&](const YAML::Node& n, const std::string& where) {
+    if (!n.IsSequence() || n.size() != 2)
+      fail(where + " must be [x, y] in metres");
+    return Eigen::Vector2d(number(n[0], where + "[0]"), number(n[1], where + "[1]"));
+  };
+  NoFlyZones zones;
+  int index = 0;
+  for (const YAML::Node& z : root["no_fly"])
+  {
+    const std::string where = "zone " + std::to_string(index++);
+    if (!z.IsMap() || !z["name"])
+      fail(where + " needs a name");
+    const std::string name = z["name"].as<std::string>();
+    for (const auto& kv : z)
+    {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "name" && key != "circle" && key != "polygon_m")
+        fail("zone '" + name + "': unknown key '" + key + "' (known: name, circle, polygon_m)");
+    }
+    if (static_cast<bool>(z["circle"]) == static_cast<bool>(z["polygon_m"]))
+      fail("zone '" + name + "' needs exactly one of circle, polygon_m");
+    if (z["circle"])
+    {
+      const YAML::Node c = z["circle"];
+      if (!c.IsMap() || !c["center_m"] || !c["radius_m"] || c.size() != 2)
+        fail("zone '" + name + "': circle needs exactly center_m and radius_m");
+      const Eigen::Vector2d centre = point(c["center_m"], "zone '" + name + "' circle.center_m");
+      const double r = number(c["radius_m"], "zone '" + name + "' circle.radius_m");
+      if (r <= 0.0)
+        fail("zone '" + name + "': circle.radius_m must be > 0");
+      zones.circles.push_back({ name, centre.x(), centre.y(), r });
+    }
+    else
+    {
+      const YAML::Node v = z["polygon_m"];
+      if (!v.IsSequence())
+        fail("zone '" + name + "': polygon_m must be a list of [x, y]");
+      NoFlyPolygon poly{ name, {} };
+      for (std::size_t i = 0; i < v.size(); ++i)
+        poly.vertices_m.push_back(point(v[i], "zone '" + name + "' polygon_m[" + std::to_string(i) + "]"));
+      try
+      {
+        halfPlanesOf(poly);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        fail(e.what());
+      }
+      zones.polygons.push_back(poly);
+    }
+  }
+  return zones;
+}
+
+LateralRouteResult straightLateralRoute(const um::MultirotorModel& model, const Eigen::Vector2d& from_m,
+                                        const Eigen::Vector2d& to_m, const HorizontalWindField& wind,
+                                        const std::vector<NoFlyCircle>& circles,
+                                        const std::vector<NoFlyPolygon>& polygons, const LateralRouteOptions& o)
+{
+  const um::MultirotorParams& p = model.params();
+  require(from_m.allFinite() && to_m.allFinite(), "from/to", "must be finite");
+  const double distance = (to_m - from_m).norm();
+  require(distance >= 1.0, "from/to", "must be at least 1 m apart");
+  require(std::isfinite(o.output_step_s) && o.output_step_s > 0.0, "output_step_s", "must be > 0");
+  const double vmax = o.speed_max_mps > 0.0 ? o.speed_max_mps : std::min(p.ground_speed_max_mps, p.vmo_mps);
+  double v_air = 0.0;
+  straightCruiseEnergy_J(model, distance, o.altitude_m, o.speed_min_mps, vmax, &v_air);
+  if (o.initial_speed_mps)
+    v_air = *o.initial_speed_mps;
+  require(std::isfinite(v_air) && v_air > 0.0, "initial_speed_mps", "must be > 0");
+  const HorizontalWindField field = wind ? wind : uniformHorizontalWind(0.0, 0.0);
+  const Eigen::Vector2d track = (to_m - from_m) / distance, left(-track.y(), track.x());
+  const double track_angle = std::atan2(track.y(), track.x());
+  const um::MultirotorLevelTrim trim = model.levelTrim(v_air, o.altitude_m);
+  LateralRouteResult res;
+  res.status = SolveStatus::Optimal;
+  res.min_no_fly_clearance_m = kInf;
+  double s = 0.0, t = 0.0;
+  while (true)
+  {
+    const Eigen::Vector2d pos = from_m + s * track;
+    const Eigen::Vector2d w = field(pos.x(), pos.y()).velocity_mps;
+    const double w_along = w.dot(track), w_cross = w.dot(left);
+    if (std::fabs(w_cross) >= v_air)
+    {
+      res.status = SolveStatus::Failed;
+      res.message = "the crosswind exceeds the airspeed at (" + std::to_string(pos.x()) + ", " + std::to_string(pos.y()) + ")";
+      return res;
+    }
+    const double ground = w_along + std::sqrt(v_air * v_air - w_cross * w_cross);
+    if (ground < 0.5)
+    {
+      res.status = SolveStatus::Failed;
+      res.message = "the headwind leaves a ground speed below 0.5 m/s";
+      return res;
+    }
+    LateralRoutePoint pt;
+    pt.t = t;
+    pt.x = pos.x();
+    pt.y = pos.y();
+    pt.airspeed = v_air;
+    pt.heading = track_angle - std::asin(w_cross / v_air);  // crab into the crosswind
+    pt.ground_speed = ground;
+    pt.pitch = trim.theta_rad;
+    pt.thrust = trim.thrust_N;
+    pt.power = trim.power_W;
+    pt.energy = trim.power_W * t;
+    pt.no_fly_clearance = noFlyClearance_m(pos, circles, polygons);
+    res.min_no_fly_clearance_m = std::min(res.min_no_fly_clearance_m, pt.no_fly_clearance);
+    res.samples.push_back(pt);
+    if (s >= distance)
+      break;
+    // the next step: o.output_step_s at this ground speed, the last one ending on the target
+    const double ds = std::min(ground * o.output_step_s, distance - s);
+    t += ds / ground;
+    s += ds;
+  }
+  res.duration_s = t;
+  res.energy_J = trim.power_W * t;
+  res.length_m = distance;
+  return res;
+}
+
 double noFlyClearance_m(const Eigen::Vector2d& p, const std::vector<NoFlyCircle>& circles,
                         const std::vector<NoFlyPolygon>& polygons)
 {
@@ -329,146 +514,161 @@ LateralRouteResult planLateralRoute(const um::MultirotorModel& model, const Eige
   const double bearing = std::atan2(to_m.y() - from_m.y(), to_m.x() - from_m.x());
 
   auto dynamics = std::make_shared<AutoDiffPhaseDynamics<LateralModel>>(lm, kStates, kControls, kAlgebraic, ng);
-  PhaseSpec ph;
-  const int intervals = std::max(o.min_intervals, static_cast<int>(std::ceil(t_guess / o.target_interval_s)));
-  ph.initialize(dynamics, "lateral cruise", intervals);
-  const double span = distance + 50000.0;
-  ph.state_lower << std::min(from_m.x(), to_m.x()) - span, std::min(from_m.y(), to_m.y()) - span, o.speed_min_mps,
-      bearing - 4.0 * M_PI, -pitch_max, -o.bank_max_rad;
-  ph.state_upper << std::max(from_m.x(), to_m.x()) + span, std::max(from_m.y(), to_m.y()) + span, vmax,
-      bearing + 4.0 * M_PI, pitch_max, o.bank_max_rad;
-  ph.initial_state_lower = ph.state_lower;
-  ph.initial_state_upper = ph.state_upper;
-  ph.initial_state_lower.head(2) = ph.initial_state_upper.head(2) = from_m;
-  if (o.initial_speed_mps)
-    ph.initial_state_lower(kV) = ph.initial_state_upper(kV) = *o.initial_speed_mps;
-  if (o.initial_heading_rad)
-    ph.initial_state_lower(kPsi) = ph.initial_state_upper(kPsi) = *o.initial_heading_rad;
-  ph.final_state_lower = ph.state_lower;
-  ph.final_state_upper = ph.state_upper;
-  ph.final_state_lower.head(2) = ph.final_state_upper.head(2) = to_m;
-  if (o.final_speed_mps)
-    ph.final_state_lower(kV) = ph.final_state_upper(kV) = *o.final_speed_mps;
-  const double rate_max = p.pitch_rate_max_dps * M_PI / 180.0;  // the vehicle's attitude rate bound, both axes
-  ph.control_lower << -rate_max, -rate_max;
-  ph.control_upper << rate_max, rate_max;
-  const double vh_hover = model.hoverInducedVelocity(lm.weight_N, o.altitude_m).value;
-  ph.algebraic_lower << 1e-3 * vh_hover;
-  ph.algebraic_upper << 20.0 * vh_hover;
-  ph.path_lower = Eigen::VectorXd::Zero(ng);
-  ph.path_upper = Eigen::VectorXd::Constant(ng, kInf);
-  ph.path_lower(1) = -kInf;
-  ph.path_upper(1) = p.max_power_W;
-  for (size_t i = 0; i < lm.polygons.size(); ++i)
-    ph.path_lower(2 + lm.circles.size() + i) = lm.polygon_min;
-  ph.path_upper(0) = 0.0;
-  if (o.duration_s)
-    ph.duration_lower = ph.duration_upper = *o.duration_s;
-  else
-  {
-    ph.duration_lower = 1.0;
-    ph.duration_upper = 100.0 * distance / o.speed_min_mps;
-  }
-  ph.state_scale << std::max(1000.0, distance), std::max(1000.0, distance), std::max(1.0, v_best), 1.0, 0.3, 0.3;
-  ph.control_scale << 0.02, 0.02;
-  ph.algebraic_scale << vh_hover;
-  ph.path_scale = Eigen::VectorXd::Ones(ng);
-  ph.path_scale(0) = std::pow(vh_hover, 4);
-  ph.path_scale(1) = std::max(1.0, trim.power_W);
-  for (size_t i = 0; i < lm.polygons.size(); ++i)
-    ph.path_scale(2 + lm.circles.size() + i) = std::max(100.0, 0.1 * distance);
-  ph.duration_scale = t_guess;
-  ph.guess_duration = t_guess;
-  const Eigen::Vector2d from = from_m, to = to_m;
-  ph.guess_function = [=](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u, Eigen::VectorXd& z) {
-    x.resize(kStates);
-    const Eigen::Vector2d pos = from + tau * (to - from);
-    x << pos.x(), pos.y(), v_guess, bearing, trim.theta_rad, 0.0;
-    u.resize(kControls);
-    u << 0.0, 0.0;
-    z.resize(kAlgebraic);
-    z << trim.induced_velocity_mps;
-  };
-  OcpProblem problem;
-  problem.phases.push_back(ph);
-  problem.objective_scale = std::max(1.0, trim.power_W * t_guess);
+  // solve on a mesh of `intervals`; the no-fly constraints hold at the collocation points, so a route whose
+  // interpolant between them cuts a zone is solved again on a mesh twice as fine (at most 3 times)
+  const auto solveOn = [&](int intervals) {
+    PhaseSpec ph;
+    ph.initialize(dynamics, "lateral cruise", intervals);
+    const double span = distance + 50000.0;
+    ph.state_lower << std::min(from_m.x(), to_m.x()) - span, std::min(from_m.y(), to_m.y()) - span, o.speed_min_mps,
+        bearing - 4.0 * M_PI, -pitch_max, -o.bank_max_rad;
+    ph.state_upper << std::max(from_m.x(), to_m.x()) + span, std::max(from_m.y(), to_m.y()) + span, vmax,
+        bearing + 4.0 * M_PI, pitch_max, o.bank_max_rad;
+    ph.initial_state_lower = ph.state_lower;
+    ph.initial_state_upper = ph.state_upper;
+    ph.initial_state_lower.head(2) = ph.initial_state_upper.head(2) = from_m;
+    if (o.initial_speed_mps)
+      ph.initial_state_lower(kV) = ph.initial_state_upper(kV) = *o.initial_speed_mps;
+    if (o.initial_heading_rad)
+      ph.initial_state_lower(kPsi) = ph.initial_state_upper(kPsi) = *o.initial_heading_rad;
+    ph.final_state_lower = ph.state_lower;
+    ph.final_state_upper = ph.state_upper;
+    ph.final_state_lower.head(2) = ph.final_state_upper.head(2) = to_m;
+    if (o.final_speed_mps)
+      ph.final_state_lower(kV) = ph.final_state_upper(kV) = *o.final_speed_mps;
+    const double rate_max = p.pitch_rate_max_dps * M_PI / 180.0;  // the vehicle's attitude rate bound, both axes
+    ph.control_lower << -rate_max, -rate_max;
+    ph.control_upper << rate_max, rate_max;
+    const double vh_hover = model.hoverInducedVelocity(lm.weight_N, o.altitude_m).value;
+    ph.algebraic_lower << 1e-3 * vh_hover;
+    ph.algebraic_upper << 20.0 * vh_hover;
+    ph.path_lower = Eigen::VectorXd::Zero(ng);
+    ph.path_upper = Eigen::VectorXd::Constant(ng, kInf);
+    ph.path_lower(1) = -kInf;
+    ph.path_upper(1) = p.max_power_W;
+    for (size_t i = 0; i < lm.polygons.size(); ++i)
+      ph.path_lower(2 + lm.circles.size() + i) = lm.polygon_min;
+    ph.path_upper(0) = 0.0;
+    if (o.duration_s)
+      ph.duration_lower = ph.duration_upper = *o.duration_s;
+    else
+    {
+      ph.duration_lower = 1.0;
+      ph.duration_upper = 100.0 * distance / o.speed_min_mps;
+    }
+    ph.state_scale << std::max(1000.0, distance), std::max(1000.0, distance), std::max(1.0, v_best), 1.0, 0.3, 0.3;
+    ph.control_scale << 0.02, 0.02;
+    ph.algebraic_scale << vh_hover;
+    ph.path_scale = Eigen::VectorXd::Ones(ng);
+    ph.path_scale(0) = std::pow(vh_hover, 4);
+    ph.path_scale(1) = std::max(1.0, trim.power_W);
+    for (size_t i = 0; i < lm.polygons.size(); ++i)
+      ph.path_scale(2 + lm.circles.size() + i) = std::max(100.0, 0.1 * distance);
+    ph.duration_scale = t_guess;
+    ph.guess_duration = t_guess;
+    const Eigen::Vector2d from = from_m, to = to_m;
+    ph.guess_function = [=](double tau, Eigen::VectorXd& x, Eigen::VectorXd& u, Eigen::VectorXd& z) {
+      x.resize(kStates);
+      const Eigen::Vector2d pos = from + tau * (to - from);
+      x << pos.x(), pos.y(), v_guess, bearing, trim.theta_rad, 0.0;
+      u.resize(kControls);
+      u << 0.0, 0.0;
+      z.resize(kAlgebraic);
+      z << trim.induced_velocity_mps;
+    };
+    OcpProblem problem;
+    problem.phases.push_back(ph);
+    problem.objective_scale = std::max(1.0, trim.power_W * t_guess);
 
-  const OcpSolution sol = solveOcp(problem, o.solver);
-  LateralRouteResult res;
-  res.status = sol.status;
-  res.message = sol.message;
-  res.iterations = sol.iterations;
-  res.solve_time_s = sol.solve_time_s;
-  if (!sol.ok() || sol.phases.empty())
-    return res;
-  const PhaseSolution& ps = sol.phases[0];
-  res.duration_s = ps.duration;
-  // energy: the integral of P alone (L adds the rate regularization), Simpson on each interval's node,
-  // midpoint, node (the Hermite-Simpson quadrature)
-  {
-    std::vector<double> wp(kStates + kControls + kAlgebraic), op(dynamics->numOutputs());
-    std::vector<double> power(ps.states.rows());
-    for (int j = 0; j < ps.states.rows(); ++j)
+    const OcpSolution sol = solveOcp(problem, o.solver);
+    LateralRouteResult res;
+    res.status = sol.status;
+    res.message = sol.message;
+    res.iterations = sol.iterations;
+    res.solve_time_s = sol.solve_time_s;
+    if (!sol.ok() || sol.phases.empty())
+      return res;
+    const PhaseSolution& ps = sol.phases[0];
+    res.duration_s = ps.duration;
+    // energy: the integral of P alone (L adds the rate regularization), Simpson on each interval's node,
+    // midpoint, node (the Hermite-Simpson quadrature)
     {
+      std::vector<double> wp(kStates + kControls + kAlgebraic), op(dynamics->numOutputs());
+      std::vector<double> power(ps.states.rows());
+      for (int j = 0; j < ps.states.rows(); ++j)
+      {
+        for (int i = 0; i < kStates; ++i)
+          wp[i] = ps.states(j, i);
+        for (int i = 0; i < kControls; ++i)
+          wp[kStates + i] = ps.controls(j, i);
+        wp[kVi] = ps.algebraic(j, 0);
+        lm(wp.data(), op.data());
+        power[j] = op[kStates + 1];
+      }
+      for (int j = 0; j + 2 < ps.states.rows(); j += 2)
+        res.energy_J += (ps.time[j + 2] - ps.time[j]) / 6.0 * (power[j] + 4.0 * power[j + 1] + power[j + 2]);
+    }
+    // samples: the collocation points and every output_step_s, by time
+    std::vector<double> taus;
+    for (double t : ps.time)
+      taus.push_back((t - ps.start_time) / std::max(1e-12, ps.duration));
+    if (o.output_step_s > 0.0)
+      for (double t = o.output_step_s; t < ps.duration; t += o.output_step_s)
+        taus.push_back(t / ps.duration);
+    std::sort(taus.begin(), taus.end());
+    taus.erase(std::unique(taus.begin(), taus.end(), [](double a, double b) { return std::fabs(a - b) < 1e-12; }),
+               taus.end());
+    std::vector<double> w(kStates + kControls + kAlgebraic), out(dynamics->numOutputs());
+    res.min_no_fly_clearance_m = kInf;
+    for (double tau : taus)
+    {
+      const Eigen::VectorXd xs = ps.stateAt(tau), us = ps.controlAt(tau), zs = ps.algebraicAt(tau);
       for (int i = 0; i < kStates; ++i)
-        wp[i] = ps.states(j, i);
+        w[i] = xs(i);
       for (int i = 0; i < kControls; ++i)
-        wp[kStates + i] = ps.controls(j, i);
-      wp[kVi] = ps.algebraic(j, 0);
-      lm(wp.data(), op.data());
-      power[j] = op[kStates + 1];
+        w[kStates + i] = us(i);
+      w[kTheta] = std::clamp(w[kTheta], -pitch_max, pitch_max);  // the interpolant between points
+      w[kPhi] = std::clamp(w[kPhi], -o.bank_max_rad, o.bank_max_rad);
+      w[kVi] = zs(0);
+      // v_i from the vehicle model's own momentum-theory root at the sample (not the interpolated algebraic):
+      // the model's (V_x, V_h) in the plane of the rotor tilt reproduce V^2 = V_T^2 and V sin(alpha)
+      const double thrust = lm.weight_N / (std::cos(w[kPhi]) * std::cos(w[kTheta]));
+      const double beta = std::asin(std::cos(w[kPhi]) * std::sin(w[kTheta])) - w[kTheta];
+      w[kVi] = model.inducedVelocity(thrust, w[kV] * std::cos(beta), w[kV] * std::sin(beta), w[kTheta], o.altitude_m).value;
+      lm(w.data(), out.data());
+      LateralRoutePoint pt;
+      pt.t = tau * ps.duration;
+      pt.x = w[kX];
+      pt.y = w[kY];
+      pt.airspeed = w[kV];
+      pt.heading = w[kPsi];
+      pt.ground_speed = std::hypot(out[0], out[1]);
+      pt.pitch = w[kTheta];
+      pt.bank = w[kPhi];
+      pt.thrust = thrust;
+      pt.power = out[kStates + 1];
+      pt.no_fly_clearance = noFlyClearance_m(Eigen::Vector2d(pt.x, pt.y), circles, polygons);
+      res.min_no_fly_clearance_m = std::min(res.min_no_fly_clearance_m, pt.no_fly_clearance);
+      if (!res.samples.empty())
+      {
+        const LateralRoutePoint& prev = res.samples.back();
+        pt.energy = prev.energy + 0.5 * (prev.power + pt.power) * (pt.t - prev.t);
+        res.length_m += std::hypot(pt.x - prev.x, pt.y - prev.y);
+      }
+      res.samples.push_back(pt);
     }
-    for (int j = 0; j + 2 < ps.states.rows(); j += 2)
-      res.energy_J += (ps.time[j + 2] - ps.time[j]) / 6.0 * (power[j] + 4.0 * power[j + 1] + power[j + 2]);
-  }
-  // samples: the collocation points and every output_step_s, by time
-  std::vector<double> taus;
-  for (double t : ps.time)
-    taus.push_back((t - ps.start_time) / std::max(1e-12, ps.duration));
-  if (o.output_step_s > 0.0)
-    for (double t = o.output_step_s; t < ps.duration; t += o.output_step_s)
-      taus.push_back(t / ps.duration);
-  std::sort(taus.begin(), taus.end());
-  taus.erase(std::unique(taus.begin(), taus.end(), [](double a, double b) { return std::fabs(a - b) < 1e-12; }),
-             taus.end());
-  std::vector<double> w(kStates + kControls + kAlgebraic), out(dynamics->numOutputs());
-  res.min_no_fly_clearance_m = kInf;
-  for (double tau : taus)
+    return res;
+  };
+  int intervals = std::max(o.min_intervals, static_cast<int>(std::ceil(t_guess / o.target_interval_s)));
+  LateralRouteResult res = solveOn(intervals);
+  for (int refinement = 0; refinement < 3 && res.ok() && res.min_no_fly_clearance_m < 0.0; ++refinement)
   {
-    const Eigen::VectorXd xs = ps.stateAt(tau), us = ps.controlAt(tau), zs = ps.algebraicAt(tau);
-    for (int i = 0; i < kStates; ++i)
-      w[i] = xs(i);
-    for (int i = 0; i < kControls; ++i)
-      w[kStates + i] = us(i);
-    w[kTheta] = std::clamp(w[kTheta], -pitch_max, pitch_max);  // the interpolant between points
-    w[kPhi] = std::clamp(w[kPhi], -o.bank_max_rad, o.bank_max_rad);
-    w[kVi] = zs(0);
-    // v_i from the vehicle model's own momentum-theory root at the sample (not the interpolated algebraic):
-    // the model's (V_x, V_h) in the plane of the rotor tilt reproduce V^2 = V_T^2 and V sin(alpha)
-    const double thrust = lm.weight_N / (std::cos(w[kPhi]) * std::cos(w[kTheta]));
-    const double beta = std::asin(std::cos(w[kPhi]) * std::sin(w[kTheta])) - w[kTheta];
-    w[kVi] = model.inducedVelocity(thrust, w[kV] * std::cos(beta), w[kV] * std::sin(beta), w[kTheta], o.altitude_m).value;
-    lm(w.data(), out.data());
-    LateralRoutePoint pt;
-    pt.t = tau * ps.duration;
-    pt.x = w[kX];
-    pt.y = w[kY];
-    pt.airspeed = w[kV];
-    pt.heading = w[kPsi];
-    pt.ground_speed = std::hypot(out[0], out[1]);
-    pt.pitch = w[kTheta];
-    pt.bank = w[kPhi];
-    pt.thrust = thrust;
-    pt.power = out[kStates + 1];
-    pt.no_fly_clearance = noFlyClearance_m(Eigen::Vector2d(pt.x, pt.y), circles, polygons);
-    res.min_no_fly_clearance_m = std::min(res.min_no_fly_clearance_m, pt.no_fly_clearance);
-    if (!res.samples.empty())
-    {
-      const LateralRoutePoint& prev = res.samples.back();
-      pt.energy = prev.energy + 0.5 * (prev.power + pt.power) * (pt.t - prev.t);
-      res.length_m += std::hypot(pt.x - prev.x, pt.y - prev.y);
-    }
-    res.samples.push_back(pt);
+    intervals *= 2;
+    const double earlier_s = res.solve_time_s;
+    const int earlier_iterations = res.iterations;
+    res = solveOn(intervals);
+    res.solve_time_s += earlier_s;
+    res.iterations += earlier_iterations;
   }
   return res;
 }

@@ -5,10 +5,19 @@
 #include <uam_trajopt/lateral_ocp.h>
 #include <uam_vehicle_models/vehicle.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include <sys/wait.h>
 
 namespace
 {
@@ -198,5 +207,128 @@ TEST(LateralRoute, BadInputsAreRejectedNamingTheField)
   o = LateralRouteOptions();
   o.altitude_m = 1e6;
   expectInvalid([&] { planLateralRoute(ehang(), kFrom, kTo, {}, {}, {}, o); }, "altitude_m");
+}
+
+// The airspace file of the examples loads (a circle and a convex polygon); malformed files are refused naming the
+// file, the zone and the key.
+TEST(NoFlyFile, ExampleLoadsAndBadFilesAreRejected)
+{
+  const std::string example = um::defaultConfigDir() + "/airspace/no_fly_downtown.yaml";
+  const NoFlyZones zones = loadNoFlyZones(example);
+  ASSERT_EQ(zones.circles.size(), 1u);
+  ASSERT_EQ(zones.polygons.size(), 1u);
+  EXPECT_EQ(zones.circles[0].name, "stadium");
+  EXPECT_DOUBLE_EQ(zones.circles[0].radius_m, 1500.0);
+  EXPECT_EQ(zones.polygons[0].vertices_m.size(), 4u);
+  const auto bad = [](const std::string& text, const std::string& needle) {
+    const std::string path = ::testing::TempDir() + "/no_fly_bad.yaml";
+    std::ofstream(path) << text;
+    expectInvalid([&] { loadNoFlyZones(path); }, needle);
+  };
+  bad("no_fly:\n  - name: a\n    circle: {center_m: [0, 0]}\n", "radius_m");
+  bad("no_fly:\n  - name: a\n    circle: {center_m: [0, 0], radius_m: .nan}\n", "not finite");
+  bad("no_fly:\n  - name: a\n    circel: {center_m: [0, 0], radius_m: 5}\n", "circel");
+  bad("no_fly:\n  - name: arrow\n    polygon_m: [[0, 0], [2, 0], [1, 0.5], [2, 1], [0, 1]]\n", "convex");
+  bad("zones: []\n", "no_fly");
+  expectInvalid([] { loadNoFlyZones("/nonexistent/no_fly.yaml"); }, "/nonexistent/no_fly.yaml");
+}
+
+// A wind field of uam_vehicle_models as the route's horizontal field; the straight route in it is the closed form
+// of a steady cruise: duration D / (V + w_along) with the crab, energy P_trim(V) times that.
+TEST(StraightRoute, IsTheSteadyCruiseOfTheWindTriangle)
+{
+  um::PowerLawWindParams westerly;
+  westerly.speed_mps = 10.0;
+  westerly.from_deg = 270.0;  // blowing east: a tailwind eastbound
+  const HorizontalWindField tail = horizontalWindAt(std::make_shared<um::PowerLawWind>(westerly), 500.0);
+  const HorizontalWindSample s = tail(1234.0, -567.0);
+  EXPECT_NEAR(s.velocity_mps.x(), 10.0, 1e-9);
+  EXPECT_NEAR(s.velocity_mps.y(), 0.0, 1e-9);
+  EXPECT_NEAR(s.jacobian.norm(), 0.0, 1e-9);
+  LateralRouteOptions o;
+  o.initial_speed_mps = 20.0;
+  const LateralRouteResult r = straightLateralRoute(ehang(), kFrom, kTo, tail, {}, {}, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const double p_trim = ehang().levelTrim(20.0, 500.0).power_W;
+  EXPECT_NEAR(r.duration_s, 10000.0 / 30.0, 1e-9);
+  EXPECT_NEAR(r.energy_J, p_trim * 10000.0 / 30.0, 1e-6 * r.energy_J);
+  // 5 m/s from the north: ground speed sqrt(20^2 - 5^2), heading asin(5 / 20) north of the track
+  const LateralRouteResult cross = straightLateralRoute(ehang(), kFrom, kTo, uniformHorizontalWind(0.0, -5.0), {}, {}, o);
+  ASSERT_TRUE(cross.ok()) << cross.message;
+  EXPECT_NEAR(cross.duration_s, 10000.0 / std::sqrt(375.0), 1e-9);
+  EXPECT_NEAR(cross.samples.front().heading, std::asin(0.25), 1e-12);
+  // a crosswind above the airspeed cannot be flown on the line
+  EXPECT_FALSE(straightLateralRoute(ehang(), kFrom, kTo, uniformHorizontalWind(0.0, -25.0), {}, {}, o).ok());
+}
+
+struct CliRun
+{
+  int exit_code = -1;
+  std::string out;
+};
+
+CliRun runRoute(const std::string& args)
+{
+  CliRun r;
+  const std::string command = std::string(UAM_ROUTE_EXE) + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe)
+    return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe))
+    r.out += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string lastLine(const std::string& text)
+{
+  std::istringstream in(text);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty())
+      last = line;
+  return last;
+}
+
+// uam_route: the 20 km eastern approach around the example's stadium and hospital (clearance >= 0 at every
+// sample), its CSV, the same line flown straight through them (reported, exit 1), and bad input (exit 2).
+TEST(RouteCli, PlansAroundTheZonesWritesTheCsvAndRejectsBadInput)
+{
+  const std::string zones = um::defaultConfigDir() + "/airspace/no_fly_downtown.yaml";
+  const std::string csv = ::testing::TempDir() + "/route.csv";
+  const CliRun ocp = runRoute("--vehicle ehang184 --from 20000,0 --no-fly " + zones + " --output " + csv);
+  ASSERT_EQ(ocp.exit_code, 0) << ocp.out;
+  const nlohmann::json j = nlohmann::json::parse(lastLine(ocp.out));
+  EXPECT_EQ(j.at("status"), "OPTIMAL");
+  EXPECT_GE(j.at("min_no_fly_clearance_m").get<double>(), 0.0);
+  EXPECT_GT(j.at("length_m").get<double>(), 20000.0);
+  for (const char* key : {"energy_J", "time_s", "solve_time_s"})
+    EXPECT_GT(j.at(key).get<double>(), 0.0) << key;
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,x,y,h,v_air,heading,power");
+
+  const CliRun straight = runRoute("--vehicle ehang184 --from 20000,0 --planner straight --no-fly " + zones);
+  EXPECT_EQ(straight.exit_code, 1);
+  const nlohmann::json js = nlohmann::json::parse(lastLine(straight.out));
+  EXPECT_EQ(js.at("status"), "NO_FLY_VIOLATION");
+  EXPECT_LT(js.at("min_no_fly_clearance_m").get<double>(), 0.0);
+
+  // a 10 m/s westerly: westbound into it costs more than calm air, eastbound with it less
+  const double calm = nlohmann::json::parse(lastLine(runRoute("--vehicle ehang184 --from 20000,0").out)).at("energy_J");
+  const double head = nlohmann::json::parse(lastLine(runRoute("--vehicle ehang184 --from 20000,0 --wind-uniform 10,270").out))
+                          .at("energy_J");
+  const double tail = nlohmann::json::parse(lastLine(runRoute("--vehicle ehang184 --from -20000,0 --wind-uniform 10,270").out))
+                          .at("energy_J");
+  EXPECT_GT(head, calm);
+  EXPECT_LT(tail, calm);
+
+  EXPECT_EQ(runRoute("--vehicle ehang184 --from 20000").exit_code, 2);
+  EXPECT_EQ(runRoute("--vehicle vahana --from 20000,0").exit_code, 2);
+  EXPECT_EQ(runRoute("--vehicle ehang184 --from 20000,0 --wind /nonexistent.yaml").exit_code, 2);
+  EXPECT_EQ(runRoute("--vehicle ehang184 --from 0,0").exit_code, 2);  // the start is the vertiport itself
 }
 }  // namespace

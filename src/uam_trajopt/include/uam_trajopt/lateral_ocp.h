@@ -22,6 +22,7 @@
 
 #include <uam_trajopt/ocp.h>
 #include <uam_vehicle_models/multirotor.h>
+#include <uam_vehicle_models/wind.h>
 
 #include <Eigen/Core>
 
@@ -54,6 +55,12 @@ HorizontalWindField uniformHorizontalWind(double east_mps, double north_mps);
 HorizontalWindField linearHorizontalWind(const Eigen::Vector2d& p0_m, const Eigen::Vector2d& w0_mps,
                                          const Eigen::Matrix2d& jacobian_per_s);
 
+/// The horizontal part of @p field at altitude @p altitude_m and time @p t_s, as the route OCP's steady field:
+/// the Jacobian and Hessians by central differences with step @p step_m [m] (exact for the trilinear cells of a
+/// gridded field away from cell faces, and for uniform and sheared fields).
+HorizontalWindField horizontalWindAt(std::shared_ptr<const uam_vehicle_models::WindField> field, double altitude_m,
+                                     double t_s = 0.0, double step_m = 10.0);
+
 /// A circular no-fly zone [m].
 struct NoFlyCircle
 {
@@ -67,6 +74,19 @@ struct NoFlyPolygon
   std::string name;
   std::vector<Eigen::Vector2d> vertices_m;
 };
+
+/// The no-fly zones of an airspace file.
+struct NoFlyZones
+{
+  std::vector<NoFlyCircle> circles;
+  std::vector<NoFlyPolygon> polygons;
+};
+
+/// Reads an airspace YAML file: `no_fly:` a list of zones, each `name:` and either `circle: {center_m: [x, y],
+/// radius_m: r}` or `polygon_m: [[x, y], ...]` (convex, ENU metres in the vertiport frame).
+/// @throws std::invalid_argument naming the file, the zone and the key (unknown key, missing value, non-finite
+/// number, non-convex polygon).
+NoFlyZones loadNoFlyZones(const std::string& path);
 
 /// Options of a lateral route solve. Every number is validated by planLateralRoute().
 struct LateralRouteOptions
@@ -129,6 +149,17 @@ LateralRouteResult planLateralRoute(const uam_vehicle_models::MultirotorModel& m
                                     const Eigen::Vector2d& to_m, const HorizontalWindField& wind,
                                     const std::vector<NoFlyCircle>& circles, const std::vector<NoFlyPolygon>& polygons,
                                     const LateralRouteOptions& options = LateralRouteOptions());
+
+/// The straight route for comparison: the direct line flown at constant airspeed `options.initial_speed_mps`
+/// (default: the calm-air best speed), level, crabbed into the crosswind so the track stays on the line; ground
+/// speed W_along + sqrt(V^2 - W_cross^2), power the level trim at V (docs/lateral_route.md). It ignores no-fly zones
+/// (their clearance is reported). Status Optimal when the line can be flown, Failed (with the reason) when the
+/// crosswind exceeds the airspeed or the ground speed falls below 0.5 m/s.
+LateralRouteResult straightLateralRoute(const uam_vehicle_models::MultirotorModel& model, const Eigen::Vector2d& from_m,
+                                        const Eigen::Vector2d& to_m, const HorizontalWindField& wind,
+                                        const std::vector<NoFlyCircle>& circles,
+                                        const std::vector<NoFlyPolygon>& polygons,
+                                        const LateralRouteOptions& options = LateralRouteOptions());
 
 /// Distance of point p [m] outside the zones (negative inside); +inf when there are none.
 double noFlyClearance_m(const Eigen::Vector2d& p_m, const std::vector<NoFlyCircle>& circles,
