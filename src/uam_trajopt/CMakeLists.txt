@@ -55,6 +55,7 @@ add_library(uam_trajopt_core
   src/worker_pool.cpp
   src/arrival_assessment.cpp
   src/lateral_ocp.cpp
+  src/route_mdp.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -100,7 +101,7 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_assessment_test)
     target_link_libraries(${PROJECT_NAME}_assessment_test uam_trajopt_core gtest_main)
   endif()
-  catkin_add_gtest(${PROJECT_NAME}_lateral_test test/test_lateral_ocp.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_lateral_test test/test_lateral_ocp.cpp test/test_route_mdp.cpp)
   if(TARGET ${PROJECT_NAME}_lateral_test)
     target_link_libraries(${PROJECT_NAME}_lateral_test uam_trajopt_core gtest_main)
     target_compile_definitions(${PROJECT_NAME}_lateral_test PRIVATE UAM_ROUTE_EXE="$<TARGET_FILE:uam_route>")

@@ -1,5 +1,5 @@
 // rosrun uam_trajopt uam_route --vehicle NAME --from X,Y [--to X,Y] [--altitude M]
-//   [--wind FILE | --wind-uniform SPEED,FROM_DEG] [--planner ocp|straight] [--no-fly FILE]
+//   [--wind FILE | --wind-uniform SPEED,FROM_DEG] [--planner ocp|mdp|straight] [--no-fly FILE]
 //   [--duration S] [--speed V] [--output OUT.csv] [--config-dir DIR]
 // Minimum-energy lateral route of a multirotor in wind (docs/lateral_route.md). Positions are ENU metres in the
 // vertiport frame (x east, y north); SPEED,FROM_DEG is meteorological (the direction the wind blows FROM,
@@ -9,6 +9,7 @@
 // is planned (and, for the straight planner, outside every zone), 1 when not, 2 on bad input (one line on
 // stderr).
 #include <uam_trajopt/lateral_ocp.h>
+#include <uam_trajopt/route_mdp.h>
 
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/json_util.h>
@@ -79,8 +80,9 @@ int main(int argc, char** argv)
   app.add_option("--wind-uniform", wind_uniform, "uniform wind SPEED,FROM_DEG [m/s, deg clockwise from north]")
       ->check(pairWithin(360.0, "SPEED,FROM_DEG"))
       ->excludes(wind_opt);
-  app.add_option("--planner", planner, "ocp (minimum energy, avoids no-fly zones) | straight (the direct line)")
-      ->check(CLI::IsMember({ "ocp", "straight" }))
+  app.add_option("--planner", planner, "ocp (minimum energy, avoids no-fly zones) | mdp (decision-step planner, "
+                                       "Taye & Wei) | straight (the direct line)")
+      ->check(CLI::IsMember({ "ocp", "mdp", "straight" }))
       ->capture_default_str();
   app.add_option("--no-fly", no_fly_file, "airspace YAML with a no_fly list (config/airspace/*.yaml)");
   app.add_option("--duration", duration_s, "fixed flight time [s] (0: free)")->check(cli::finiteRange(0.0, 86400.0, "s"));
@@ -131,10 +133,23 @@ int main(int argc, char** argv)
     if (!no_fly_file.empty())
       zones = uam_trajopt::loadNoFlyZones(no_fly_file);
 
-    const uam_trajopt::LateralRouteResult r =
-        planner == "straight" ?
-            uam_trajopt::straightLateralRoute(model, from, to, wind, zones.circles, zones.polygons, options) :
-            uam_trajopt::planLateralRoute(model, from, to, wind, zones.circles, zones.polygons, options);
+    uam_trajopt::LateralRouteResult r;
+    if (planner == "straight")
+      r = uam_trajopt::straightLateralRoute(model, from, to, wind, zones.circles, zones.polygons, options);
+    else if (planner == "ocp")
+      r = uam_trajopt::planLateralRoute(model, from, to, wind, zones.circles, zones.polygons, options);
+    else
+    {
+      const uam_trajopt::MdpRoute m = uam_trajopt::planMdpRoute(model, from, to, wind, zones, {}, options);
+      r.status = m.reached ? uam_trajopt::SolveStatus::Optimal : uam_trajopt::SolveStatus::Failed;
+      r.message = m.reached ? "reached the fix" : m.message;
+      r.energy_J = m.energy_J;
+      r.duration_s = m.duration_s;
+      r.length_m = m.length_m;
+      r.min_no_fly_clearance_m = m.min_no_fly_clearance_m;
+      r.solve_time_s = m.planning_time_s;
+      r.samples = m.samples;
+    }
 
     std::printf("%s route %s: %.3f MJ, %.0f m, %.1f s\n", planner.c_str(), uam_trajopt::toString(r.status),
                 r.energy_J * 1e-6, r.length_m, r.duration_s);
@@ -152,8 +167,8 @@ int main(int argc, char** argv)
     const bool clear = !(r.min_no_fly_clearance_m < 0.0);
     json::Object o;
     o["status"] = !r.ok() ? uam_trajopt::toString(r.status) : (clear ? "OPTIMAL" : "NO_FLY_VIOLATION");
-    if (r.ok() && planner == "straight" && clear)
-      o["status"] = "FEASIBLE";  // the direct line, not an optimum
+    if (r.ok() && planner != "ocp" && clear)
+      o["status"] = "FEASIBLE";  // a planned route, not an optimum
     o["message"] = r.message;
     o["planner"] = planner;
     o["energy_J"] = json::number(r.energy_J);
