@@ -1,5 +1,5 @@
 # DJI Phantom 4: plain quadrotor, validation vehicle (docs/vehicle_models.md). Every key is required except
-# abs_smoothing_mps. Values marked "assumed" are not in the cited publications.
+# abs_smoothing_mps and mission_cruise_altitude_m. Values marked "assumed" are not in the cited publications.
 name: phantom4
 type: multirotor
 vehicle_class: wingless
@@ -32,6 +32,7 @@ thrust_rate_max_g_per_s: 5.0 # |dT/dt| bound [weights per second], assumed
 default_distance_m: 12000.0   # assumed (the Phantom mission is range-free, 1200 s: docs/vehicle_models.md)
 default_cruise_altitude_m: 5.0
 default_final_altitude_m: 5.0
+mission_cruise_altitude_m: 100.0 # cruise altitude of the validation mission, assumed (docs/vehicle_models.md)
 sea_level_density: false      # ISA (5 m: 1.2244 kg/m^3)
 abs_smoothing_mps: 0.01
 # Battery pack (docs/vehicle_models.md "Battery"): 4S 5870 mAh LiPo; resistance and uncertainties assumed; reserve and

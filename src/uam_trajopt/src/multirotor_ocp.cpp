@@ -773,46 +773,55 @@ FlightOcp buildMinimumEnergyVerticalDescent(std::shared_ptr<const um::Multirotor
   return f;
 }
 
-constexpr double kMissionTransientMax_s = 30.0;
-
-FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> model, double altitude_m,
-                                    double end_speed_mps, double cruise_speed_mps, double duration_s,
+FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> model, const ConstantSpeedMission& m,
                                     const MeshSizes& mesh)
 {
   const um::MultirotorParams& p = model->params();
-  const double accel_guess = std::max(2.0, cruise_speed_mps / 2.0);  // ~2 m/s^2
-  const double x_max = std::max(1000.0, 2.0 * p.vmo_mps * duration_s);
-  const Eigen::Vector4d start(0.0, altitude_m, end_speed_mps, 0.0);
-  const double x1 = 0.5 * cruise_speed_mps * accel_guess;
-  const double t_cruise = std::max(1.0, duration_s - 2.0 * accel_guess);
-  const double x2 = x1 + cruise_speed_mps * t_cruise;
+  const double h0 = m.end_altitude_m, hc = m.cruise_altitude_m, v0 = m.end_speed_mps, vc = m.cruise_speed_mps;
+  if (!(hc >= h0 && hc <= p.altitude_max_m))
+    throw std::invalid_argument("mission cruise altitude " + std::to_string(hc) + " m outside [end altitude " +
+                                std::to_string(h0) + " m, altitude_max_m " + std::to_string(p.altitude_max_m) + " m]");
+  const double climb_m = hc - h0;
+  const bool level = climb_m <= 0.0;
+  const double accel_guess = std::max(2.0, vc / 2.0);  // ~2 m/s^2
+  const double x_max = std::max(1000.0, 2.0 * p.vmo_mps * m.duration_s);
+  // fastest vertical parts of the climb and the descent, and guesses at half those rates
+  const double climb_min_s = climb_m / p.climb_rate_max_mps, descent_min_s = climb_m / p.descent_rate_max_mps;
+  const double climb_guess = std::max(accel_guess, 2.0 * climb_min_s);
+  const double descent_guess = std::max(accel_guess, 2.0 * descent_min_s);
+  const double x1 = 0.5 * vc * climb_guess;
+  const double t_cruise = std::max(1.0, m.duration_s - climb_guess - descent_guess);
+  const double x2 = x1 + vc * t_cruise;
+  const Eigen::Vector4d start(0.0, h0, v0, 0.0);
   std::vector<MultirotorPhaseBuild> b(3);
-  b[0].shape = MultirotorSegment::LevelFree;
+  b[0].kind = level ? FlightPhase::Cruise : FlightPhase::Transition;
+  b[0].shape = level ? MultirotorSegment::LevelFree : MultirotorSegment::Free;
   b[0].guess_start = start;
-  b[0].guess_end = Eigen::Vector4d(x1, altitude_m, cruise_speed_mps, 0.0);
-  b[0].guess_duration = accel_guess;
+  b[0].guess_end = Eigen::Vector4d(x1, hc, vc, 0.0);
+  b[0].guess_duration = climb_guess;
+  b[0].duration_lower = std::max(0.1, climb_min_s);
+  b[0].duration_upper = std::min(m.duration_s, kMissionTransientMax_s + climb_min_s);
   b[1].shape = MultirotorSegment::LevelFixed;
-  b[1].speed_mps = cruise_speed_mps;
+  b[1].speed_mps = vc;
+  b[1].altitude_m = hc;
   b[1].guess_start = b[0].guess_end;
-  b[1].guess_end = Eigen::Vector4d(x2, altitude_m, cruise_speed_mps, 0.0);
+  b[1].guess_end = Eigen::Vector4d(x2, hc, vc, 0.0);
   b[1].guess_duration = t_cruise;
-  b[2].shape = MultirotorSegment::LevelFree;
+  b[1].duration_lower = 0.1;
+  b[1].duration_upper = m.duration_s;
+  b[2].kind = level ? FlightPhase::Cruise : FlightPhase::Descent;
+  b[2].shape = b[0].shape;
   b[2].guess_start = b[1].guess_end;
-  b[2].guess_end = Eigen::Vector4d(x2 + x1, altitude_m, end_speed_mps, 0.0);
-  b[2].guess_duration = accel_guess;
-  for (auto& ph : b)
-  {
-    ph.altitude_m = altitude_m;
-    ph.duration_lower = 0.1;
-    ph.duration_upper = duration_s;
-  }
-  // speeding up and slowing down are short transients of the constant-speed mission
-  b[0].duration_upper = b[2].duration_upper = std::min(duration_s, kMissionTransientMax_s);
-  const Eigen::Vector4d end(0.0, altitude_m, end_speed_mps, 0.0);
-  FlightOcp f = assemble(model, b, start, end, true, OcpObjective::Energy, duration_s, x_max,
+  b[2].guess_end = Eigen::Vector4d(x2 + 0.5 * vc * descent_guess, h0, v0, 0.0);
+  b[2].guess_duration = descent_guess;
+  b[2].duration_lower = std::max(0.1, descent_min_s);
+  b[2].duration_upper = std::min(m.duration_s, kMissionTransientMax_s + descent_min_s);
+  b[0].altitude_m = b[2].altitude_m = h0;
+  const Eigen::Vector4d end(0.0, h0, v0, 0.0);
+  FlightOcp f = assemble(model, b, start, end, true, OcpObjective::Energy, m.duration_s, x_max,
                          p.pitch_max_deg * M_PI / 180.0, mesh);
   for (int i : {0, 2})
-    f.problem.phases[i].state_upper(reducedOf(f.problem.phases[i]).stateIndex(kVx)) = cruise_speed_mps;  // no faster than the cruise
+    f.problem.phases[i].state_upper(reducedOf(f.problem.phases[i]).stateIndex(kVx)) = vc;  // no faster than the cruise
   return f;
 }
 

@@ -57,6 +57,7 @@ std::string validateRequest(const TrajectoryRequest& r, const PlannerOptions& o)
                                                    {"final_altitude", r.final_altitude_m},
                                                    {"time_to_arrival", r.time_to_arrival_s},
                                                    {"cruise_speed", r.cruise_speed_mps},
+                                                   {"mission_cruise_altitude", r.mission_cruise_altitude_m},
                                                    {"start_time", r.start_time_s}};
   for (const auto& f : fields)
   {

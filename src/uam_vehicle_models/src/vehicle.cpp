@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -203,6 +204,9 @@ const std::vector<FieldSpec<ResistanceCellParams>>& resistanceCellFields() {
   return fields;
 }
 
+// Optional multirotor key: VehicleConfig::mission_cruise_altitude_m.
+const char* const kMissionCruiseAltitudeKey = "mission_cruise_altitude_m";
+
 // Keys every vehicle file has besides the parameters; "description" is free text.
 const std::set<std::string> kHeaderKeys = {"name", "type", "vehicle_class", "description"};
 
@@ -271,11 +275,32 @@ Params parseTypeParams(const YAML::Node& node, const VehicleConfig& config, Vehi
   addKeys(known, packFields());
   addKeys(known, packFeasibilityFields());
   known.insert(kPackCellModelKey);
+  known.insert(kMissionCruiseAltitudeKey);
   addKeys(known, fields);
   rejectUnknownKeys(node, known, config.source, config.type);
   const Params params = parseParams(node, fields, config.source);
   validate(params);
   return params;
+}
+
+/// VehicleConfig::mission_cruise_altitude_m of a parsed multirotor config: a finite number above the mission's end
+/// altitude default_cruise_altitude_m and at most altitude_max_m.
+double parseMissionCruiseAltitude(const YAML::Node& value, const VehicleConfig& config) {
+  const std::string key = kMissionCruiseAltitudeKey;
+  if (!config.isMultirotor()) fail(config.source, "parameter '" + key + "' is for multirotors only");
+  double altitude_m = std::numeric_limits<double>::quiet_NaN();
+  try {
+    altitude_m = value.as<double>();
+  } catch (const YAML::Exception&) {
+  }
+  if (!std::isfinite(altitude_m))
+    fail(config.source, "parameter '" + key + "' must be a finite number (got '" + scalarText(value) + "')");
+  const MultirotorParams& p = std::get<MultirotorParams>(config.params);
+  if (!(altitude_m > p.default_cruise_altitude_m && altitude_m <= p.altitude_max_m))
+    fail(config.source, "non-physical parameter: " + key + " " + std::to_string(altitude_m) +
+                            " m must be above default_cruise_altitude_m (" + std::to_string(p.default_cruise_altitude_m) +
+                            " m) and at most altitude_max_m (" + std::to_string(p.altitude_max_m) + " m)");
+  return altitude_m;
 }
 
 template <class Params>
@@ -410,6 +435,8 @@ VehicleConfig vehicleConfigFromYaml(const YAML::Node& node, const std::string& s
     } else {
       fail(source, "type must be 'multirotor' or 'tiltwing' (got '" + config.type + "')");
     }
+    if (const YAML::Node altitude = node[kMissionCruiseAltitudeKey])
+      config.mission_cruise_altitude_m = parseMissionCruiseAltitude(altitude, config);
     bool has_battery = false;
     for (const auto& field : batteryFields()) has_battery = has_battery || node[field.key];
     if (has_battery) {

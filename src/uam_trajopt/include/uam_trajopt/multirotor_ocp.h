@@ -271,11 +271,28 @@ FlightOcp buildMinimumEnergyVerticalDescent(std::shared_ptr<const uam_vehicle_mo
                                             const MultirotorMission& mission, double duration_lower_s,
                                             double duration_upper_s, const MeshSizes& mesh);
 
-/// DJI Phantom mission (docs/vehicle_models.md): fixed total duration, h0 -> h0, 0.1 m/s at both ends,
-/// range free, constant cruise ground speed: accelerate, cruise at `cruise_speed_mps`, decelerate
-/// (the two transients last at most 30 s each and never exceed the cruise speed).
+/// Geometry of the DJI Phantom validation mission (docs/vehicle_models.md).
+struct ConstantSpeedMission
+{
+  double end_altitude_m = 5.0;     ///< altitude at the start and at the end [m]
+  double cruise_altitude_m = 5.0;  ///< level-cruise altitude [m]; equal to end_altitude_m: a level mission
+  double end_speed_mps = 0.1;      ///< ground speed at the start and at the end [m/s]
+  double cruise_speed_mps = 10.0;  ///< constant cruise ground speed [m/s]
+  double duration_s = 1200.0;      ///< fixed total duration [s]
+};
+
+/// Longest part of a mission transient beyond its fastest vertical climb or descent [s]: a level transient lasts at
+/// most this long, a climb at most this plus its altitude change over the climb-rate bound, a descent this plus
+/// its altitude change over the descent-rate bound.
+constexpr double kMissionTransientMax_s = 30.0;
+
+/// DJI Phantom mission (docs/vehicle_models.md): fixed total duration, 0.1 m/s at both ends, range free, one
+/// constant cruise ground speed. Above the end altitude: climb (free path and speed), level cruise at
+/// `cruise_speed_mps` at the cruise altitude, descent (free path and speed, the descending-flow VRS bound), the
+/// climb reported as the transition phase. At the end altitude: accelerate, cruise, decelerate, all level. The
+/// transients last at most kMissionTransientMax_s beyond their fastest vertical part and never exceed the cruise
+/// speed. @throws std::invalid_argument for a cruise altitude below the end altitude or above altitude_max_m.
 FlightOcp buildConstantSpeedMission(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
-                                    double altitude_m, double end_speed_mps, double cruise_speed_mps,
-                                    double duration_s, const MeshSizes& mesh);
+                                    const ConstantSpeedMission& mission, const MeshSizes& mesh);
 
 }  // namespace uam_trajopt

@@ -53,8 +53,11 @@ struct TrajectoryRequest
   double cruise_speed_mps = 0.0;    ///< constant cruise speed [m/s]; 0 = nominal
   /// Multirotor validation mission of docs/vehicle_models.md instead of an arrival: time_to_arrival is the
   /// fixed mission duration, altitude initial_altitude -> same, 0.1 m/s at both ends, range
-  /// free, level cruise at cruise_speed in between.
+  /// free, climb, level cruise at cruise_speed at mission_cruise_altitude_m, descent.
   bool fixed_duration_mission = false;
+  /// Cruise altitude of the fixed-duration mission [m]; 0 = the vehicle's mission_cruise_altitude_m (without
+  /// it: level at initial_altitude); equal to the mission's end altitude: level. No OptimizeTrajectory field.
+  double mission_cruise_altitude_m = 0.0;
   /// Direction from the vertiport to the start point [rad] (placement only; must be finite).
   double approach_bearing_rad = 0.0;
   /// Start time on the caller's clock (ROS time) [s]: start_time_s + time_to_arrival_s must lie

@@ -273,6 +273,9 @@ int main(int argc, char** argv)
       ->check(CLI::IsMember({ "primal-dual", "primal" }));
   app.add_flag("--verbose", verbose, "Ipopt print level 5");
   app.add_flag("--mission", req.fixed_duration_mission, "fixed-duration mission (phantom4)");
+  app.add_option("--mission-cruise-altitude", req.mission_cruise_altitude_m,
+                 "cruise altitude of the --mission [m] (0: the vehicle's)")
+      ->check(cli::finiteRange(0.0, kMaxAltitude_m, "m"));
   app.add_flag("--optimize-speed", optimize_speed, "NLopt search of the best cruise speed (with --mission)");
   app.add_flag("--mesh-check", mesh_check, "re-solve on a twice finer mesh and report the energy change");
   app.add_option("--warm-resolve", warm_resolve_dt, "warm re-solve with the RTA moved by this much [s]")

@@ -43,6 +43,10 @@ struct VehicleConfig {
   std::optional<BatteryParams> battery;
   /// Cell-model battery pack (docs/battery.md) if the file has the pack_* keys (all of them, or none).
   std::optional<PackParams> pack;
+  /// Cruise altitude of the multirotor's fixed-duration validation mission (docs/vehicle_models.md) [m], key
+  /// mission_cruise_altitude_m (optional, multirotors only): above default_cruise_altitude_m (the mission's end
+  /// altitude), at most altitude_max_m. Without it the mission flies level at its end altitude.
+  std::optional<double> mission_cruise_altitude_m;
   std::string source;                ///< file path or rosparam namespace it was loaded from
 
   bool isMultirotor() const { return std::holds_alternative<MultirotorParams>(params); }
@@ -59,7 +63,7 @@ std::string defaultConfigDir();
 
 /// Builds a config from a YAML map with flat keys (name, type, vehicle_class and the parameter keys,
 /// named exactly like the struct fields; battery keys are battery_<BatteryParams field>). Every key is
-/// required except abs_smoothing_mps (documented default), the battery block (all battery_* keys or
+/// required except abs_smoothing_mps (documented default), mission_cruise_altitude_m (multirotor), the battery block (all battery_* keys or
 /// none) and the pack block (pack_cell_model and pack_<PackParams / FeasibilityParams field>: all or
 /// none); unknown keys are rejected (typo protection).
 /// @param source used in error messages (file path or rosparam namespace).
