@@ -284,6 +284,7 @@ namespace
 using namespace uam_trajopt;
 
 // Phantom mission (docs/vehicle_models.md): 1200 s at a constant cruise ground speed; range = speed x cruise time.
+// The level mission (cruise altitude = the 5 m end altitude); climb, cruise, descent: test_phantom_mission.cpp.
 TEST(Phantom, FixedDurationMissionFliesTheCruiseSpeed)
 {
   const TrajectoryPlanner planner{PlannerOptions()};
@@ -291,6 +292,7 @@ TEST(Phantom, FixedDurationMissionFliesTheCruiseSpeed)
   r.vehicle_type = "phantom4";
   r.time_to_arrival_s = 1200.0;
   r.fixed_duration_mission = true;
+  r.mission_cruise_altitude_m = 5.0;
   r.cruise_speed_mps = 6.0;
   const TrajectoryResult res = planner.plan(r);
   ASSERT_EQ(res.status, PlanStatus::Optimal) << res.message;
