@@ -821,7 +821,13 @@ FlightOcp buildConstantSpeedMission(std::shared_ptr<const um::MultirotorModel> m
   FlightOcp f = assemble(model, b, start, end, true, OcpObjective::Energy, m.duration_s, x_max,
                          p.pitch_max_deg * M_PI / 180.0, mesh);
   for (int i : {0, 2})
-    f.problem.phases[i].state_upper(reducedOf(f.problem.phases[i]).stateIndex(kVx)) = vc;  // no faster than the cruise
+  {
+    PhaseSpec& ph = f.problem.phases[i];
+    ph.state_upper(reducedOf(ph).stateIndex(kVx)) = vc;  // no faster than the cruise
+    const int ih = reducedOf(ph).stateIndex(kH);
+    if (ih >= 0)
+      ph.state_lower(ih) = h0;  // no lower than the ends
+  }
   return f;
 }
 

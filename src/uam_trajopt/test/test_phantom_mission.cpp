@@ -106,8 +106,8 @@ TEST(PhantomMission, ClimbsToTheConfiguredAltitudeAndDescendsToTheEndAltitude)
   EXPECT_GE(res.phases[2].duration_s, (cruise_altitude_m - kEndAltitude_m) / 4.0 - 1e-6);
 }
 
-// every sample within the climb rate (6 m/s), descent rate (4 m/s), altitude (121.92 m) and speed (<= the cruise
-// speed) bounds; at the collocation points of the descent the VRS ratio within [vrs_ratio_min, 0]
+// every sample within the climb rate (6 m/s), descent rate (4 m/s), altitude (5 m .. 121.92 m) and speed (<= the
+// cruise speed) bounds; at the collocation points of the descent the VRS ratio within [vrs_ratio_min, 0]
 TEST(PhantomMission, EverySampleWithinTheRateAltitudeSpeedAndVrsBounds)
 {
   const um::MultirotorParams& p = phantom().multirotor();
@@ -123,7 +123,7 @@ TEST(PhantomMission, EverySampleWithinTheRateAltitudeSpeedAndVrsBounds)
       EXPECT_LE(pt.vh, 6.0 + 1e-6) << at;
       EXPECT_GE(pt.vh, -4.0 - 1e-6) << at;
       EXPECT_LE(pt.h, 121.92 + 1e-6) << at;
-      EXPECT_GE(pt.h, 0.0) << at;
+      EXPECT_GE(pt.h, kEndAltitude_m - 1e-6) << at;  // no lower than the ends
       EXPECT_GE(pt.vx, -1e-6) << at;
       EXPECT_LE(pt.vx, c.first + 1e-6) << at;
       EXPECT_LE(pt.power, p.max_power_W + 1e-6) << at;

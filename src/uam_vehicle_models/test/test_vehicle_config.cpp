@@ -58,7 +58,7 @@ TEST_P(VehicleFiles, LoadsAndMatchesTheSpec) {
   const YAML::Node full = vehicleYaml(GetParam());
   for (const auto& entry : full) {
     const std::string key = entry.first.as<std::string>();
-    if (key == "description" || key == "abs_smoothing_mps") continue;  // the optional keys
+    if (key == "description" || key == "abs_smoothing_mps" || key == "mission_cruise_altitude_m") continue;  // optional
     YAML::Node copy = YAML::Clone(full);
     copy.remove(key);
     expectRejected(copy, {"missing required parameter '" + key + "'"});

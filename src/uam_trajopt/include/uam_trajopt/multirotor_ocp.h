@@ -290,8 +290,8 @@ constexpr double kMissionTransientMax_s = 30.0;
 /// constant cruise ground speed. Above the end altitude: climb (free path and speed), level cruise at
 /// `cruise_speed_mps` at the cruise altitude, descent (free path and speed, the descending-flow VRS bound), the
 /// climb reported as the transition phase. At the end altitude: accelerate, cruise, decelerate, all level. The
-/// transients last at most kMissionTransientMax_s beyond their fastest vertical part and never exceed the cruise
-/// speed. @throws std::invalid_argument for a cruise altitude below the end altitude or above altitude_max_m.
+/// transients last at most kMissionTransientMax_s beyond their fastest vertical part, never exceed the cruise speed
+/// and never go below the end altitude. @throws std::invalid_argument for a cruise altitude below the end altitude or above altitude_max_m.
 FlightOcp buildConstantSpeedMission(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
                                     const ConstantSpeedMission& mission, const MeshSizes& mesh);
 
