@@ -654,19 +654,28 @@ void MultirotorConopKit::addVerticalDescent()
   add(d);
 }
 
-void MultirotorConopKit::addPadHover(double altitude_m, double duration_s)
+void MultirotorConopKit::addHover(double x_m, double altitude_m, double duration_s)
 {
-  const double D = mission_.distance_m;
   MultirotorPhaseBuild hv;
   hv.kind = FlightPhase::Hover;
   hv.shape = MultirotorSegment::Hover;
   hv.altitude_m = altitude_m;
-  hv.x_m = D;
+  hv.x_m = x_m;
   hv.duration_lower = 0.0;
   hv.duration_upper = duration_max_s_;
   hv.guess_duration = std::max(0.0, duration_s);
-  hv.guess_start = hv.guess_end = Eigen::Vector4d(D, altitude_m, 0.0, 0.0);
+  hv.guess_start = hv.guess_end = Eigen::Vector4d(x_m, altitude_m, 0.0, 0.0);
   add(hv);
+}
+
+void MultirotorConopKit::addPadHover(double altitude_m, double duration_s)
+{
+  addHover(mission_.distance_m, altitude_m, duration_s);
+}
+
+void MultirotorConopKit::addHold(double x_m, double duration_s)
+{
+  addHover(x_m, mission_.initial_altitude_m, duration_s);
 }
 
 void MultirotorConopKit::addCruiseThenFreeDescent(MultirotorSegment shape)
@@ -680,19 +689,83 @@ void MultirotorConopKit::addFixedTodDescent(double available_s)
 {
   // A descent from a fixed TOD cannot climb (V sin(alpha) <= 0), and the fastest steady glide over
   // the fixed distance (glideSpeed: about 10 m/s for the EHang) absorbs only so much time; the rest
-  // is spent stopped or sinking slowly. So the descent may arrive early and hold over the fix until
-  // the RTA, a hover phase of free duration >= 0: the delay the glide does not absorb is then a phase
-  // duration, not a stop that Ipopt has to move across the descent's mesh (CONOP 2 at 25-30 min:
-  // 200-300 RTA-solve iterations without it, about 20 with). Guess: that glide, then the hover for
-  // the rest of the available seconds (RTA solves only).
+  // is cheapest spent stopped. Where the aircraft stops is not left to the optimizer (in the denser
+  // air low over the pad a hover costs less): the descent keeps moving (a glide of ground speed >=
+  // kGlideSpeedMin_mps, then a flare of at most kFlareMax_s to rest at the fix), and the delay beyond
+  // the fastest descent waits in a hold at cruise altitude just before the TOD, its own phase of free
+  // duration (a stop inside the descent's mesh took 200-300 RTA-solve iterations, the phase about 20).
+  // Decelerating into the hold and re-accelerating to the TOD cost time and energy; a delay up to
+  // kTodHoldMinDelay_s the slower glide absorbs.
   const MultirotorMission& m = mission_;
-  const double d3 = fixedTodDistance_m();
-  const double glide = std::min(
-      available_s,
-      std::max(60.0, d3 / glideSpeed(*model_, m.initial_altitude_m - m.final_altitude_m, d3, m.initial_speed_mps)));
-  addFreeDescent(m.distance_m - d3, m.initial_speed_mps, glide);
-  if (objective_ == OcpObjective::Energy)
-    addPadHover(m.final_altitude_m, available_s - glide);
+  const double d3 = fixedTodDistance_m(), x_tod = m.distance_m - d3, h0 = m.initial_altitude_m;
+  const double V0 = m.initial_speed_mps, t_tr = m.transition_s;
+  const double glide = std::max(60.0, d3 / glideSpeed(*model_, h0 - m.final_altitude_m, d3, V0));
+  const double fastest = m.fastest_tod_descent_s > 0.0 ? m.fastest_tod_descent_s : glide;
+  const bool hold =
+      objective_ == OcpObjective::Energy && !phases_.empty() && available_s > fastest + kTodHoldMinDelay_s;
+  double v_tod = phases_.empty() ? V0 : phases_.back().guess_end(2);
+  if (hold)
+  {
+    const double d_acc = 0.5 * V0 * t_tr, x_hold = x_tod - d_acc;
+    MultirotorPhaseBuild& before = phases_.back();
+    if (before.shape == MultirotorSegment::LevelFixed)
+    {
+      // a level deceleration into the hold, as CONOP 4's above the vertiport
+      const double x_dec = std::max(before.guess_start(0), x_hold - 0.5 * before.speed_mps * t_tr);
+      before.guess_end(0) = x_dec;
+      before.guess_duration = std::max(1.0, (x_dec - before.guess_start(0)) / std::max(1.0, before.speed_mps));
+      add(levelTransition(x_dec, before.speed_mps, x_hold, 0.0, t_tr));
+    }
+    else
+      before.guess_end = Eigen::Vector4d(x_hold, h0, 0.0, 0.0);  // the free-speed cruise decelerates into it
+    addHold(x_hold, available_s - fastest - t_tr);
+    phases_.back().x_lower_m = x_tod - 2.0 * d_acc;  // where exactly, within V0 transition_s of the TOD, is free
+    phases_.back().x_upper_m = x_tod;
+    MultirotorPhaseBuild accel = levelTransition(x_hold, 0.0, x_tod, V0, t_tr);
+    accel.kind = FlightPhase::Cruise;  // the cruise resumes
+    accel.duration_lower = 1.0;
+    accel.duration_upper = duration_max_s_;
+    add(accel);
+    v_tod = V0;
+  }
+  if (!phases_.empty())
+    final_fixes_.push_back({static_cast<int>(phases_.size()) - 1, MultirotorKinematic::AlongTrack, x_tod});
+  const bool rta = objective_ == OcpObjective::Energy;
+  const double descent_s = rta ? (hold ? fastest : available_s) : std::min(available_s, glide);
+  // the glide ends just before the fix at the speed floor, the flare stops there
+  const double hf = m.final_altitude_m, D = m.distance_m;
+  const double flare_s = 0.5 * kFlareMax_s, x_flare = D - 0.5 * kGlideSpeedMin_mps * flare_s;
+  MultirotorPhaseBuild g;
+  g.kind = FlightPhase::Descent;
+  g.shape = MultirotorSegment::Free;
+  g.speed_min_mps = kGlideSpeedMin_mps;
+  g.duration_upper = duration_max_s_;
+  g.guess_duration = std::max(1.0, descent_s - flare_s);
+  g.guess_start = Eigen::Vector4d(x_tod, h0, std::max(kGlideSpeedMin_mps, v_tod), 0.0);
+  g.guess_end = Eigen::Vector4d(x_flare, hf, kGlideSpeedMin_mps, 0.0);
+  add(g);
+  MultirotorPhaseBuild flare = g;
+  flare.speed_min_mps = 0.0;
+  flare.duration_lower = 1.0;
+  flare.duration_upper = kFlareMax_s;
+  flare.guess_duration = flare_s;
+  flare.guess_start = g.guess_end;
+  flare.guess_end = Eigen::Vector4d(D, hf, 0.0, 0.0);
+  add(flare);
+}
+
+MultirotorPhaseBuild MultirotorConopKit::levelTransition(double x_start_m, double v_start_mps, double x_end_m,
+                                                         double v_end_mps, double duration_s) const
+{
+  const double h0 = mission_.initial_altitude_m;
+  MultirotorPhaseBuild tr;
+  tr.kind = FlightPhase::Transition;
+  tr.shape = MultirotorSegment::LevelFree;
+  tr.altitude_m = h0;
+  tr.duration_lower = tr.duration_upper = tr.guess_duration = duration_s;
+  tr.guess_start = Eigen::Vector4d(x_start_m, h0, v_start_mps, 0.0);
+  tr.guess_end = Eigen::Vector4d(x_end_m, h0, v_end_mps, 0.0);
+  return tr;
 }
 
 FlightOcp MultirotorConopKit::assemble() const
@@ -705,8 +778,23 @@ FlightOcp MultirotorConopKit::assemble() const
     phase.speed_max_mps = std::max(std::min(p.ground_speed_max_mps, p.vmo_mps), m.initial_speed_mps);
   const Eigen::Vector4d start(0.0, m.initial_altitude_m, m.initial_speed_mps, 0.0),
       end(m.distance_m, m.final_altitude_m, 0.0, 0.0);
-  return uam_trajopt::assemble(model_, builds, start, end, false, objective_, time_to_arrival_s_, m.distance_m,
-                               m.pitch_max_rad, mesh_);
+  FlightOcp f = uam_trajopt::assemble(model_, builds, start, end, false, objective_, time_to_arrival_s_, m.distance_m,
+                                      m.pitch_max_rad, mesh_);
+  for (const FinalFix& fx : final_fixes_)
+    fixFinal(f, fx.phase, fx.quantity, fx.value);
+  for (size_t i = 0; i < builds.size(); ++i)
+  {
+    PhaseSpec& ph = f.problem.phases[i];
+    const int ix = reducedOf(ph).stateIndex(kX), ivx = reducedOf(ph).stateIndex(kVx);
+    if (builds[i].speed_min_mps > 0.0 && ivx >= 0)
+      ph.state_lower(ivx) = std::max(ph.state_lower(ivx), builds[i].speed_min_mps);
+    if (builds[i].x_upper_m > builds[i].x_lower_m && ix >= 0)
+    {
+      ph.state_lower(ix) = std::max(ph.state_lower(ix), builds[i].x_lower_m);
+      ph.state_upper(ix) = std::min(ph.state_upper(ix), builds[i].x_upper_m);
+    }
+  }
+  return f;
 }
 
 void MultirotorConopKit::fixFinal(FlightOcp& ocp, int phase, MultirotorKinematic q, double value)
@@ -734,7 +822,7 @@ FlightOcp buildFixedTodDescent(std::shared_ptr<const um::MultirotorModel> model,
   MultirotorMission descent = m;  // the same geometry from the TOD on
   descent.distance_m = std::min(m.fixedTodDistance(), m.distance_m);
   MultirotorConopKit kit(std::move(model), descent, objective, duration_s, mesh);
-  kit.addFixedTodDescent(duration_s > 0.0 ? duration_s : 3600.0);  // min time: the guess is the steady glide
+  kit.addFixedTodDescent(duration_s > 0.0 ? duration_s : 3600.0);  // alone: no hold; min time: the glide guess
   return kit.assemble();
 }
 

@@ -207,28 +207,32 @@ TEST(Planner, MeshRefinementBringsTheReintegrationWithinTheSpecTolerance)
 }
 
 // CONOP 2 (fixed TOD): the descent cannot climb and its fastest steady glide over the 9445 m takes
-// about 950 s, so a later RTA hovers the rest over the fix. That hover is its own phase: at 25 and
-// 30 min the glide is the same (within 1 s and 0.1 % of its energy) and the hover 300 s longer.
-// The fix altitude check is the descent's own re-integrated end (the hover holds the altitude
-// constant and so cannot show an error).
-TEST(Planner, FixedTodDescentHoversTheRemainingDelayOverTheFix)
+// about 940 s, so a later RTA holds the rest at cruise altitude before the TOD (docs/conops.md "Where the
+// delay waits"), not over the fix. That hold is its own phase: at 25 and 30 min the glide is the same
+// (within 1 s and 0.1 % of its energy) and the hold 300 s longer. The fix altitude check is the
+// descent's own re-integrated end (its flare, the last phase).
+TEST(Planner, FixedTodDescentHoldsTheRemainingDelayAtCruiseAltitude)
 {
   const TrajectoryResult early = planner().plan(ehang(2, 1500));
   const TrajectoryResult late = planner().plan(ehang(2, 1800));
   for (const TrajectoryResult* r : {&early, &late})
   {
     ASSERT_EQ(r->status, PlanStatus::Optimal) << r->message;
-    ASSERT_EQ(r->phases.size(), 3u);
-    EXPECT_EQ(r->phases[1].phase, FlightPhase::Descent);
+    ASSERT_EQ(r->phases.size(), 6u);  // cruise, deceleration, hold, resumed cruise, glide, flare
     EXPECT_EQ(r->phases[2].phase, FlightPhase::Hover);
+    EXPECT_EQ(r->phases[4].phase, FlightPhase::Descent);
+    EXPECT_EQ(r->phases[5].phase, FlightPhase::Descent);
+    for (const ProfilePoint& p : r->profile)
+      if (p.phase == FlightPhase::Hover)
+        EXPECT_NEAR(p.h, 500.0, 1e-9) << "t = " << p.t;
     ASSERT_TRUE(r->solution);
-    const double descent_end_h_m = r->solution->phases[1].reintegrated_final_state(1);  // [x, h, ...]
+    const double descent_end_h_m = r->solution->phases[5].reintegrated_final_state(1);  // [x, h, ...]
     EXPECT_NEAR(r->reintegration_error_altitude_m, std::fabs(descent_end_h_m - 5.0), 1e-9);
     EXPECT_GT(r->reintegration_error_altitude_m, 0.0);
     EXPECT_LE(r->reintegration_error_altitude_m, 2.0);
   }
-  EXPECT_NEAR(late.phases[1].duration_s, early.phases[1].duration_s, 1.0);
-  EXPECT_NEAR(late.phases[1].energy_J, early.phases[1].energy_J, 1e-3 * early.phases[1].energy_J);
+  EXPECT_NEAR(late.phases[4].duration_s, early.phases[4].duration_s, 1.0);
+  EXPECT_NEAR(late.phases[4].energy_J, early.phases[4].energy_J, 1e-3 * early.phases[4].energy_J);
   EXPECT_NEAR(late.phases[2].duration_s - early.phases[2].duration_s, 300.0, 1.0);
   EXPECT_GT(early.phases[2].duration_s, 100.0);
 }

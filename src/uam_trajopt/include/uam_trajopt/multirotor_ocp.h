@@ -132,7 +132,7 @@ struct MultirotorMission
   double tod_glide_angle_rad = 3.0 * M_PI / 180.0;
   /// Duration of the vertical descent of CONOPs 3 and 4 [s] (min-energy sub-problem).
   double vertical_descent_s = 0.0;
-  /// Duration of the CONOP 4 deceleration to hover [s].
+  /// Duration of the CONOP 4 deceleration to hover and of the deceleration into the hold of CONOP 2 [s].
   double transition_s = 0.0;
   /// Fastest feasible descent from the 3 deg TOD (at the initial speed) to the fix [s] (minimum-time
   /// sub-problem; CONOP 5's nominal descent time, docs/conops.md "Nominal time and delay"); 0 = not solved.
@@ -170,6 +170,9 @@ struct MultirotorPhaseBuild
   double altitude_m = 0.0;       ///< level / hover altitude [m]
   double x_m = 0.0;              ///< Hover / Vertical along-track position [m]
   double speed_max_mps = 0.0;    ///< V_x bound [m/s]; 0 = the vehicle's max ground speed
+  double speed_min_mps = 0.0;    ///< V_x lower bound [m/s]; 0 = the vehicle's min ground speed
+  /// Along-track bounds of the phase's points [m]; none unless x_upper_m > x_lower_m.
+  double x_lower_m = 0.0, x_upper_m = 0.0;
   double duration_lower = 1.0, duration_upper = 1e4;  ///< [s]
   double guess_duration = 100.0;                      ///< [s]
   /// Guessed [x, h, V_x, V_h] at the start and the end of the phase [m, m, m/s, m/s].
@@ -221,13 +224,31 @@ public:
   void addVerticalDescent();
   /// Hover above the pad at altitude_m for a free duration (>= 0), guessed duration_s.
   void addPadHover(double altitude_m, double duration_s);
+  /// Hold: hover at the initial (cruise) altitude at along-track x_m for a free duration (>= 0), guessed
+  /// duration_s.
+  void addHold(double x_m, double duration_s);
   /// Cruise in `shape` to the fixed top of descent's guessed position, then a free descent
   /// (CONOPs 0 and 1).
   void addCruiseThenFreeDescent(MultirotorSegment shape);
-  /// Descent from the fixed top of descent (its along-track position fixed by the builder), then, for
-  /// RTA solves, a hover over the fix of free duration absorbing what the glide does not; `available_s`
-  /// is the time for both.
+  /// Descent from the fixed top of descent to the fix: a glide (ground speed >= kGlideSpeedMin_mps), then a
+  /// flare to rest at the fix lasting at most kFlareMax_s, so the descent cannot hover. `available_s` is the
+  /// time from the TOD to the fix that a flight without a hold has [s]. An RTA solve whose available time
+  /// exceeds the fastest descent (MultirotorMission::fastest_tod_descent_s, else the steady-glide estimate)
+  /// by more than kTodHoldMinDelay_s first holds at cruise altitude (docs/conops.md "Where the delay
+  /// waits"): the phase before decelerates to a stop (a level cruise at a fixed speed through a level
+  /// deceleration lasting MultirotorMission::transition_s), the hold (addHold, free duration >= 0) waits
+  /// within V0 transition_s before the TOD, and the cruise resumes, a level acceleration (a Cruise phase of
+  /// free duration) to the TOD. Otherwise
+  /// (and for minimum-time solves) the glide starts at the TOD at the speed of the phase before and
+  /// absorbs the delay. Fixes the end of the phase before the glide at the TOD (applied by assemble()).
   void addFixedTodDescent(double available_s);
+  /// Ground-speed floor of the fixed-TOD glide [m/s] (a hover inside the descent is impossible).
+  static constexpr double kGlideSpeedMin_mps = 1.0;
+  /// Longest flare of the fixed-TOD descent [s]: from the glide's speed floor to rest at the fix.
+  static constexpr double kFlareMax_s = 20.0;
+  /// Delay beyond the fastest descent from the fixed TOD above which an RTA solve holds [s]: a smaller one
+  /// the slower glide absorbs for less energy than a stop at cruise altitude costs (docs/conops.md).
+  static constexpr double kTodHoldMinDelay_s = 60.0;
   const std::vector<MultirotorPhaseBuild>& phases() const { return phases_; }
   /// The problem of the phases added so far.
   FlightOcp assemble() const;
@@ -244,6 +265,18 @@ private:
   double time_to_arrival_s_, total_s_, duration_max_s_;
   MeshSizes mesh_;
   std::vector<MultirotorPhaseBuild> phases_;
+  /// End conditions assemble() applies: (phase, kinematic quantity, value).
+  struct FinalFix
+  {
+    int phase;
+    MultirotorKinematic quantity;
+    double value;
+  };
+  std::vector<FinalFix> final_fixes_;
+  void addHover(double x_m, double altitude_m, double duration_s);
+  /// Level flight at cruise altitude from (x_start, v_start) to (x_end, v_end) lasting duration_s (fixed).
+  MultirotorPhaseBuild levelTransition(double x_start_m, double v_start_mps, double x_end_m, double v_end_mps,
+                                       double duration_s) const;
 };
 
 /// CONOP problem of docs/conops.md (phases, bounds, linkages, RTA event, initial guess from trim):
@@ -254,7 +287,7 @@ FlightOcp buildMultirotorConop(std::shared_ptr<const uam_vehicle_models::Multiro
 
 /// The fixed-TOD descent alone: from the 3 deg top of descent at the initial speed and altitude to the fix,
 /// as CONOP 2 flies it (free speed and path, the descending-flow bound); minimum time, or fixed duration
-/// @p duration_s (Energy, with the hold over the fix of addFixedTodDescent).
+/// @p duration_s (Energy; the descent alone, no hold).
 FlightOcp buildFixedTodDescent(std::shared_ptr<const uam_vehicle_models::MultirotorModel> model,
                                const MultirotorMission& mission, OcpObjective objective, double duration_s,
                                const MeshSizes& mesh);

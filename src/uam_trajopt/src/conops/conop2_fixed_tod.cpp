@@ -1,5 +1,5 @@
-// CONOP 2 of docs/conops.md: nominal level cruise to the 3 deg top of descent, free descent (which may
-// hold over the fix until the RTA).
+// CONOP 2 of docs/conops.md: nominal level cruise to the 3 deg top of descent, free descent; the delay beyond the
+// fastest descent waits in a hold at cruise altitude before the TOD.
 #include <uam_trajopt/conop.h>
 #include <uam_trajopt/multirotor_ocp.h>
 
@@ -17,15 +17,14 @@ public:
   std::string summary() const override { return "nominal level cruise to the 3 deg TOD, free descent"; }
   std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
   bool earliestArrivalFirst() const override { return true; }
+  bool needsFastestTodDescent() const override { return true; }
   FlightOcp build(MultirotorConopKit& kit) const override
   {
     const MultirotorMission& m = kit.mission();
     const double x_tod = m.distance_m - kit.fixedTodDistance_m(), t_cruise = kit.cruiseToFixedTodTime_s();
     kit.addCruise(MultirotorSegment::LevelFixed, x_tod, m.initial_speed_mps, t_cruise);
     kit.addFixedTodDescent(std::max(60.0, kit.totalTime_s() - t_cruise));
-    FlightOcp f = kit.assemble();
-    MultirotorConopKit::fixFinal(f, 0, MultirotorKinematic::AlongTrack, x_tod);
-    return f;
+    return kit.assemble();
   }
 };
 }  // namespace

@@ -30,12 +30,12 @@ public:
     kit.addCruise(MultirotorSegment::LevelFree, x_tod, m.initial_speed_mps, std::max(10.0, t_nc + delay_half));
     kit.addFixedTodDescent(std::max(60.0, t_nd + delay_half));
     FlightOcp f = kit.assemble();
-    MultirotorConopKit::fixFinal(f, 0, MultirotorKinematic::AlongTrack, x_tod);
-    // equal split of the delay: (T_c - t_nc) - (T_d + T_hover - t_nd) = 0
+    // equal split of the delay: (T_cruise - t_nc) - (T_hold + T_descent - t_nd) = 0, the cruise's resumption
+    // after a hold (a Cruise phase) on the cruise side
     LinearEventConstraint split;
-    split.terms = {{0, EndpointKind::Duration, 0, 1.0}};
-    for (size_t i = 1; i < f.problem.phases.size(); ++i)
-      split.terms.push_back({static_cast<int>(i), EndpointKind::Duration, 0, -1.0});
+    for (size_t i = 0; i < f.problem.phases.size(); ++i)
+      split.terms.push_back(
+          {static_cast<int>(i), EndpointKind::Duration, 0, f.kinds[i] == FlightPhase::Cruise ? 1.0 : -1.0});
     split.lower = split.upper = t_nc - t_nd;
     split.scale = std::max(1.0, T);
     f.problem.events.push_back(split);

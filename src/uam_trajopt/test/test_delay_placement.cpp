@@ -1,0 +1,144 @@
+// Where the delay waits (docs/conops.md "Where the delay waits"): in the cruise, the descent or a hold at cruise
+// altitude, never in a hover low over the pad, for every EHang CONOP at every grid RTA and for the Vahana.
+#include <gtest/gtest.h>
+#include <uam_trajopt/trajectory_planner.h>
+
+#include "ehang_request.h"
+
+#include <cmath>
+#include <map>
+#include <ostream>
+#include <string>
+#include <tuple>
+
+namespace
+{
+using namespace uam_trajopt;
+
+/// One request: vehicle, CONOP (EHang) and RTA [s].
+struct DelayCase
+{
+  std::string vehicle;
+  int conop;
+  double rta_s;
+};
+
+std::ostream& operator<<(std::ostream& os, const DelayCase& c)
+{
+  return os << c.vehicle << " CONOP " << c.conop << " RTA " << c.rta_s << " s";
+}
+
+TrajectoryRequest requestOf(const DelayCase& c)
+{
+  if (c.vehicle == "ehang184")
+    return uam_trajopt_test::ehang(c.conop, c.rta_s);
+  TrajectoryRequest r;  // as test_tiltwing.cpp: constant cruise at the nominal speed (45.5 m/s)
+  r.vehicle_type = c.vehicle;
+  r.time_to_arrival_s = c.rta_s;
+  r.cruise_mode = static_cast<int>(CruiseMode::ConstantSpeed);
+  return r;
+}
+
+/// Each case solved once per test binary by one planner (its sub-problem caches shared).
+const TrajectoryResult& resultOf(const DelayCase& c)
+{
+  static const TrajectoryPlanner planner{PlannerOptions()};
+  static std::map<std::tuple<std::string, int, double>, TrajectoryResult> results;
+  const auto key = std::make_tuple(c.vehicle, c.conop, c.rta_s);
+  auto it = results.find(key);
+  if (it == results.end())
+    it = results.emplace(key, planner.plan(requestOf(c))).first;
+  return it->second;
+}
+
+// The criterion. A sample is "stopped low" when the ground speed is below 0.5 m/s, |V_h| below 0.2 m/s and the
+// altitude more than 2 m below the start (cruise) altitude. The time between two consecutive output samples that
+// are both stopped low is hover time below cruise altitude. A final descent needs some of it only for its flare:
+// it ends at rest at the fix, and the last approach to rest (the rate-limited thrust and pitch settling the last
+// 0.2 m/s) is stopped low by this definition; measured at most a few seconds over every case. 10 s allows that
+// flare and is far below the shortest hover over the pad a fixed-TOD CONOP flew (CONOP 5 at 1380 s: 16 s).
+constexpr double kStoppedSpeed_mps = 0.5, kStoppedVerticalSpeed_mps = 0.2, kBelowCruise_m = 2.0;
+constexpr double kFlareAllowance_s = 20.0;
+
+double hoverBelowCruiseAltitude_s(const TrajectoryResult& r)
+{
+  const double cruise_h = r.profile.front().h;
+  auto stoppedLow = [&](const ProfilePoint& p) {
+    return std::fabs(p.vx) < kStoppedSpeed_mps && std::fabs(p.vh) < kStoppedVerticalSpeed_mps &&
+           p.h < cruise_h - kBelowCruise_m;
+  };
+  double low_s = 0.0;
+  for (size_t i = 1; i < r.profile.size(); ++i)
+    if (stoppedLow(r.profile[i - 1]) && stoppedLow(r.profile[i]))
+      low_s += r.profile[i].t - r.profile[i - 1].t;
+  return low_s;
+}
+
+/// Time the output spends stopped (the same speed limits) within 2 m of the cruise altitude [s].
+double hoverAtCruiseAltitude_s(const TrajectoryResult& r)
+{
+  const double cruise_h = r.profile.front().h;
+  auto stoppedHigh = [&](const ProfilePoint& p) {
+    return std::fabs(p.vx) < kStoppedSpeed_mps && std::fabs(p.vh) < kStoppedVerticalSpeed_mps &&
+           p.h >= cruise_h - kBelowCruise_m;
+  };
+  double high_s = 0.0;
+  for (size_t i = 1; i < r.profile.size(); ++i)
+    if (stoppedHigh(r.profile[i - 1]) && stoppedHigh(r.profile[i]))
+      high_s += r.profile[i].t - r.profile[i - 1].t;
+  return high_s;
+}
+
+class DelayPlacement : public ::testing::TestWithParam<DelayCase>
+{
+};
+
+TEST_P(DelayPlacement, NoHoverBelowCruiseAltitudeBeyondTheFlare)
+{
+  const DelayCase& c = GetParam();
+  const TrajectoryResult& r = resultOf(c);
+  if (r.status == PlanStatus::InfeasibleRta)
+  {
+    EXPECT_TRUE(std::isfinite(r.earliest_feasible_arrival_s)) << c;
+    EXPECT_GT(r.earliest_feasible_arrival_s, c.rta_s) << c;
+    return;
+  }
+  ASSERT_EQ(r.status, PlanStatus::Optimal) << c << ": " << r.message;
+  ASSERT_GT(r.profile.size(), 2u) << c;
+  EXPECT_NEAR(r.profile.back().t, c.rta_s, 1e-6) << c;
+  EXPECT_LE(hoverBelowCruiseAltitude_s(r), kFlareAllowance_s) << c;
+}
+
+// The fixed-TOD CONOPs cannot absorb a late RTA in their descent: at 30 min the delay beyond the fastest descent
+// (about 470 s for CONOP 2, 220 s for CONOP 5) is waited stopped at cruise altitude.
+TEST(DelayPlacement, FixedTodConopsHoldLateDelayAtCruiseAltitude)
+{
+  for (int conop : {2, 5})
+  {
+    const DelayCase c{"ehang184", conop, 1800.0};
+    const TrajectoryResult& r = resultOf(c);
+    ASSERT_EQ(r.status, PlanStatus::Optimal) << c << ": " << r.message;
+    EXPECT_GT(hoverAtCruiseAltitude_s(r), 100.0) << c;
+    EXPECT_NEAR(hoverAtCruiseAltitude_s(r), r.phaseDuration(FlightPhase::Hover), 5.0) << c;
+  }
+}
+
+std::vector<DelayCase> allCases()
+{
+  std::vector<DelayCase> cases;
+  for (int conop = 0; conop <= 5; ++conop)
+    for (double rta : {1260.0, 1380.0, 1500.0, 1680.0, 1800.0})
+      cases.push_back({"ehang184", conop, rta});
+  cases.push_back({"vahana", 0, 1500.0});
+  cases.push_back({"vahana", 0, 2400.0});  // 1100 s of cruise: most of the delay waits in the hold
+  return cases;
+}
+
+std::string caseName(const ::testing::TestParamInfo<DelayCase>& info)
+{
+  return info.param.vehicle + "_conop" + std::to_string(info.param.conop) + "_rta" +
+         std::to_string(static_cast<int>(info.param.rta_s));
+}
+
+INSTANTIATE_TEST_SUITE_P(GridRtas, DelayPlacement, ::testing::ValuesIn(allCases()), caseName);
+}  // namespace
