@@ -708,7 +708,8 @@ void MultirotorConopKit::addFixedTodDescent(double available_s)
   {
     const double d_acc = 0.5 * V0 * t_tr, x_hold = x_tod - d_acc;
     MultirotorPhaseBuild& before = phases_.back();
-    if (before.shape == MultirotorSegment::LevelFixed)
+    const bool fixed_speed = before.shape == MultirotorSegment::LevelFixed;
+    if (fixed_speed)
     {
       // a level deceleration into the hold, as CONOP 4's above the vertiport
       const double x_dec = std::max(before.guess_start(0), x_hold - 0.5 * before.speed_mps * t_tr);
@@ -719,7 +720,9 @@ void MultirotorConopKit::addFixedTodDescent(double available_s)
     else
       before.guess_end = Eigen::Vector4d(x_hold, h0, 0.0, 0.0);  // the free-speed cruise decelerates into it
     addHold(x_hold, available_s - fastest - t_tr);
-    phases_.back().x_lower_m = x_tod - 2.0 * d_acc;  // where exactly, within V0 transition_s of the TOD, is free
+    // where exactly is free: within V0 transition_s of the TOD after a fixed-speed cruise (whose resumption
+    // at a free speed is short), anywhere before the TOD after a free-speed one
+    phases_.back().x_lower_m = fixed_speed ? x_tod - 2.0 * d_acc : 0.0;
     phases_.back().x_upper_m = x_tod;
     MultirotorPhaseBuild accel = levelTransition(x_hold, 0.0, x_tod, V0, t_tr);
     accel.kind = FlightPhase::Cruise;  // the cruise resumes
@@ -730,8 +733,12 @@ void MultirotorConopKit::addFixedTodDescent(double available_s)
   }
   if (!phases_.empty())
     final_fixes_.push_back({static_cast<int>(phases_.size()) - 1, MultirotorKinematic::AlongTrack, x_tod});
-  const bool rta = objective_ == OcpObjective::Energy;
-  const double descent_s = rta ? (hold ? fastest : available_s) : std::min(available_s, glide);
+  if (objective_ != OcpObjective::Energy)
+  {
+    addFreeDescent(x_tod, v_tod, std::min(available_s, glide));  // the fastest descent never waits
+    return;
+  }
+  const double descent_s = hold ? fastest : available_s;
   // the glide ends just before the fix at the speed floor, the flare stops there
   const double hf = m.final_altitude_m, D = m.distance_m;
   const double flare_s = 0.5 * kFlareMax_s, x_flare = D - 0.5 * kGlideSpeedMin_mps * flare_s;

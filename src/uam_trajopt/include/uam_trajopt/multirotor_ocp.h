@@ -230,8 +230,9 @@ public:
   /// Cruise in `shape` to the fixed top of descent's guessed position, then a free descent
   /// (CONOPs 0 and 1).
   void addCruiseThenFreeDescent(MultirotorSegment shape);
-  /// Descent from the fixed top of descent to the fix: a glide (ground speed >= kGlideSpeedMin_mps), then a
-  /// flare to rest at the fix lasting at most kFlareMax_s, so the descent cannot hover. `available_s` is the
+  /// Descent from the fixed top of descent to the fix. Minimum-time solves: one free descent (the fastest
+  /// descent never waits). RTA solves: a glide (ground speed >= kGlideSpeedMin_mps), then a flare to rest at
+  /// the fix lasting at most kFlareMax_s, so the descent cannot hover. `available_s` is the
   /// time from the TOD to the fix that a flight without a hold has [s]. An RTA solve whose available time
   /// exceeds the fastest descent (MultirotorMission::fastest_tod_descent_s, else the steady-glide estimate)
   /// by more than kTodHoldMinDelay_s first holds at cruise altitude (docs/conops.md "Where the delay
@@ -239,16 +240,16 @@ public:
   /// deceleration lasting MultirotorMission::transition_s), the hold (addHold, free duration >= 0) waits
   /// within V0 transition_s before the TOD, and the cruise resumes, a level acceleration (a Cruise phase of
   /// free duration) to the TOD. Otherwise
-  /// (and for minimum-time solves) the glide starts at the TOD at the speed of the phase before and
-  /// absorbs the delay. Fixes the end of the phase before the glide at the TOD (applied by assemble()).
+  /// the glide starts at the TOD at the speed of the phase before and absorbs the delay. Fixes the end of the phase before the glide at the TOD (applied by assemble()).
   void addFixedTodDescent(double available_s);
   /// Ground-speed floor of the fixed-TOD glide [m/s] (a hover inside the descent is impossible).
   static constexpr double kGlideSpeedMin_mps = 1.0;
   /// Longest flare of the fixed-TOD descent [s]: from the glide's speed floor to rest at the fix.
   static constexpr double kFlareMax_s = 20.0;
   /// Delay beyond the fastest descent from the fixed TOD above which an RTA solve holds [s]: a smaller one
-  /// the slower glide absorbs for less energy than a stop at cruise altitude costs (docs/conops.md).
-  static constexpr double kTodHoldMinDelay_s = 60.0;
+  /// the slower glide absorbs for less energy than the stop at cruise altitude costs (EHang CONOP 5 at
+  /// 25 min, 90 s: 39.68 MJ gliding slower, 39.83 MJ with the hold; docs/conops.md).
+  static constexpr double kTodHoldMinDelay_s = 100.0;
   const std::vector<MultirotorPhaseBuild>& phases() const { return phases_; }
   /// The problem of the phases added so far.
   FlightOcp assemble() const;
