@@ -17,7 +17,6 @@ public:
   std::string summary() const override { return "nominal level cruise to the 3 deg TOD, free descent"; }
   std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
   bool earliestArrivalFirst() const override { return true; }
-  bool needsFastestTodDescent() const override { return true; }
   FlightOcp build(MultirotorConopKit& kit) const override
   {
     const MultirotorMission& m = kit.mission();
