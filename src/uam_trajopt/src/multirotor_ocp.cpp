@@ -692,8 +692,8 @@ void MultirotorConopKit::addFixedTodDescent(double available_s)
   // is cheapest spent stopped. Where the aircraft stops is not left to the optimizer (in the denser
   // air low over the pad a hover costs less): the descent keeps moving (a glide of ground speed >=
   // kGlideSpeedMin_mps, then a flare of at most kFlareMax_s to rest at the fix), and the delay beyond
-  // the fastest descent waits in a hold at cruise altitude just before the TOD, its own phase of free
-  // duration (a stop inside the descent's mesh took 200-300 RTA-solve iterations, the phase about 20).
+  // the fastest descent waits in a hold at cruise altitude before the TOD, its own phase of free
+  // duration (a stop inside the descent's mesh takes 200-300 RTA-solve iterations, the phase about 20).
   // Decelerating into the hold and re-accelerating to the TOD cost time and energy; a delay up to
   // kTodHoldMinDelay_s the slower glide absorbs.
   const MultirotorMission& m = mission_;

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 namespace
 {
@@ -54,9 +55,11 @@ const TrajectoryResult& resultOf(const DelayCase& c)
 // The criterion. A sample is "stopped low" when the ground speed is below 0.5 m/s, |V_h| below 0.2 m/s and the
 // altitude more than 2 m below the start (cruise) altitude. The time between two consecutive output samples that
 // are both stopped low is hover time below cruise altitude. A final descent needs some of it only for its flare:
-// it ends at rest at the fix, and the last approach to rest (the rate-limited thrust and pitch settling the last
-// 0.2 m/s) is stopped low by this definition; measured at most a few seconds over every case. 10 s allows that
-// flare and is far below the shortest hover over the pad a fixed-TOD CONOP flew (CONOP 5 at 1380 s: 16 s).
+// it ends at rest at the fix, and its last approach to rest is stopped low by this definition. The fixed-TOD
+// descent's flare lasts at most 20 s (MultirotorConopKit::kFlareMax_s) (its glide keeps >= 1 m/s), and the
+// optimizer may spend that flare nearly stopped (18 s in ISA air, where a hover low is cheaper); the vertical
+// descents of CONOPs 3 and 4 and the Vahana settle within a few seconds. 20 s is far below the hovers over the
+// pad that fixed-TOD CONOPs with a hover phase at the fix fly (CONOP 2 at 1380 s: 49 s; CONOP 5 at 1500 s: 74 s).
 constexpr double kStoppedSpeed_mps = 0.5, kStoppedVerticalSpeed_mps = 0.2, kBelowCruise_m = 2.0;
 constexpr double kFlareAllowance_s = 20.0;
 

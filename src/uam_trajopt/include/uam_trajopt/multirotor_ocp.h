@@ -238,9 +238,10 @@ public:
   /// by more than kTodHoldMinDelay_s first holds at cruise altitude (docs/conops.md "Where the delay
   /// waits"): the phase before decelerates to a stop (a level cruise at a fixed speed through a level
   /// deceleration lasting MultirotorMission::transition_s), the hold (addHold, free duration >= 0) waits
-  /// within V0 transition_s before the TOD, and the cruise resumes, a level acceleration (a Cruise phase of
-  /// free duration) to the TOD. Otherwise
-  /// the glide starts at the TOD at the speed of the phase before and absorbs the delay. Fixes the end of the phase before the glide at the TOD (applied by assemble()).
+  /// before the TOD (within V0 transition_s of it after a fixed-speed cruise), and the cruise resumes, a
+  /// level acceleration (a Cruise phase of free duration) to the TOD. Otherwise the glide starts at the TOD
+  /// at the speed of the phase before and absorbs the delay. Fixes the end of the phase before the glide at
+  /// the TOD (applied by assemble()).
   void addFixedTodDescent(double available_s);
   /// Ground-speed floor of the fixed-TOD glide [m/s] (a hover inside the descent is impossible).
   static constexpr double kGlideSpeedMin_mps = 1.0;
@@ -248,7 +249,7 @@ public:
   static constexpr double kFlareMax_s = 20.0;
   /// Delay beyond the fastest descent from the fixed TOD above which an RTA solve holds [s]: a smaller one
   /// the slower glide absorbs for less energy than the stop at cruise altitude costs (EHang CONOP 5 at
-  /// 25 min, 90 s: 39.68 MJ gliding slower, 39.83 MJ with the hold; docs/conops.md).
+  /// 25 min, 90 s: 39.70 MJ gliding slower, 39.83 MJ with the hold; docs/conops.md).
   static constexpr double kTodHoldMinDelay_s = 100.0;
   const std::vector<MultirotorPhaseBuild>& phases() const { return phases_; }
   /// The problem of the phases added so far.
