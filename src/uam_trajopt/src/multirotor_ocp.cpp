@@ -785,8 +785,13 @@ FlightOcp MultirotorConopKit::assemble() const
     phase.speed_max_mps = std::max(std::min(p.ground_speed_max_mps, p.vmo_mps), m.initial_speed_mps);
   const Eigen::Vector4d start(0.0, m.initial_altitude_m, m.initial_speed_mps, 0.0),
       end(m.distance_m, m.final_altitude_m, 0.0, 0.0);
+  // intervals per phase of another phase structure (a warm start from an RTA on the other side of the
+  // hold's threshold) do not fit these phases: size them by their durations instead
+  MeshSizes mesh = mesh_;
+  if (mesh.fixed.size() != builds.size())
+    mesh.fixed.clear();
   FlightOcp f = uam_trajopt::assemble(model_, builds, start, end, false, objective_, time_to_arrival_s_, m.distance_m,
-                                      m.pitch_max_rad, mesh_);
+                                      m.pitch_max_rad, mesh);
   for (const FinalFix& fx : final_fixes_)
     fixFinal(f, fx.phase, fx.quantity, fx.value);
   for (size_t i = 0; i < builds.size(); ++i)

@@ -40,15 +40,20 @@ TrajectoryRequest requestOf(const DelayCase& c)
   return r;
 }
 
+const TrajectoryPlanner& planner()
+{
+  static const TrajectoryPlanner p{PlannerOptions()};
+  return p;
+}
+
 /// Each case solved once per test binary by one planner (its sub-problem caches shared).
 const TrajectoryResult& resultOf(const DelayCase& c)
 {
-  static const TrajectoryPlanner planner{PlannerOptions()};
   static std::map<std::tuple<std::string, int, double>, TrajectoryResult> results;
   const auto key = std::make_tuple(c.vehicle, c.conop, c.rta_s);
   auto it = results.find(key);
   if (it == results.end())
-    it = results.emplace(key, planner.plan(requestOf(c))).first;
+    it = results.emplace(key, planner().plan(requestOf(c))).first;
   return it->second;
 }
 
@@ -123,6 +128,25 @@ TEST(DelayPlacement, FixedTodConopsHoldLateDelayAtCruiseAltitude)
     ASSERT_EQ(r.status, PlanStatus::Optimal) << c << ": " << r.message;
     EXPECT_GT(hoverAtCruiseAltitude_s(r), 100.0) << c;
     EXPECT_NEAR(hoverAtCruiseAltitude_s(r), r.phaseDuration(FlightPhase::Hover), 5.0) << c;
+  }
+}
+
+// CONOP 5 holds at 1800 s but not at 1380 s (its descent's share of the delay, 30 s, the slower glide absorbs):
+// a warm start from one answer for the other RTA has other phases, and still reaches the cold optimum (0.1 %).
+TEST(DelayPlacement, WarmStartAcrossTheHoldThresholdReachesTheColdOptimum)
+{
+  const TrajectoryResult& hold = resultOf({"ehang184", 5, 1800.0});
+  const TrajectoryResult& glide = resultOf({"ehang184", 5, 1380.0});
+  ASSERT_EQ(hold.status, PlanStatus::Optimal) << hold.message;
+  ASSERT_EQ(glide.status, PlanStatus::Optimal) << glide.message;
+  ASSERT_NE(hold.phases.size(), glide.phases.size());
+  for (const auto& [from, to] : {std::make_pair(&hold, &glide), std::make_pair(&glide, &hold)})
+  {
+    const double rta = to->profile.back().t;
+    const TrajectoryResult warm = planner().plan(uam_trajopt_test::ehang(5, rta), from);
+    ASSERT_EQ(warm.status, PlanStatus::Optimal) << rta << " s: " << warm.message;
+    EXPECT_NEAR(warm.energy_J, to->energy_J, 1e-3 * to->energy_J) << rta << " s";
+    EXPECT_EQ(warm.phases.size(), to->phases.size()) << rta << " s";
   }
 }
 
