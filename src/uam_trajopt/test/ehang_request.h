@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <uam_trajopt/trajectory_planner.h>
+#include <uam_vehicle_models/multirotor.h>
 #include <uam_vehicle_models/vehicle.h>
 
 #include <filesystem>
@@ -23,6 +24,13 @@ inline uam_trajopt::TrajectoryRequest ehang(int conop, double rta_s)
   r.conop = conop;
   r.time_to_arrival_s = rta_s;
   return r;
+}
+
+/// The EHang 184 model of config/vehicles/ehang184.yaml (ISA), loaded once.
+inline const uam_vehicle_models::MultirotorModel& ehangModelFromConfig()
+{
+  static const uam_vehicle_models::MultirotorModel model(uam_vehicle_models::loadVehicleConfig("ehang184").multirotor());
+  return model;
 }
 
 /// A config directory (under the test's temp dir) holding the repository's vehicle files with the EHang's

@@ -17,18 +17,17 @@
 #include <stdexcept>
 #include <string>
 
-#include <sys/wait.h>
+#include "ehang_request.h"
+#include "run_command.h"  // uam_vehicle_models/test
+
 
 namespace
 {
 using namespace uam_trajopt;
 namespace um = uam_vehicle_models;
 
-const um::MultirotorModel& ehang()
-{
-  static const um::MultirotorModel m(um::loadVehicleConfig("ehang184").multirotor());
-  return m;
-}
+using uam_trajopt_test::ehangModelFromConfig;
+const um::MultirotorModel& ehang() { return ehangModelFromConfig(); }
 
 const Eigen::Vector2d kFrom(0.0, 0.0), kTo(10000.0, 0.0);  // 10 km eastbound
 
@@ -261,36 +260,12 @@ TEST(StraightRoute, IsTheSteadyCruiseOfTheWindTriangle)
   EXPECT_FALSE(straightLateralRoute(ehang(), kFrom, kTo, uniformHorizontalWind(0.0, -25.0), {}, {}, o).ok());
 }
 
-struct CliRun
+uam_test::RunResult runRoute(const std::string& args)
 {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliRun runRoute(const std::string& args)
-{
-  CliRun r;
-  const std::string command = std::string(UAM_ROUTE_EXE) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe)
-    return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe))
-    r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return uam_test::runCommand(UAM_ROUTE_EXE, args, ::testing::TempDir() + "/uam_route_err.txt");
 }
 
-std::string lastLine(const std::string& text)
-{
-  std::istringstream in(text);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty())
-      last = line;
-  return last;
-}
+using uam_test::lastLine;
 
 // uam_route: the 20 km eastern approach around the example's stadium and hospital (clearance >= 0 at every
 // sample), its CSV, the same line flown straight through them (reported, exit 1), and bad input (exit 2).
@@ -298,7 +273,7 @@ TEST(RouteCli, PlansAroundTheZonesWritesTheCsvAndRejectsBadInput)
 {
   const std::string zones = um::defaultConfigDir() + "/airspace/no_fly_downtown.yaml";
   const std::string csv = ::testing::TempDir() + "/route.csv";
-  const CliRun ocp = runRoute("--vehicle ehang184 --from 20000,0 --no-fly " + zones + " --output " + csv);
+  const uam_test::RunResult ocp = runRoute("--vehicle ehang184 --from 20000,0 --no-fly " + zones + " --output " + csv);
   ASSERT_EQ(ocp.exit_code, 0) << ocp.out;
   const nlohmann::json j = nlohmann::json::parse(lastLine(ocp.out));
   EXPECT_EQ(j.at("status"), "OPTIMAL");
@@ -311,7 +286,7 @@ TEST(RouteCli, PlansAroundTheZonesWritesTheCsvAndRejectsBadInput)
   std::getline(in, header);
   EXPECT_EQ(header, "t,x,y,h,v_air,heading,power");
 
-  const CliRun straight = runRoute("--vehicle ehang184 --from 20000,0 --planner straight --no-fly " + zones);
+  const uam_test::RunResult straight = runRoute("--vehicle ehang184 --from 20000,0 --planner straight --no-fly " + zones);
   EXPECT_EQ(straight.exit_code, 1);
   const nlohmann::json js = nlohmann::json::parse(lastLine(straight.out));
   EXPECT_EQ(js.at("status"), "NO_FLY_VIOLATION");

@@ -8,6 +8,8 @@
 #include <uam_vehicle_models/wind_config.h>
 
 #include <cmath>
+
+#include "ehang_request.h"
 #include <string>
 
 namespace
@@ -15,11 +17,7 @@ namespace
 using namespace uam_trajopt;
 namespace um = uam_vehicle_models;
 
-const um::MultirotorModel& ehang()
-{
-  static const um::MultirotorModel m(um::loadVehicleConfig("ehang184").multirotor());
-  return m;
-}
+const um::MultirotorModel& ehang() { return uam_trajopt_test::ehangModelFromConfig(); }
 
 HorizontalWindField windFile(const std::string& name)
 {
