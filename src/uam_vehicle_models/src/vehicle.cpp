@@ -467,16 +467,7 @@ VehicleConfig vehicleConfigFromYaml(const YAML::Node& node, const std::string& s
 }
 
 VehicleConfig loadVehicleConfigFile(const std::string& yaml_path) {
-  YAML::Node node;
-  try {
-    node = loadYamlFileStrict(yaml_path);
-  } catch (const YAML::BadFile&) {
-    fail(yaml_path, "cannot open vehicle file");
-  } catch (const YamlDuplicateKeyError& e) {
-    throw VehicleConfigError(e.what());
-  } catch (const YAML::Exception& e) {
-    fail(yaml_path, std::string("YAML syntax error: ") + e.what());
-  }
+  const YAML::Node node = loadYamlFileStrictOr<VehicleConfigError>(yaml_path, "cannot open vehicle file");
   return vehicleConfigFromYaml(node, yaml_path);
 }
 

@@ -196,16 +196,7 @@ WindModel windFieldFromYaml(const YAML::Node& node, const std::string& source, c
 }
 
 WindModel loadWindField(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = loadYamlFileStrict(path);
-  } catch (const YAML::BadFile&) {
-    throw WindConfigError(path + ": cannot read the wind file");
-  } catch (const YamlDuplicateKeyError& e) {
-    throw WindConfigError(e.what());
-  } catch (const YAML::Exception& e) {
-    throw WindConfigError(path + ": YAML syntax error: " + e.what());
-  }
+  const YAML::Node node = loadYamlFileStrictOr<WindConfigError>(path, "cannot read the wind file");
   return windFieldFromYaml(node, path, std::filesystem::path(path).parent_path().string());
 }
 

@@ -28,4 +28,19 @@ YAML::Node loadYamlStrict(const std::string& text, const std::string& source);
 /// Reads and parses a YAML file like loadYamlStrict(); throws YAML::BadFile if it cannot be read.
 YAML::Node loadYamlFileStrict(const std::string& path);
 
+/// loadYamlFileStrict() with every failure thrown as @p Error (constructible from a message):
+/// "PATH: UNREADABLE" when the file cannot be read, the duplicate-key message, "PATH: YAML syntax error: ...".
+template <class Error>
+YAML::Node loadYamlFileStrictOr(const std::string& path, const std::string& unreadable) {
+  try {
+    return loadYamlFileStrict(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(path + ": " + unreadable);
+  } catch (const YamlDuplicateKeyError& e) {
+    throw Error(e.what());
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": YAML syntax error: " + e.what());
+  }
+}
+
 }  // namespace uam_vehicle_models
