@@ -88,7 +88,7 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_core_test)
     target_link_libraries(${PROJECT_NAME}_core_test uam_trajopt_core gtest_main)
   endif()
-  catkin_add_gtest(${PROJECT_NAME}_planner_test test/test_planner.cpp test/test_multirotor_phases.cpp
+  catkin_add_gtest(${PROJECT_NAME}_planner_test test/test_planner.cpp test/test_multirotor_phases.cpp test/test_arrival_wind.cpp
     test/test_tiltwing.cpp test/test_conop_registry.cpp)
   if(TARGET ${PROJECT_NAME}_planner_test)
     target_link_libraries(${PROJECT_NAME}_planner_test uam_trajopt_core gtest_main)

@@ -4,6 +4,7 @@
 #include <uam_vehicle_models/atmosphere.h>
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <limits>
 
@@ -163,7 +164,8 @@ struct MultirotorPhase
 /// Bounds, scales and guess of a phase, written for the full docs/vehicle_models.md point and then
 /// restricted to the phase's shape.
 MultirotorPhase makePhase(const std::shared_ptr<const um::MultirotorModel>& model, const MultirotorPhaseBuild& b,
-                          int intervals, double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
+                          int intervals, double x_max_m, double pitch_max_rad, const MeshSizes& mesh,
+                          const AlongTrackWind& wind)
 {
   const um::MultirotorParams& p = model->params();
   const double weight = model->weight_N();
@@ -174,7 +176,7 @@ MultirotorPhase makePhase(const std::shared_ptr<const um::MultirotorModel>& mode
   const double w_theta = mesh.pitch_rate_weight > 0 ? mesh.pitch_rate_weight : 0.02 * hover_power / (0.02 * 0.02);
   const double w_thrust =
       mesh.thrust_rate_weight > 0 ? mesh.thrust_rate_weight : 0.02 * hover_power / std::pow(0.01 * weight, 2);
-  auto full_dynamics = std::make_shared<MultirotorPhaseDynamics>(model, w_theta, w_thrust);
+  auto full_dynamics = std::make_shared<MultirotorPhaseDynamics>(model, w_theta, w_thrust, wind);
   PhaseSpec f;
   f.initialize(full_dynamics, phaseName(b.kind), intervals);
   const double thrust_min = std::max(p.thrust_min_N, 0.05 * weight);
@@ -283,7 +285,8 @@ void fixQuantity(PhaseSpec& ph, End end, int q, double value)
 /// carrying side fixed to the other's constant), start and end conditions, RTA or min-time.
 FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, const std::vector<MultirotorPhaseBuild>& builds,
                    const Eigen::Vector4d& start, const Eigen::Vector4d& end, bool end_x_free, OcpObjective objective,
-                   double time_to_arrival_s, double x_max_m, double pitch_max_rad, const MeshSizes& mesh)
+                   double time_to_arrival_s, double x_max_m, double pitch_max_rad, const MeshSizes& mesh,
+                   const AlongTrackWind& wind = {})
 {
   FlightOcp f;
   for (size_t i = 0; i < builds.size(); ++i)
@@ -291,7 +294,7 @@ FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, cons
     const bool steady = builds[i].shape == MultirotorSegment::Hover || builds[i].shape == MultirotorSegment::LevelFixed;
     const int intervals = steady ? (i < mesh.fixed.size() ? mesh.fixed[i] : 1)  // x linear: exact
                                  : mesh.intervalsFor(builds[i].guess_duration, i);
-    const MultirotorPhase phase = makePhase(model, builds[i], intervals, x_max_m, pitch_max_rad, mesh);
+    const MultirotorPhase phase = makePhase(model, builds[i], intervals, x_max_m, pitch_max_rad, mesh, wind);
     f.addPhase(phase.spec, builds[i].kind, phase.dynamics);
     if (f.tod_phase < 0 && builds[i].kind == FlightPhase::Descent)
       f.tod_phase = static_cast<int>(i);
@@ -347,17 +350,48 @@ FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, cons
 
 }  // namespace
 
+AlongTrackWind alongTrackWindOf(std::shared_ptr<const um::WindField> field, double approach_bearing_rad,
+                                double distance_m)
+{
+  AlongTrackWind wind;
+  if (!field)
+    return wind;
+  if (!std::isfinite(approach_bearing_rad) || !std::isfinite(distance_m))
+    throw std::invalid_argument("alongTrackWindOf: bearing and distance must be finite");
+  const Eigen::Vector2d out(std::cos(approach_bearing_rad), std::sin(approach_bearing_rad));
+  const Eigen::Vector2d mid = 0.5 * distance_m * out, track = -out;  // flying from the start toward the vertiport
+  const auto tail = [field, mid, track](double h) {
+    return Eigen::Vector2d(field->windAt(mid.x(), mid.y(), h, 0.0).head<2>()).dot(track);
+  };
+  wind.tailwind = [tail](double h, double* d_dh) {
+    if (d_dh)
+      *d_dh = (tail(h + 1.0) - tail(std::max(0.0, h - 1.0))) / (h + 1.0 - std::max(0.0, h - 1.0));
+    return tail(h);
+  };
+  std::ostringstream key;
+  key.precision(6);
+  key << "|wind";
+  for (double h = 0.0; h <= 3000.0; h += 250.0)
+    key << ':' << tail(h);
+  wind.key = key.str();
+  return wind;
+}
+
 MultirotorPhaseDynamics::MultirotorPhaseDynamics(std::shared_ptr<const um::MultirotorModel> model,
-                                                 double pitch_rate_weight, double thrust_rate_weight)
-  : model_(std::move(model)), pitch_rate_weight_(pitch_rate_weight), thrust_rate_weight_(thrust_rate_weight)
+                                                 double pitch_rate_weight, double thrust_rate_weight, AlongTrackWind wind)
+  : model_(std::move(model)), pitch_rate_weight_(pitch_rate_weight), thrust_rate_weight_(thrust_rate_weight),
+    wind_(std::move(wind))
 {
 }
 
 void MultirotorPhaseDynamics::evaluate(const double* w, double* out, double* jacobian) const
 {
   // w = [x, h, Vx, Vh, theta, T, dtheta, dT, v_i]
-  const double h = w[1], vx = w[2], vh = w[3], theta = w[4], thrust = w[5], dtheta = w[6], dthrust = w[7],
+  const double h = w[1], vx_ground = w[2], vh = w[3], theta = w[4], thrust = w[5], dtheta = w[6], dthrust = w[7],
                vi = w[8];
+  // the model flies the airspeed V_x - W(h) (docs/conops.md "Wind"); x advances at the ground speed
+  double dwind_dh = 0.0;
+  const double vx = vx_ground - wind_.at(h, &dwind_dh);
   const um::MultirotorState y(w[0], h, vx, vh);
   const um::MultirotorControl u(theta, thrust);
   um::MultirotorDynamicsJacobian dj;
@@ -367,6 +401,7 @@ void MultirotorPhaseDynamics::evaluate(const double* w, double* out, double* jac
   const um::MultirotorScalar vrs = model_->vrsRatio(thrust, vx, vh, theta, h);
   for (int i = 0; i < 4; ++i)
     out[i] = f(i);
+  out[0] = vx_ground;
   out[4] = dtheta;
   out[5] = dthrust;
   out[6] = r.value;
@@ -391,6 +426,10 @@ void MultirotorPhaseDynamics::evaluate(const double* w, double* out, double* jac
   putRow(jacobian + 6 * n, r);
   putRow(jacobian + 7 * n, P);
   putRow(jacobian + 8 * n, vrs);
+  // chain rule of the airspeed: d/dh gains -dW/dh times d/dV_x (not in dx/dt = V_x, dh/dt = V_h)
+  if (dwind_dh != 0.0)
+    for (int row = 2; row < 9; ++row)
+      jacobian[row * n + 1] -= dwind_dh * jacobian[row * n + 2];
   for (int c = 0; c < 6; ++c)
   {
     jacobian[9 * n + c] = jacobian[2 * n + c];
@@ -443,7 +482,8 @@ ReducedMultirotorDynamics::ReducedMultirotorDynamics(std::shared_ptr<const Multi
       break;
     case MultirotorPhaseShape::Steady:
     {
-      const um::MultirotorLevelTrim trim = model.levelTrim(speed_mps, altitude_m);
+      // steady level flight at the ground speed: the trim of its airspeed V - W(h) (docs/conops.md "Wind")
+      const um::MultirotorLevelTrim trim = model.levelTrim(speed_mps - full_->wind().at(altitude_m), altitude_m);
       constants_[2] = speed_mps;
       constants_[4] = trim.theta_rad;
       constants_[5] = trim.thrust_N;
@@ -576,8 +616,11 @@ double MultirotorMission::fixedTodDistance() const
 
 std::string MultirotorConopCheck::levelCruiseRule() const
 {
-  if (fixed_pitch && mission.initial_speed_mps > model.maxLevelSpeed(mission.pitch_max_rad, mission.initial_altitude_m))
-    return "initial_speed above the maximum level speed with the fixed-pitch bound";
+  // the level-speed limit is one of airspeed: the ground speed less the tailwind
+  const double airspeed = mission.initial_speed_mps - mission.wind.at(mission.initial_altitude_m);
+  if (fixed_pitch && airspeed > model.maxLevelSpeed(mission.pitch_max_rad, mission.initial_altitude_m))
+    return "initial_speed above the maximum level speed with the fixed-pitch bound (airspeed " +
+           std::to_string(airspeed) + " m/s)";
   return "";
 }
 
@@ -791,7 +834,7 @@ FlightOcp MultirotorConopKit::assemble() const
   if (mesh.fixed.size() != builds.size())
     mesh.fixed.clear();
   FlightOcp f = uam_trajopt::assemble(model_, builds, start, end, false, objective_, time_to_arrival_s_, m.distance_m,
-                                      m.pitch_max_rad, mesh);
+                                      m.pitch_max_rad, mesh, m.wind);
   for (const FinalFix& fx : final_fixes_)
     fixFinal(f, fx.phase, fx.quantity, fx.value);
   for (size_t i = 0; i < builds.size(); ++i)
@@ -854,7 +897,7 @@ FlightOcp buildVerticalDescent(std::shared_ptr<const um::MultirotorModel> model,
   d.guess_start = Eigen::Vector4d(0.0, m.initial_altitude_m, 0.0, 0.0);
   d.guess_end = Eigen::Vector4d(0.0, m.final_altitude_m, 0.0, 0.0);
   return assemble(model, {d}, d.guess_start, d.guess_end, false, objective, duration_s, 1000.0, m.pitch_max_rad,
-                  mesh);
+                  mesh, m.wind);
 }
 
 FlightOcp buildMinimumEnergyVerticalDescent(std::shared_ptr<const um::MultirotorModel> model, const MultirotorMission& m,

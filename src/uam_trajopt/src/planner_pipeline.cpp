@@ -286,7 +286,9 @@ public:
   void plan(ArrivalProblem& problem, const TrajectoryRequest& r, const TrajectoryResult* warm)
   {
     problem.describe(res);
-    const std::string bad = problem.badRequest();
+    const std::string bad = r.wind && !problem.modelsWind() ?
+                                "wind: this problem does not model wind (multirotor arrivals do; docs/conops.md \"Wind\")" :
+                                problem.badRequest();
     if (!bad.empty())
     {
       res.status = PlanStatus::BadRequest;

@@ -248,10 +248,11 @@ double MultirotorModel::hoverPower(double altitude_m) const {
 }
 
 MultirotorLevelTrim MultirotorModel::levelTrim(double speed_mps, double altitude_m) const {
-  detail::require(std::isfinite(speed_mps) && speed_mps >= 0.0, "levelTrim speed_mps", ">= 0", speed_mps);
+  detail::require(std::isfinite(speed_mps), "levelTrim speed_mps", "finite", speed_mps);
   const double w = weight_N();
+  // D_x = kx rho V |V|: a negative airspeed (a tailwind faster than the ground speed) trims with the pitch back
   const double drag = 0.5 * density(altitude_m) * params_.drag_coefficient * params_.flat_plate_front_m2 *
-                      speed_mps * speed_mps;
+                      speed_mps * std::fabs(speed_mps);
   MultirotorLevelTrim trim;
   trim.speed_mps = speed_mps;
   trim.theta_rad = std::atan2(drag, w);

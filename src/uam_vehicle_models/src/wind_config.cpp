@@ -195,6 +195,23 @@ WindModel windFieldFromYaml(const YAML::Node& node, const std::string& source, c
   return model;
 }
 
+WindFieldPtr windFromOptions(const std::string& wind_file, const std::string& uniform_text) {
+  if (!wind_file.empty()) return loadWindField(wind_file).field;
+  if (uniform_text.empty()) return nullptr;
+  const std::size_t comma = uniform_text.find(',');
+  double speed = 0.0, from_deg = 0.0;
+  if (comma == std::string::npos || !parseFiniteNumber(uniform_text.substr(0, comma), speed) ||
+      !parseFiniteNumber(uniform_text.substr(comma + 1), from_deg))
+    throw WindConfigError("uniform wind '" + uniform_text + "': expected SPEED,FROM_DEG (m/s, deg from north)");
+  if (speed < 0.0 || speed > 60.0)
+    throw WindConfigError("uniform wind '" + uniform_text + "': speed must be in [0, 60] m/s");
+  PowerLawWindParams params;
+  params.speed_mps = speed;
+  params.from_deg = from_deg;
+  params.shear_exponent = 0.0;  // the same wind at every height
+  return std::make_shared<PowerLawWind>(params);
+}
+
 WindModel loadWindField(const std::string& path) {
   const YAML::Node node = loadYamlFileStrictOr<WindConfigError>(path, "cannot read the wind file");
   return windFieldFromYaml(node, path, std::filesystem::path(path).parent_path().string());

@@ -41,6 +41,9 @@ public:
   virtual void describe(TrajectoryResult& result) const = 0;
   /// BAD_REQUEST reason, empty when the vehicle can fly the request.
   virtual std::string badRequest() const = 0;
+  /// True if the problem flies TrajectoryRequest::wind (docs/conops.md "Wind"); a request with a wind for a
+  /// problem that does not is BAD_REQUEST.
+  virtual bool modelsWind() const { return false; }
   /// Solve the sub-problems build() depends on; an error text (SOLVER_FAILED) or empty.
   virtual std::string prepare(SubproblemSolver& /*solver*/) { return ""; }
   /// Key of the geometry: requests with the same key differ only in the RTA (warm starts, the

@@ -5,6 +5,7 @@
 /// ROS-free; the node and the CLI are thin wrappers around TrajectoryPlanner::plan().
 #pragma once
 
+#include <uam_vehicle_models/wind.h>
 #include <uam_trajopt/conop.h>
 #include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
@@ -58,8 +59,12 @@ struct TrajectoryRequest
   /// Cruise altitude of the fixed-duration mission [m]; 0 = the vehicle's mission_cruise_altitude_m (without
   /// it: level at initial_altitude); equal to the mission's end altitude: level. No OptimizeTrajectory field.
   double mission_cruise_altitude_m = 0.0;
-  /// Direction from the vertiport to the start point [rad] (placement only; must be finite).
+  /// Direction from the vertiport to the start point [rad, ENU counter-clockwise from east] (placement, and the
+  /// track the wind is resolved on; must be finite).
   double approach_bearing_rad = 0.0;
+  /// Forecast wind (ENU, docs/wind.md); null = calm air. Multirotor arrivals fly its tailwind component along the
+  /// track (docs/conops.md "Wind"); the other problems refuse a wind they do not model.
+  std::shared_ptr<const uam_vehicle_models::WindField> wind;
   /// Start time on the caller's clock (ROS time) [s]: start_time_s + time_to_arrival_s must lie
   /// within [0, kMaxClockTime_s].
   double start_time_s = 0.0;

@@ -37,8 +37,12 @@ public:
     double nominal = p.cruise_speed_mps;
     if (r.fixed_pitch)
       nominal = std::min(nominal, o.fixed_pitch_speed_margin * model_->maxLevelSpeed(m.pitch_max_rad, m.initial_altitude_m));
-    m.nominal_speed_mps = nominal;
-    m.initial_speed_mps = r.initial_speed_mps > 0 ? r.initial_speed_mps : nominal;
+    // in wind the nominal cruise is flown at the nominal airspeed: its ground speed is V + W(h0) (docs/conops.md
+    // "Wind"), within the ground speed bounds
+    m.wind = alongTrackWindOf(r.wind, r.approach_bearing_rad, m.distance_m);
+    m.nominal_speed_mps =
+        std::clamp(nominal + m.wind.at(m.initial_altitude_m), 1.0, std::min(p.ground_speed_max_mps, p.vmo_mps));
+    m.initial_speed_mps = r.initial_speed_mps > 0 ? r.initial_speed_mps : m.nominal_speed_mps;
     m.transition_s = o.transition_time_factor * m.initial_speed_mps / std::max(1e-3, decelerationMax());
   }
 
@@ -91,10 +95,11 @@ public:
   std::string cacheKey() const override
   {
     const MultirotorMission& m = mission_;
-    return geometryKey(request_.vehicle_type, {static_cast<double>(request_.conop), request_.fixed_pitch ? 1.0 : 0.0,
+    return geometryKey(request_.vehicle_type + m.wind.key, {static_cast<double>(request_.conop), request_.fixed_pitch ? 1.0 : 0.0,
                                                m.distance_m, m.initial_altitude_m, m.final_altitude_m,
                                                m.initial_speed_mps});
   }
+  bool modelsWind() const override { return true; }
   double arrivalLowerBound_s() const override { return mission_.distance_m / topSpeed(); }
   bool earliestArrivalFirst() const override { return conop_.earliestArrivalFirst(); }
   /// Within 25 % of the time at the fastest level speed (far below VMO with fixed pitch) an RTA may be
@@ -127,7 +132,7 @@ private:
   /// [1.02 T_min, 3 T_min], started from the fastest descent. Cached per planner.
   double minimumEnergyVerticalDescent(SubproblemSolver& solver, std::string& error) const
   {
-    const std::string key = geometryKey("vertical-descent|" + request_.vehicle_type,
+    const std::string key = geometryKey("vertical-descent|" + request_.vehicle_type + mission_.wind.key,
                                         {mission_.initial_altitude_m, mission_.final_altitude_m});
     double cached = 0.0;
     if (solver.cached(key, cached))
@@ -161,7 +166,8 @@ private:
   double fastestTodDescent(SubproblemSolver& solver, std::string& error) const
   {
     const MultirotorMission& m = mission_;
-    const std::string key = geometryKey("tod-descent|" + request_.vehicle_type + (request_.fixed_pitch ? "|fp" : ""),
+    const std::string key = geometryKey("tod-descent|" + request_.vehicle_type + (request_.fixed_pitch ? "|fp" : "") +
+                                            m.wind.key,
                                         {m.initial_altitude_m, m.final_altitude_m, m.fixedTodDistance(),
                                          m.initial_speed_mps});
     double cached = 0.0;

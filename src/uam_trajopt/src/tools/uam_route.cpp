@@ -30,30 +30,7 @@ namespace um = uam_vehicle_models;
 
 /// Documented limits of the command line.
 constexpr double kMaxCoordinate_m = 500000.0;
-constexpr double kMaxWind_mps = 60.0;
 
-/// "A,B" as two finite numbers; false if the text is not that.
-bool parsePair(const std::string& text, double& a, double& b)
-{
-  const std::size_t comma = text.find(',');
-  if (comma == std::string::npos)
-    return false;
-  return um::parseFiniteNumber(text.substr(0, comma), a) && um::parseFiniteNumber(text.substr(comma + 1), b);
-}
-
-CLI::Validator pairWithin(double limit, const std::string& what)
-{
-  return CLI::Validator(
-      [limit, what](std::string& text) -> std::string {
-        double a = 0.0, b = 0.0;
-        if (!parsePair(text, a, b))
-          return "'" + text + "' is not " + what;
-        if (std::fabs(a) > limit || std::fabs(b) > limit)
-          return "'" + text + "' is outside +-" + std::to_string(static_cast<long>(limit));
-        return "";
-      },
-      what);
-}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -71,14 +48,14 @@ int main(int argc, char** argv)
   app.add_option("--vehicle", vehicle, "vehicle name (config/vehicles/NAME.yaml, a multirotor)")->required();
   app.add_option("--from", from_text, "start X,Y [m] (ENU, vertiport frame)")
       ->required()
-      ->check(pairWithin(kMaxCoordinate_m, "X,Y in metres"));
+      ->check(cli::numberPair(kMaxCoordinate_m, "X,Y in metres"));
   app.add_option("--to", to_text, "end X,Y [m] (the metering fix; default the vertiport 0,0)")
-      ->check(pairWithin(kMaxCoordinate_m, "X,Y in metres"));
+      ->check(cli::numberPair(kMaxCoordinate_m, "X,Y in metres"));
   app.add_option("--altitude", altitude_m, "cruise altitude [m] (0: the vehicle's default cruise altitude)")
       ->check(cli::finiteRange(0.0, 20000.0, "m"));
   auto* wind_opt = app.add_option("--wind", wind_file, "wind field YAML (config/wind/*.yaml)");
   app.add_option("--wind-uniform", wind_uniform, "uniform wind SPEED,FROM_DEG [m/s, deg clockwise from north]")
-      ->check(pairWithin(360.0, "SPEED,FROM_DEG"))
+      ->check(cli::numberPair(360.0, "SPEED,FROM_DEG"))
       ->excludes(wind_opt);
   app.add_option("--planner", planner, "ocp (minimum energy, avoids no-fly zones) | mdp (decision-step planner, "
                                        "Taye & Wei) | straight (the direct line)")
@@ -98,8 +75,8 @@ int main(int argc, char** argv)
   try
   {
     Eigen::Vector2d from, to;
-    parsePair(from_text, from.x(), from.y());
-    parsePair(to_text, to.x(), to.y());
+    cli::parseNumberPair(from_text, from.x(), from.y());
+    cli::parseNumberPair(to_text, to.x(), to.y());
     const um::VehicleConfig config = um::loadVehicleConfig(vehicle, config_dir);
     if (!config.isMultirotor())
       return cli::reportError("uam_route", "vehicle '" + vehicle + "' is not a multirotor: the lateral route model "
@@ -112,21 +89,7 @@ int main(int argc, char** argv)
     if (speed_mps > 0.0)
       options.initial_speed_mps = options.final_speed_mps = speed_mps;
 
-    std::shared_ptr<const um::WindField> field;
-    if (!wind_file.empty())
-      field = um::loadWindField(wind_file).field;
-    else if (!wind_uniform.empty())
-    {
-      double speed = 0.0, from_deg = 0.0;
-      parsePair(wind_uniform, speed, from_deg);
-      if (speed < 0.0 || speed > kMaxWind_mps)
-        return cli::reportError("uam_route", "--wind-uniform speed must be in [0, 60] m/s, got " + std::to_string(speed));
-      um::PowerLawWindParams params;
-      params.speed_mps = speed;
-      params.from_deg = from_deg;
-      params.shear_exponent = 0.0;  // no shear: the same wind at every height
-      field = std::make_shared<um::PowerLawWind>(params);
-    }
+    const um::WindFieldPtr field = um::windFromOptions(wind_file, wind_uniform);
     const uam_trajopt::HorizontalWindField wind =
         field ? uam_trajopt::horizontalWindAt(field, options.altitude_m) : uam_trajopt::HorizontalWindField();
     uam_trajopt::NoFlyZones zones;

@@ -1,5 +1,6 @@
 // rosrun uam_trajopt uam_trajopt_cli --vehicle NAME --conop C --time-to-arrival S [--distance M]
 //   [--altitude M] [--final-altitude M] [--fixed-pitch] [--output OUT.csv]
+//   [--wind FILE | --wind-uniform SPEED,FROM_DEG] [--approach-bearing RAD]
 //   extensions: [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]
 //               [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]
 //               [--linear-solver multifrontal|mumps]
@@ -17,6 +18,7 @@
 
 #include <uam_vehicle_models/cli_util.h>
 #include <uam_vehicle_models/json_util.h>
+#include <uam_vehicle_models/wind_config.h>
 
 #include <cmath>
 #include <cstdio>
@@ -234,6 +236,15 @@ int main(int argc, char** argv)
   app.add_option("--initial-speed", req.initial_speed_mps, "start ground speed [m/s] (0: nominal cruise speed)")
       ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
   app.add_flag("--fixed-pitch", req.fixed_pitch, "fixed-pitch multirotor (no collective)");
+  std::string wind_file, wind_uniform;
+  auto* wind_opt = app.add_option("--wind", wind_file, "forecast wind YAML (config/wind/*.yaml; multirotor arrivals)");
+  app.add_option("--wind-uniform", wind_uniform,
+                 "uniform wind SPEED,FROM_DEG [m/s, deg clockwise from north; 10,270 = a 10 m/s westerly]")
+      ->check(cli::numberPair(360.0, "SPEED,FROM_DEG"))
+      ->excludes(wind_opt);
+  app.add_option("--approach-bearing", req.approach_bearing_rad,
+                 "direction from the vertiport to the start [rad, ENU counter-clockwise from east]")
+      ->check(cli::finiteRange(-2.0 * M_PI, 2.0 * M_PI, "rad"));
   app.add_option("--cruise-mode", cruise_mode, "constant | free")->check(CLI::IsMember({ "constant", "free" }));
   app.add_option("--cruise-speed", req.cruise_speed_mps, "constant cruise speed [m/s] (0: nominal)")
       ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
@@ -343,6 +354,7 @@ int main(int argc, char** argv)
   }
   try
   {
+    req.wind = uam_vehicle_models::windFromOptions(wind_file, wind_uniform);
     return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt, battery);
   }
   catch (const std::exception& e)

@@ -8,6 +8,7 @@
  */
 #pragma once
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -48,6 +49,26 @@ inline CLI::Validator integerRange(long long min, long long max) {
         return "";
       },
       range);
+}
+
+/// "A,B" as two finite numbers; false if the text is not that.
+inline bool parseNumberPair(const std::string& text, double& a, double& b) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) return false;
+  return parseFiniteNumber(text.substr(0, comma), a) && parseFiniteNumber(text.substr(comma + 1), b);
+}
+
+/// An "A,B" pair of finite numbers, each within [-limit, limit]; @p what names the pair in messages (e.g. "X,Y in
+/// metres").
+inline CLI::Validator numberPair(double limit, const std::string& what) {
+  return CLI::Validator(
+      [limit, what](std::string& text) -> std::string {
+        double a = 0.0, b = 0.0;
+        if (!parseNumberPair(text, a, b)) return "'" + text + "' is not " + what;
+        if (std::fabs(a) > limit || std::fabs(b) > limit) return "'" + text + "' is outside +-" + std::to_string(limit);
+        return "";
+      },
+      what);
 }
 
 /// One line: newlines of a message become "; ".

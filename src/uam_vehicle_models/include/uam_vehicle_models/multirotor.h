@@ -161,8 +161,10 @@ class MultirotorModel {
   /// Hover power at altitude h: T = m g, P = m g v_h k [W] (EHang at sea level: 2 m g v_h = 36.4 kW).
   double hoverPower(double altitude_m) const;
 
-  /// Level trim at ground speed V (V_h = 0): tan theta = D_x/(m g), T = sqrt((m g)^2 + D_x^2),
-  /// v_i from inducedVelocity(). @throws std::invalid_argument if speed < 0.
+  /// Level trim at airspeed V (V_h = 0; the ground speed in calm air): tan theta = D_x/(m g),
+  /// T = sqrt((m g)^2 + D_x^2), D_x = kx rho V |V|, v_i from inducedVelocity(). A negative V (air overtaking the
+  /// aircraft from behind) trims with theta < 0 and the power of |V|. @throws std::invalid_argument if V is not
+  /// finite.
   MultirotorLevelTrim levelTrim(double speed_mps, double altitude_m) const;
 
   /// Largest level-flight speed whose trim satisfies theta <= @p pitch_max_rad, T <= thrust_max_N and

@@ -37,6 +37,11 @@ struct WindModel {
  */
 WindModel windFieldFromYaml(const YAML::Node& node, const std::string& source, const std::string& base_dir = "");
 
+/// The wind of a command line: the file @p wind_file if given, else the uniform wind "SPEED,FROM_DEG" of
+/// @p uniform_text (meteorological, the same at every height) if given, else null (calm air).
+/// @throws WindConfigError for a bad file or a bad or out-of-range pair (speed in [0, 60] m/s).
+WindFieldPtr windFromOptions(const std::string& wind_file, const std::string& uniform_text);
+
 /// Reads a wind YAML file (duplicate keys rejected); relative CSV paths resolve against its directory.
 /// @throws WindConfigError naming the file (also if it cannot be read or is not valid YAML).
 WindModel loadWindField(const std::string& path);
