@@ -29,6 +29,14 @@ TrajectoryRequest inWind(TrajectoryRequest r, const std::string& uniform)
   return r;
 }
 
+/// OPTIMAL, and the RK4 re-integration in the wind within the limits (1 % of the 20 km, 2 m of altitude).
+void expectOptimalAndReintegrated(const TrajectoryResult& r)
+{
+  ASSERT_EQ(r.status, PlanStatus::Optimal) << r.message;
+  EXPECT_LT(r.reintegration_error_distance_m, 0.01 * 20000.0);
+  EXPECT_LT(r.reintegration_error_altitude_m, 2.0);
+}
+
 // A calm field is calm air: the same plan to the last digit of the energy.
 TEST(ArrivalWind, CalmFieldIsTheCalmPlan)
 {
@@ -56,11 +64,9 @@ TEST(ArrivalWind, SteadyCruiseFliesTheTrimOfItsAirspeed)
   const TrajectoryResult tail = planner().plan(inWind(ehang(4, 1500), "5,90"));
   const TrajectoryResult head = planner().plan(inWind(ehang(4, 1500), "5,270"));
   for (const TrajectoryResult* r : { &calm, &tail, &head })
-  {
-    ASSERT_EQ(r->status, PlanStatus::Optimal) << r->message;
-    EXPECT_LT(r->reintegration_error_distance_m, 0.01 * 20000.0);
-    EXPECT_LT(r->reintegration_error_altitude_m, 2.0);
-  }
+    expectOptimalAndReintegrated(*r);
+  if (HasFatalFailure())
+    return;
   const auto cruisePower = [](const TrajectoryResult& r) {
     return r.phaseEnergy(FlightPhase::Cruise) / r.phaseDuration(FlightPhase::Cruise);
   };
@@ -79,11 +85,9 @@ TEST(ArrivalWind, SteadyCruiseFliesTheTrimOfItsAirspeed)
   const TrajectoryResult c1_tail = planner().plan(inWind(ehang(1, 1500), "5,90"));
   const TrajectoryResult c1_head = planner().plan(inWind(ehang(1, 1500), "5,270"));
   for (const TrajectoryResult* r : { &c1, &c1_tail, &c1_head })
-  {
-    ASSERT_EQ(r->status, PlanStatus::Optimal) << r->message;
-    EXPECT_LT(r->reintegration_error_distance_m, 0.01 * 20000.0);
-    EXPECT_LT(r->reintegration_error_altitude_m, 2.0);
-  }
+    expectOptimalAndReintegrated(*r);
+  if (HasFatalFailure())
+    return;
   EXPECT_LT(c1_tail.energy_J, c1.energy_J);
   EXPECT_GT(c1_head.energy_J, c1.energy_J);
 }
