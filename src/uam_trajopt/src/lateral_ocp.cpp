@@ -107,12 +107,6 @@ HalfPlanes halfPlanesOf(const NoFlyPolygon& poly)
   return hp;
 }
 
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
-{
-  const Eigen::Vector2d ab = b - a;
-  const double s = std::clamp((p - a).dot(ab) / std::max(1e-12, ab.squaredNorm()), 0.0, 1.0);
-  return (p - (a + s * ab)).norm();
-}
 
 /// The lateral model (lateral_ocp.h) with the vehicle's constants at the route altitude.
 struct LateralModel
@@ -328,6 +322,8 @@ LateralRouteResult straightLateralRoute(const um::MultirotorModel& model, const 
   const double distance = (to_m - from_m).norm();
   require(distance >= 1.0, "from/to", "must be at least 1 m apart");
   require(std::isfinite(o.output_step_s) && o.output_step_s > 0.0, "output_step_s", "must be > 0");
+  for (const NoFlyPolygon& poly : polygons)
+    halfPlanesOf(poly);  // convex, or a message naming the polygon
   const double vmax = o.speed_max_mps > 0.0 ? o.speed_max_mps : std::min(p.ground_speed_max_mps, p.vmo_mps);
   double v_air = 0.0;
   straightCruiseEnergy_J(model, distance, o.altitude_m, o.speed_min_mps, vmax, &v_air);
@@ -371,7 +367,7 @@ LateralRouteResult straightLateralRoute(const um::MultirotorModel& model, const 
     pt.thrust = trim.thrust_N;
     pt.power = trim.power_W;
     pt.energy = trim.power_W * t;
-    pt.no_fly_clearance = noFlyClearance_m(pos, circles, polygons);
+    pt.no_fly_clearance = noFlyClearanceOfCheckedZones_m(pos, circles, polygons);
     res.min_no_fly_clearance_m = std::min(res.min_no_fly_clearance_m, pt.no_fly_clearance);
     res.samples.push_back(pt);
     if (s >= distance)
@@ -387,28 +383,43 @@ LateralRouteResult straightLateralRoute(const um::MultirotorModel& model, const 
   return res;
 }
 
+double segmentDistance_m(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  const Eigen::Vector2d ab = b - a;
+  const double s = std::clamp((p - a).dot(ab) / std::max(1e-12, ab.squaredNorm()), 0.0, 1.0);
+  return (p - (a + s * ab)).norm();
+}
+
 double noFlyClearance_m(const Eigen::Vector2d& p, const std::vector<NoFlyCircle>& circles,
                         const std::vector<NoFlyPolygon>& polygons)
+{
+  for (const NoFlyPolygon& poly : polygons)
+    halfPlanesOf(poly);  // convex, or a message naming the polygon
+  return noFlyClearanceOfCheckedZones_m(p, circles, polygons);
+}
+
+double noFlyClearanceOfCheckedZones_m(const Eigen::Vector2d& p, const std::vector<NoFlyCircle>& circles,
+                                      const std::vector<NoFlyPolygon>& polygons)
 {
   double clearance = kInf;
   for (const NoFlyCircle& c : circles)
     clearance = std::min(clearance, (p - Eigen::Vector2d(c.center_x_m, c.center_y_m)).norm() - c.radius_m);
   for (const NoFlyPolygon& poly : polygons)
   {
-    const HalfPlanes hp = halfPlanesOf(poly);
-    double largest = -kInf;
-    for (size_t e = 0; e < hp.normals.size(); ++e)
-      largest = std::max(largest, hp.normals[e].dot(p) - hp.offsets[e]);
-    if (largest <= 0.0)  // inside: minus the distance to the nearest edge
-      clearance = std::min(clearance, largest);
-    else
+    // distance to the boundary; inside a convex polygon p lies on the same side of every edge
+    const auto& v = poly.vertices_m;
+    double d = kInf;
+    bool left = true, right = true;
+    for (size_t i = 0; i < v.size(); ++i)
     {
-      double d = kInf;
-      const auto& v = poly.vertices_m;
-      for (size_t i = 0; i < v.size(); ++i)
-        d = std::min(d, segmentDistance(p, v[i], v[(i + 1) % v.size()]));
-      clearance = std::min(clearance, d);
+      const Eigen::Vector2d& a = v[i];
+      const Eigen::Vector2d& b = v[(i + 1) % v.size()];
+      d = std::min(d, segmentDistance_m(p, a, b));
+      const double cross = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
+      left = left && cross >= 0.0;
+      right = right && cross <= 0.0;
     }
+    clearance = std::min(clearance, left || right ? -d : d);
   }
   return clearance;
 }
@@ -647,7 +658,7 @@ LateralRouteResult planLateralRoute(const um::MultirotorModel& model, const Eige
       pt.bank = w[kPhi];
       pt.thrust = thrust;
       pt.power = out[kStates + 1];
-      pt.no_fly_clearance = noFlyClearance_m(Eigen::Vector2d(pt.x, pt.y), circles, polygons);
+      pt.no_fly_clearance = noFlyClearanceOfCheckedZones_m(Eigen::Vector2d(pt.x, pt.y), circles, polygons);
       res.min_no_fly_clearance_m = std::min(res.min_no_fly_clearance_m, pt.no_fly_clearance);
       if (!res.samples.empty())
       {

@@ -48,14 +48,6 @@ Eigen::Vector2d positionAt(const MdpRoute& r, double t)
   return Eigen::Vector2d(s.back().x, s.back().y);
 }
 
-/// Distance from point p to segment ab [m].
-double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
-{
-  const Eigen::Vector2d ab = b - a;
-  const double s = std::clamp((p - a).dot(ab) / std::max(1e-12, ab.squaredNorm()), 0.0, 1.0);
-  return (p - (a + s * ab)).norm();
-}
-
 /// True if segments ab and cd cross.
 bool segmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, const Eigen::Vector2d& d)
 {
@@ -93,8 +85,18 @@ public:
       polygons_.push_back(poly);
     }
     for (const auto& poly : polygons_)
+    {
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const auto& v : poly)
+        centre += v / static_cast<double>(poly.size());
+      double inner = kInf;
+      for (const auto& v : poly)
+        inner = std::min(inner, (v - centre).norm());
+      centres_.push_back(centre);
+      inner_radii_.push_back(inner);
       for (const auto& v : poly)
         nodes_.push_back(v);
+    }
     // Dijkstra from the fix over the visible node pairs
     const std::size_t n = nodes_.size();
     to_fix_.assign(n, kInf);
@@ -133,8 +135,9 @@ private:
   /// True if segment ab crosses no grown zone's interior (touching a corner is allowed).
   bool visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const
   {
-    for (const auto& poly : polygons_)
+    for (std::size_t z = 0; z < polygons_.size(); ++z)
     {
+      const auto& poly = polygons_[z];
       const std::size_t m = poly.size();
       for (std::size_t k = 0; k < m; ++k)
       {
@@ -146,13 +149,7 @@ private:
           return false;
       }
       // a segment between two corners of one polygon through its inside (a diagonal)
-      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-      for (const auto& v : poly)
-        centre += v / static_cast<double>(m);
-      double inner = kInf;
-      for (const auto& v : poly)
-        inner = std::min(inner, (v - centre).norm());
-      if (pointSegment(centre, a, b) < 0.5 * inner)
+      if (segmentDistance_m(centres_[z], a, b) < 0.5 * inner_radii_[z])
         return false;
     }
     return true;
@@ -160,6 +157,8 @@ private:
 
   Eigen::Vector2d fix_;
   std::vector<std::vector<Eigen::Vector2d>> polygons_;
+  std::vector<Eigen::Vector2d> centres_;  ///< per grown zone
+  std::vector<double> inner_radii_;       ///< per grown zone: its centre's distance to the nearest corner [m]
   std::vector<Eigen::Vector2d> nodes_;
   std::vector<double> to_fix_;
 };
@@ -262,7 +261,7 @@ MdpRoute planMdpRoute(const um::MultirotorModel& model, const Eigen::Vector2d& f
     pt.heading = s.psi;
     pt.power = power(s.v);
     pt.energy = energy;
-    pt.no_fly_clearance = noFlyClearance_m(s.p, zones.circles, zones.polygons);
+    pt.no_fly_clearance = noFlyClearanceOfCheckedZones_m(s.p, zones.circles, zones.polygons);
     const Eigen::Vector2d g = s.v * Eigen::Vector2d(std::cos(s.psi), std::sin(s.psi)) + wind(s.p.x(), s.p.y()).velocity_mps;
     pt.ground_speed = g.norm();
     route.min_no_fly_clearance_m = std::min(route.min_no_fly_clearance_m, pt.no_fly_clearance);
@@ -304,7 +303,7 @@ MdpRoute planMdpRoute(const um::MultirotorModel& model, const Eigen::Vector2d& f
         for (double tau = 0.0; tau < q.horizon_s - 1e-9 && !arrived; tau += kSimStep_s)
         {
           step(s, rate, accel, kSimStep_s, energy, length);
-          if (noFlyClearance_m(s.p, zones.circles, zones.polygons) < margin)
+          if (noFlyClearanceOfCheckedZones_m(s.p, zones.circles, zones.polygons) < margin)
           {
             valid = false;
             break;

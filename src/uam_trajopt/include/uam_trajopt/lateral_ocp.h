@@ -162,8 +162,17 @@ LateralRouteResult straightLateralRoute(const uam_vehicle_models::MultirotorMode
                                         const LateralRouteOptions& options = LateralRouteOptions());
 
 /// Distance of point p [m] outside the zones (negative inside); +inf when there are none.
+/// @throws std::invalid_argument for a polygon that is not convex.
 double noFlyClearance_m(const Eigen::Vector2d& p_m, const std::vector<NoFlyCircle>& circles,
                         const std::vector<NoFlyPolygon>& polygons);
+
+/// noFlyClearance_m() for zones already checked by it (convex polygons): no checks and no allocation, for the
+/// inner loops of the planners.
+double noFlyClearanceOfCheckedZones_m(const Eigen::Vector2d& p_m, const std::vector<NoFlyCircle>& circles,
+                                      const std::vector<NoFlyPolygon>& polygons);
+
+/// Distance from point p to the segment ab [m].
+double segmentDistance_m(const Eigen::Vector2d& p_m, const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m);
 
 /// Energy of the straight-line level cruise over distance_m in calm air at the best constant airspeed
 /// (minimizing P_trim(V) / V over [speed_min, speed_max]) [J], and that speed [m/s]: the calm-air reference.
