@@ -14,7 +14,7 @@ find_package(nlohmann_json REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES uam_scheduler_core
+  LIBRARIES uam_scheduler_core uam_scheduler_ros
   CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models diagnostic_updater
 )
 
@@ -36,6 +36,7 @@ add_library(uam_scheduler_core
   src/rta_stability.cpp
   src/arrival_manager.cpp
   src/battery_policy.cpp
+  src/yaml_parameters.cpp
 )
 target_compile_options(uam_scheduler_core PRIVATE ${CBC_CFLAGS_OTHER})
 target_link_libraries(uam_scheduler_core ${CBC_LIBRARIES} uam_vehicle_models nlohmann_json::nlohmann_json yaml-cpp)

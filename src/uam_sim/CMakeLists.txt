@@ -7,10 +7,14 @@ find_package(catkin REQUIRED COMPONENTS roscpp uam_msgs uam_vehicle_models std_m
   rosgraph_msgs visualization_msgs tf2 tf2_ros diagnostic_updater diagnostic_msgs sensor_msgs)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# the headless run (uam_headless) only: the scheduler and trajectory cores and the bag writer
+find_package(uam_scheduler REQUIRED)
+find_package(uam_trajopt REQUIRED)
+find_package(rosbag REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES uam_sim_core uam_sim_vehicles
+  LIBRARIES uam_sim_core uam_sim_vehicles uam_sim_ros
   CATKIN_DEPENDS roscpp uam_msgs uam_vehicle_models std_msgs geometry_msgs rosgraph_msgs visualization_msgs tf2 tf2_ros
     diagnostic_updater diagnostic_msgs sensor_msgs
 )
@@ -23,21 +27,29 @@ add_library(uam_sim_core
   src/simulator.cpp
   src/aircraft_battery.cpp
   src/battery_telemetry.cpp
+  src/scenario_overrides.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include)
 target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 target_compile_options(uam_sim_core PRIVATE -Wall -Wextra)
 
 # ---- adapter from uam_vehicle_models to the simulator's VehiclePerformance (ROS-free) ----
-add_library(uam_sim_vehicles src/vehicle_performance.cpp)
+add_library(uam_sim_vehicles src/vehicle_performance.cpp src/run_setup.cpp)
 target_include_directories(uam_sim_vehicles PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(uam_sim_vehicles PUBLIC uam_sim_core ${uam_vehicle_models_LIBRARIES})
 target_compile_options(uam_sim_vehicles PRIVATE -Wall -Wextra)
 
+# ---- uam_msgs <-> simulator types (message headers, no master): the node and the headless run ----
+add_library(uam_sim_ros src/ros_conversions.cpp)
+target_include_directories(uam_sim_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(uam_sim_ros PUBLIC uam_sim_core ${catkin_LIBRARIES})
+add_dependencies(uam_sim_ros ${catkin_EXPORTED_TARGETS})
+target_compile_options(uam_sim_ros PRIVATE -Wall -Wextra)
+
 # ---- node ----
 add_executable(uam_sim_node src/nodes/uam_sim_node.cpp)
 target_include_directories(uam_sim_node PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(uam_sim_node uam_sim_vehicles ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(uam_sim_node uam_sim_ros uam_sim_vehicles ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 add_dependencies(uam_sim_node ${catkin_EXPORTED_TARGETS})
 target_compile_options(uam_sim_node PRIVATE -Wall -Wextra)
 
@@ -52,6 +64,17 @@ add_executable(uam_sim_battery_bench src/tools/sim_battery_bench.cpp)
 target_link_libraries(uam_sim_battery_bench uam_sim_vehicles nlohmann_json::nlohmann_json)
 target_include_directories(uam_sim_battery_bench PRIVATE include ${catkin_INCLUDE_DIRS})
 target_compile_options(uam_sim_battery_bench PRIVATE -Wall -Wextra)
+
+# ---- headless run: rosrun uam_sim uam_headless --scenario NAME [--seed N] [--set KEY=VALUE ...] [--out DIR] ----
+add_executable(uam_headless src/tools/uam_headless.cpp)
+target_include_directories(uam_headless PRIVATE include ${catkin_INCLUDE_DIRS} ${uam_scheduler_INCLUDE_DIRS}
+  ${uam_trajopt_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
+target_link_libraries(uam_headless uam_sim_ros uam_sim_vehicles ${uam_scheduler_LIBRARIES} ${uam_trajopt_LIBRARIES}
+  ${rosbag_LIBRARIES} ${catkin_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp)
+add_dependencies(uam_headless ${catkin_EXPORTED_TARGETS})
+target_compile_definitions(uam_headless PRIVATE
+  UAM_SIM_ANALYZE_BAG="${CMAKE_CURRENT_SOURCE_DIR}/scripts/analyze_bag")
+target_compile_options(uam_headless PRIVATE -Wall -Wextra)
 
 # ---- analysis (Python, rosbag API): rosrun uam_sim analyze_bag BAG ----
 catkin_install_python(PROGRAMS scripts/analyze_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -76,6 +99,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pipeline_short_fallback.test DEPENDENCIES uam_sim_node)
   add_rostest(test/pipeline_short.test DEPENDENCIES uam_sim_node)
   add_rostest(test/analyze_bag_errors.test)
+  # The headless run (uam_headless, no master): emergent against make run's numbers, determinism, --set errors.
+  catkin_run_tests_target("pyunit" "headless" "rosunit-headless.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_headless.py ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/uam_headless --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-headless.xml"
+    DEPENDENCIES uam_headless)
   # The sim's recovery logic against a scripted scheduler (no scheduler, optimizer or recorder).
   add_rostest(test/sim_recovery.test DEPENDENCIES uam_sim_node)
   # Fault tests: the scheduler, then one of two trajectory workers, SIGKILLed mid-run.

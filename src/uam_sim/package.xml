@@ -20,10 +20,10 @@
   <depend>diagnostic_msgs</depend>
   <depend>sensor_msgs</depend>
   <build_depend>nlohmann-json-dev</build_depend>
-  <exec_depend>rosbag</exec_depend>
-  <!-- nodes that launch/pipeline.launch runs (no code of theirs is built or linked here) -->
-  <exec_depend>uam_scheduler</exec_depend>
-  <exec_depend>uam_trajopt</exec_depend>
+  <!-- the nodes that launch/pipeline.launch runs; uam_headless links their cores and writes its bag -->
+  <depend>rosbag</depend>
+  <depend>uam_scheduler</depend>
+  <depend>uam_trajopt</depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rosunit</test_depend>

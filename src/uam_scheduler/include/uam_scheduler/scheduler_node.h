@@ -43,6 +43,7 @@
 #include <uam_msgs/Schedule.h>
 
 #include "uam_scheduler/arrival_manager.h"
+#include "uam_scheduler/yaml_parameters.h"
 
 namespace uam_scheduler
 {
@@ -78,6 +79,13 @@ struct SchedulerNodeParams
  * vertiport's, or a pad count unsuited to [operations] (checkPadCount()), is an error.
  */
 SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh_private);
+/**
+ * The same parameters from a YAML mapping (a scheduler profile with its overrides; the headless run,
+ * uam_headless) with the pad count of the vertiport `pads_source` (`vertiport_pads`; 0: none, [num_pads]
+ * or 1). Same rules and errors as above.
+ */
+SchedulerNodeParams loadSchedulerNodeParams(const YamlParameters& params, int vertiport_pads,
+                                            const std::string& pads_source);
 
 /// `t_s` as a ros::Time; false (and `out` untouched) if not finite or outside [0, 4294967295] s. Never throws.
 bool toRosTime(double t_s, ros::Time* out);
@@ -90,6 +98,9 @@ ArrivalRequest toArrivalRequest(const uam_msgs::EtaRequest& msg);
 /// The AssessArrival request for an ETA request: its state (distance to go, altitude, ground speed, state of
 /// charge and its std, NaN std as 0 = the pack's), start_time = the state's stamp (the request's if zero).
 uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop);
+/// The battery-relevant state of an ETA request (the assessment cache's key): vehicle type, state of charge and
+/// its std (NaN std as 0), distance to go.
+AssessedState assessedState(const uam_msgs::EtaRequest& msg);
 /// The assessment in an AssessArrival answer: OK -> the latest RTA at MF1 and the margin; NO_FEASIBLE_ARRIVAL
 /// -> latest = `now_s`, not feasible; anything else (or an OK without a latest arrival) -> none, with the
 /// reason in `problem`. The answer's latest_arrival is the end of the trajectory, at the final fix above the

@@ -21,15 +21,16 @@ namespace
 const char* kLogger = "uam_scheduler";
 constexpr double kLogPeriod_s = 5.0;  // throttle of repeated warnings [s]
 
-template <typename T>
-T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
+template <typename T, class Source>
+T param(const Source& nh, const std::string& name, const T& fallback)
 {
   T value;
   nh.param(name, value, fallback);
   return value;
 }
 
-double positiveOrZero(const ros::NodeHandle& nh, const std::string& name, double fallback)
+template <class Source>
+double positiveOrZero(const Source& nh, const std::string& name, double fallback)
 {
   const double v = param(nh, name, fallback);
   if (!std::isfinite(v) || v < 0.0)
@@ -37,7 +38,8 @@ double positiveOrZero(const ros::NodeHandle& nh, const std::string& name, double
   return v;
 }
 
-int intInRange(const ros::NodeHandle& nh, const std::string& name, int fallback, int low, int high)
+template <class Source>
+int intInRange(const Source& nh, const std::string& name, int fallback, int low, int high)
 {
   const int v = param(nh, name, fallback);
   if (v < low || v > high)
@@ -294,20 +296,15 @@ std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArriva
   }
 }
 
-SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
+namespace
+{
+/// The parameters from `nh` (a ros::NodeHandle or a YamlParameters: param(), getParam(), hasParam()) with the
+/// pad count of the vertiport (0: none; `pads_source` names its file).
+template <class Source>
+SchedulerNodeParams schedulerParamsFrom(const Source& nh, int vertiport_pads, const std::string& pads_source)
 {
   SchedulerNodeParams node;
   ArrivalManagerParams& p = node.manager;
-  std::string pads_source;
-  int vertiport_pads = 0;
-  try
-  {
-    vertiport_pads = padsFromScenarioOrVertiport(nh, &pads_source);
-  }
-  catch (const std::exception& e)
-  {
-    throw std::runtime_error(std::string("configuration: ") + e.what());
-  }
   try
   {
     p.rules.mode = parseOperationsMode(param<std::string>(nh, "operations", "emergent"));
@@ -438,6 +435,28 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
     throw std::runtime_error(std::string("parameter ~") + e.what());
   }
   return node;
+}
+}  // namespace
+
+SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
+{
+  std::string pads_source;
+  int vertiport_pads = 0;
+  try
+  {
+    vertiport_pads = padsFromScenarioOrVertiport(nh, &pads_source);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error(std::string("configuration: ") + e.what());
+  }
+  return schedulerParamsFrom(nh, vertiport_pads, pads_source);
+}
+
+SchedulerNodeParams loadSchedulerNodeParams(const YamlParameters& params, int vertiport_pads,
+                                            const std::string& pads_source)
+{
+  return schedulerParamsFrom(params, vertiport_pads, pads_source);
 }
 
 SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
@@ -575,8 +594,6 @@ void SchedulerNode::submitRequest(const uam_msgs::EtaRequest& msg, const Arrival
   }
 }
 
-namespace
-{
 AssessedState assessedState(const uam_msgs::EtaRequest& msg)
 {
   AssessedState s;
@@ -586,7 +603,6 @@ AssessedState assessedState(const uam_msgs::EtaRequest& msg)
   s.state_of_charge_std = std::isfinite(msg.state.state_of_charge_std) ? msg.state.state_of_charge_std : 0.0;
   return s;
 }
-}  // namespace
 
 bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request)
 {

@@ -36,8 +36,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uam_sim/ros_conversions.h"
+#include "uam_sim/run_setup.h"
 #include "uam_sim/simulator.h"
-#include "uam_sim/vehicle_performance.h"
 
 namespace uam_sim {
 
@@ -103,25 +104,6 @@ struct PublisherInstances {
   }
 };
 
-constexpr double kMaxRosTime_s = 4294967295.0;
-
-/// ROS time of @p t_s clamped to ROS time's range (ros::Time(double) throws outside it); NaN -> 0.
-ros::Time safeRosTime(double t_s) {
-  if (!(t_s > 0.0)) return ros::Time(0, 0);
-  if (t_s >= kMaxRosTime_s) return ros::Time(static_cast<uint32_t>(kMaxRosTime_s), 0);
-  return ros::Time(t_s);
-}
-
-bool finite(double v) { return std::isfinite(v); }
-
-/// Why an incoming time is unusable ("" if fine): zero, or more than @p window_s away from @p now_s.
-std::string badTime(const char* field, double t_s, double now_s, double window_s) {
-  if (t_s <= 0.0) return std::string(field) + " is zero";
-  if (std::fabs(t_s - now_s) > window_s)
-    return std::string(field) + " " + std::to_string(t_s) + " s is more than " + std::to_string(window_s) +
-           " s from the current time " + std::to_string(now_s) + " s";
-  return "";
-}
 }  // namespace
 
 /// Node parameters (private namespace); see launch/ and the package README for documentation.
@@ -317,18 +299,12 @@ class UamSimNode {
         return;
       }
       if (!p.traffic_out.empty()) writeTrafficCsv(p.traffic_out, traffic);
-      std::map<std::string, double> max_alt;
-      for (const Arrival& a : traffic) max_alt[a.vehicle_type] = std::max(max_alt[a.vehicle_type], a.altitude_m);
-      std::map<std::string, VehiclePerformance> vehicles;
-      for (const auto& [type, alt] : max_alt) {
-        const auto cfg = uam_vehicle_models::loadVehicleConfig(type, p.config_dir);
-        vehicles[type] = performanceFromVehicleConfig(cfg, alt, scenario_.vertiport.meter_fix_altitude_m,
-                                                      p.fallback_min_speed_fraction);
-        const VehiclePerformance& v = vehicles[type];
+      std::map<std::string, VehiclePerformance> vehicles = loadVehiclePerformances(
+          traffic, p.config_dir, scenario_.vertiport.meter_fix_altitude_m, p.fallback_min_speed_fraction);
+      for (const auto& [type, v] : vehicles)
         ROS_INFO_NAMED(kLog, "%s: cruise %.2f m/s, VMO %.2f, fallback min %.2f m/s, descent %.1f s, hover %.1f kW",
                        type.c_str(), v.cruise_speed_mps, v.vmo_mps, v.min_speed_mps, v.descent_time_s,
                        v.hover_power_W / 1e3);
-      }
       sim_ = std::make_unique<TrafficSimulator>(scenario_, std::move(traffic), std::move(vehicles), p.sim);
       ok_ = true;
     } catch (const std::exception& e) {
@@ -473,35 +449,6 @@ class UamSimNode {
                       nlohmann::json(stopped_nodes_).dump().c_str(), params_.stop_timeout_s);
   }
 
-  uam_msgs::VehicleState toState(const AircraftSnapshot& s) const {
-    uam_msgs::VehicleState m;
-    m.header.stamp = safeRosTime(s.sample.time_s);
-    m.header.frame_id = "vertiport";
-    m.aircraft_id = s.record->arrival.id;
-    m.vehicle_type = s.record->arrival.vehicle_type;
-    m.phase = static_cast<uint8_t>(s.sample.phase);
-    m.distance_to_go = s.distance_to_go_m;
-    m.along_track = s.along_track_m;
-    m.altitude = s.sample.z_m;
-    m.ground_speed = s.ground_speed_mps;
-    m.vertical_speed = s.vertical_speed_mps;
-    m.approach_bearing = s.bearing_rad;
-    m.position.x = s.sample.x_m;
-    m.position.y = s.sample.y_m;
-    m.position.z = s.sample.z_m;
-    m.velocity.x = s.sample.vx_mps;
-    m.velocity.y = s.sample.vy_mps;
-    m.velocity.z = s.sample.vz_mps;
-    m.power = s.sample.power_W;
-    m.energy_used = s.record->energy_J;
-    m.state_of_charge = s.state_of_charge;
-    m.state_of_charge_std = s.state_of_charge_std;
-    m.battery_voltage = s.battery_voltage_V;
-    m.battery_cell_state = s.cell_estimate.mean;
-    m.battery_cell_state_covariance = s.cell_estimate.covariance;
-    return m;
-  }
-
   void handle(const std::vector<SimEvent>& events) {
     for (const SimEvent& e : events) {
       const AircraftRecord* rec = sim_->find(e.aircraft_id);
@@ -510,37 +457,9 @@ class UamSimNode {
         case SimEvent::Type::EtaRequest:
         case SimEvent::Type::Withdraw:
         case SimEvent::Type::Commit: {
-          uam_msgs::EtaRequest r;
-          r.header.stamp = safeRosTime(e.time_s);
-          r.header.frame_id = "vertiport";
-          r.aircraft_id = rec->arrival.id;
-          r.vehicle_type = rec->arrival.vehicle_type;
-          r.vehicle_class = rec->arrival.vehicle_class == AircraftClass::Winged ? uam_msgs::EtaRequest::CLASS_WINGED
-                                                                                : uam_msgs::EtaRequest::CLASS_WINGLESS;
+          const uam_msgs::EtaRequest r = toEtaRequest(*sim_, *rec, e);
           const bool withdraw = e.type == SimEvent::Type::Withdraw;
-          const bool commit = e.type == SimEvent::Type::Commit;
-          r.action = withdraw ? uam_msgs::EtaRequest::ACTION_WITHDRAW
-                              : commit ? uam_msgs::EtaRequest::ACTION_COMMIT : uam_msgs::EtaRequest::ACTION_UPDATE;
-          r.eta = safeRosTime(withdraw ? rec->last_eta_s : e.eta_s);
-          if (e.latest_s > 0.0) {  // the aircraft's own window (updates); zero = the scheduler computes it
-            r.earliest = safeRosTime(e.earliest_s);
-            r.latest = safeRosTime(e.latest_s);
-          }
-          if (commit) {
-            r.slot_rta = safeRosTime(e.slot_rta_s);
-            r.slot_pad = static_cast<uint32_t>(std::max(0, e.slot_pad));
-            ++count_commits_;
-          }
-          r.last_revision = e.last_revision;
-          r.state = toState(sim_->snapshotAt(*rec, e.time_s));
-          if (e.reason == "entered") {  // the entry state exactly (the record may be a tick ahead)
-            r.state.energy_used = 0.0;
-            uam_vehicle_models::InitialCellDistribution cell;
-            sim_->entryBatteryState(*rec, &r.state.state_of_charge, &r.state.state_of_charge_std,
-                                     &r.state.battery_voltage, &cell);
-            r.state.battery_cell_state = cell.mean;
-            r.state.battery_cell_state_covariance = cell.covariance;
-          }
+          if (e.type == SimEvent::Type::Commit) ++count_commits_;
           if (withdraw) withdrawn_.insert(rec->arrival.id);
           eta_pub_.publish(r);
           ++count_eta_;
@@ -550,15 +469,7 @@ class UamSimNode {
         }
         case SimEvent::Type::Landed:
         case SimEvent::Type::Diverted: {
-          const AircraftSnapshot snap = sim_->snapshotAt(*rec, e.time_s);
-          uam_msgs::VehicleState m = toState(snap);
-          m.state_of_charge = snap.true_state_of_charge;  // the sim's record of the outcome: the pack's truth
-          m.state_of_charge_std = 0.0;
-          m.battery_cell_state.clear();
-          m.battery_cell_state_covariance.clear();
-          m.phase = e.type == SimEvent::Type::Landed ? uam_msgs::VehicleState::PHASE_LANDED
-                                                     : uam_msgs::VehicleState::PHASE_DIVERTED;
-          landing_pub_.publish(m);
+          landing_pub_.publish(toLandingMessage(*sim_, *rec, e));
           ++count_landings_;
           if (e.type == SimEvent::Type::Landed)
             ROS_INFO_NAMED(kLog, "%s landed at t = %.1f s (pad %d, %s)", rec->arrival.id.c_str(),
@@ -605,42 +516,10 @@ class UamSimNode {
                             why.c_str(), count_invalid_);
   }
 
-  /// Converts an assignment; "" when usable, else why not.
-  std::string toAssignment(const uam_msgs::RtaAssignment& m, Assignment* a) const {
-    if (m.aircraft_id.empty()) return "empty aircraft_id";
-    if (m.status > uam_msgs::RtaAssignment::STATUS_REJECTED) return "unknown status " + std::to_string(m.status);
-    if (m.advisory > uam_msgs::RtaAssignment::ADVISORY_COMMIT_REFUSED)
-      return "unknown advisory " + std::to_string(m.advisory);
-    a->late = m.status == uam_msgs::RtaAssignment::STATUS_LATE;
-    a->withdrawn = m.status == uam_msgs::RtaAssignment::STATUS_WITHDRAWN ||
-                   m.status == uam_msgs::RtaAssignment::STATUS_REJECTED;
-    a->rta_s = m.rta.toSec();
-    a->landing_time_s = m.landing_time.toSec();
-    a->latest_s = m.latest.toSec();
-    a->battery_latest = m.latest_source == uam_msgs::RtaAssignment::LATEST_BATTERY;
-    if (!a->withdrawn) {
-      const double now = sim_->now(), window = params_.max_time_offset_s;
-      std::string why = badTime("rta", a->rta_s, now, window);
-      if (why.empty() && a->landing_time_s != 0.0) why = badTime("landing_time", a->landing_time_s, now, window);
-      if (why.empty() && a->landing_time_s != 0.0 && a->landing_time_s < a->rta_s) why = "landing_time before rta";
-      if (why.empty() && a->latest_s != 0.0) why = badTime("latest", a->latest_s, now, window);
-      if (why.empty() && !(finite(m.delay) && finite(m.lateness))) why = "delay or lateness is not finite";
-      if (!why.empty()) return why;
-    }
-    a->pad = static_cast<int>(std::min<uint32_t>(m.pad, 1u << 30));
-    a->message = m.message;
-    a->frozen = m.frozen;
-    a->scheduler_epoch = m.scheduler_epoch;
-    a->revision = m.revision;
-    a->advisory = static_cast<Advisory>(m.advisory);
-    a->priority = m.priority;
-    return "";
-  }
-
   /// Applies an assignment from /uam/rta (@p from_schedule false) or /uam/schedule; true if applied.
   bool apply(const uam_msgs::RtaAssignment& m, bool from_schedule) {
     Assignment a;
-    const std::string bad = toAssignment(m, &a);
+    const std::string bad = toAssignment(m, sim_->now(), params_.max_time_offset_s, &a);
     if (!bad.empty()) {
       rejectInput(from_schedule ? "/uam/schedule entry" : "RTA", m.aircraft_id, bad);
       return false;
@@ -754,51 +633,18 @@ class UamSimNode {
     handle(events);
   }
 
-  /// Why a trajectory is unusable ("" if fine).
-  std::string checkTrajectory(const uam_msgs::Trajectory4D& m) const {
-    if (m.aircraft_id.empty()) return "empty aircraft_id";
-    const double now = sim_->now(), window = params_.max_time_offset_s;
-    std::string why = badTime("header.stamp", m.header.stamp.toSec(), now, window);
-    if (why.empty()) why = badTime("rta", m.rta.toSec(), now, window);
-    if (!why.empty()) return why;
-    for (std::size_t i = 0; i < m.points.size(); ++i) {
-      const auto& p = m.points[i];
-      for (double v : {p.position.x, p.position.y, p.position.z, p.velocity.x, p.velocity.y, p.velocity.z, p.power,
-                       p.time_from_start.toSec()})
-        if (!finite(v)) return "point " + std::to_string(i) + " has a NaN or Inf value";
-      if (std::fabs(p.time_from_start.toSec()) > window) return "point " + std::to_string(i) + " time out of range";
-    }
-    return "";
-  }
-
   void onTrajectory(const ros::MessageEvent<uam_msgs::Trajectory4D const>& event) {
     guarded("/uam/trajectories", [&]() {
       const uam_msgs::Trajectory4D& m = *event.getConstMessage();
       ++count_traj_;
       countFrom("/uam/trajectories", event.getPublisherName(), m.header.seq);
-      const std::string bad = checkTrajectory(m);
+      const std::string bad = checkTrajectory(m, sim_->now(), params_.max_time_offset_s);
       if (!bad.empty()) {
         ++count_traj_rejected_;
         rejectInput("trajectory", m.aircraft_id, bad);
         return;
       }
-      std::vector<ProfileSample> samples;
-      samples.reserve(m.points.size());
-      const double t0 = m.header.stamp.toSec();
-      for (const auto& p : m.points) {
-        ProfileSample s;
-        s.time_s = t0 + p.time_from_start.toSec();
-        s.x_m = p.position.x;
-        s.y_m = p.position.y;
-        s.z_m = p.position.z;
-        s.vx_mps = p.velocity.x;
-        s.vy_mps = p.velocity.y;
-        s.vz_mps = p.velocity.z;
-        s.power_W = p.power;
-        s.phase = p.phase >= 1 && p.phase <= 4 ? static_cast<Phase>(p.phase) : Phase::Unknown;
-        if (!samples.empty() && s.time_s <= samples.back().time_s) continue;  // duplicate collocation time
-        samples.push_back(s);
-      }
+      std::vector<ProfileSample> samples = trajectorySamples(m);
       std::string why;
       try {
         if (samples.size() < 2) throw ScenarioError("fewer than two points");
@@ -843,31 +689,6 @@ class UamSimNode {
     stat.add("last error", last_error_);
   }
 
-  /// sensor_msgs/BatteryState of one telemetry sample (ROS convention: current < 0 discharging, degC):
-  /// measured values and the onboard estimate as percentage, or with @p truth the simulated pack's own
-  /// values (percentage = true SoC, no cell array).
-  static sensor_msgs::BatteryState toBatteryState(const BatteryTelemetry& m, bool truth) {
-    constexpr double kKelvinAtZeroCelsius = 273.15;
-    sensor_msgs::BatteryState b;
-    b.header.stamp = safeRosTime(m.time_s);
-    b.header.frame_id = m.aircraft_id;
-    b.serial_number = m.aircraft_id;
-    b.location = m.vehicle_type;
-    b.voltage = static_cast<float>(truth ? m.true_pack_voltage_V : m.pack_voltage_V);
-    b.current = static_cast<float>(-(truth ? m.true_pack_current_A : m.pack_current_A));
-    b.temperature = static_cast<float>((truth ? m.true_temperature_K : m.temperature_K) - kKelvinAtZeroCelsius);
-    b.charge = std::numeric_limits<float>::quiet_NaN();
-    b.capacity = b.design_capacity = static_cast<float>(m.capacity_Ah);
-    b.percentage = static_cast<float>(truth ? m.true_soc : m.soc_estimate);
-    b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_DISCHARGING;
-    b.power_supply_health = m.end_of_discharge ? sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_DEAD
-                                               : sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_GOOD;
-    b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_LION;
-    b.present = true;
-    if (!truth) b.cell_voltage.assign(m.cell_voltages_V.begin(), m.cell_voltages_V.end());
-    return b;
-  }
-
   void publishTelemetry() {
     for (const BatteryTelemetry& m : sim_->takeTelemetry()) {
       const AircraftRecord* rec = sim_->find(m.aircraft_id);
@@ -883,7 +704,7 @@ class UamSimNode {
   void publishStates(double t) {
     std::vector<geometry_msgs::TransformStamped> transforms;  // one tf message per tick, not one per aircraft
     for (const AircraftSnapshot& s : sim_->flyingSnapshots()) {
-      state_pub_.publish(toState(s));
+      state_pub_.publish(toVehicleState(s));
       ++count_states_;
       geometry_msgs::TransformStamped tf;
       tf.header.stamp = safeRosTime(t);
@@ -961,20 +782,7 @@ class UamSimNode {
   void finish(double t, double wall_s, bool timed_out) {
     const SimSummary s = sim_->summary();
     const int fallback_only = s.landed_on_fallback;
-    nlohmann::json j = summaryToJson(s);
-    j["scenario"] = scenario_.name;
-    j["operations"] = operationsName(scenario_.operations);
-    j["seed"] = scenario_.seed;
-    j["num_pads"] = scenario_.vertiport.num_pads;
-    j["start_time"] = scenario_.start_time_s;
-    j["end_time"] = t;
-    j["time_factor"] = scenario_.time_factor;
-    j["wall_time_s"] = wall_s;
-    j["timed_out"] = timed_out;
-    // the true entry charge per aircraft (its reports carry the onboard estimate): the traffic as flown
-    nlohmann::json initial_soc = nlohmann::json::object();
-    for (const AircraftRecord& r : sim_->records()) initial_soc[r.arrival.id] = r.arrival.initial_soc;
-    j["initial_soc"] = initial_soc;
+    nlohmann::json j = runSummaryJson(*sim_, t, wall_s, timed_out);
     j["published"] = {{"/uam/eta_requests", count_eta_}, {"/uam/vehicle_states", count_states_},
                       {"/uam/landings", count_landings_},  {"/uam/markers", count_markers_},
                       {"/uam/sim_summary", 1},             {"tf_transforms", count_tf_},
