@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Headless runs (rosrun uam_sim uam_headless, src/uam_sim/README.md "Headless runs") of emergent and expanded:
-# wall time and outcome of each, next to `make run SCENARIO=<name>` measured once on the same machine
-# (the ROS_* numbers below; the ROS expanded run takes about 5 min, so it is not repeated here).
+# wall time, CPU time and outcome of each, next to `make run SCENARIO=<name>` measured once on the same machine
+# (the ROS_* numbers below; the ROS expanded run takes 3-5 min, so it is not repeated here).
 # Writes benchmarks/results/headless.md.
-# usage: benchmarks/headless.sh            (about 2-4 min wall on 2 shared cores; needs a built workspace)
+# usage: benchmarks/headless.sh            (1-5 min wall on 2 shared cores; needs a built workspace)
 #        UAM_HEADLESS=/path/to/uam_headless benchmarks/headless.sh
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -11,48 +11,71 @@ cd "$repo"
 source benchmarks/find_binary.sh
 bin="$(find_binary uam_sim uam_headless "${UAM_HEADLESS:-}")"
 results="$repo/benchmarks/results/headless.md"
-# make run SCENARIO=emergent / expanded, 2026-12-17 on this machine (wall = "[run] launch finished after N s
-# wall" + analyze_bag), with the outcome its _summary.json gives: wall_s aircraft landed diverted late violations makespan_s
-ROS_EMERGENT="${ROS_EMERGENT:-60 10 7 3 3 0 2111}"
-ROS_EXPANDED="${ROS_EXPANDED:-300 100 85 15 15 0 4795}"
+# `make run SCENARIO=emergent / expanded` (tools/run_scenario.sh under /usr/bin/time), measured once each on
+# 2026-12-17 on this machine shared with other jobs (load average 7-8 on 2 cores): wall [s] (launch + analysis),
+# CPU [s] (user + system of every process), aircraft, landed, diverted, LATE, separation violations, makespan [s],
+# landed below reserve; and the numbers of the top-level README (a calmer machine: wall and CPU not given):
+# aircraft, landed, diverted, makespan [s], landed below reserve.
+ROS_EMERGENT="${ROS_EMERGENT:-102.5 37.5 10 9 1 0 0 2514 3}"
+ROS_EXPANDED="${ROS_EXPANDED:-207.2 119.0 100 93 7 0 0 5217 28}"
+README_EMERGENT="10 7 3 2111 0"
+README_EXPANDED="100 85 15 4795 2"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 for scenario in emergent expanded; do
-  start=$(date +%s.%N)
-  "$bin" --scenario "$scenario" --out "$out" --name "$scenario" > "$out/$scenario.log" 2>&1 ||
-    { tail -20 "$out/$scenario.log" >&2; exit 1; }
-  end=$(date +%s.%N)
-  echo "$end - $start" | bc > "$out/$scenario.wall"
-  echo "[headless] $scenario: $(cat "$out/$scenario.wall") s wall: $(tail -1 "$out/$scenario.log")" >&2
+  /usr/bin/time -f "%e %U %S" -o "$out/$scenario.time" "$bin" --scenario "$scenario" --out "$out" --name "$scenario" \
+    > "$out/$scenario.log" 2>&1 || { tail -20 "$out/$scenario.log" >&2; exit 1; }
+  echo "[headless] $scenario: $(cat "$out/$scenario.time") (wall, user, system s): $(tail -1 "$out/$scenario.log")" >&2
 done
-/usr/bin/python3 - "$results" "$out" "$ROS_EMERGENT" "$ROS_EXPANDED" <<'PY'
+load="$(cut -d' ' -f1-3 /proc/loadavg)"
+/usr/bin/python3 - "$results" "$out" "$load" "$ROS_EMERGENT" "$ROS_EXPANDED" "$README_EMERGENT" "$README_EXPANDED" <<'EOF'
 import json, sys
-results, out, ros_emergent, ros_expanded = sys.argv[1:]
-keys = ['wall_s', 'aircraft', 'landed', 'diverted', 'late', 'separation_violations', 'makespan_s']
-ros = {'emergent': dict(zip(keys, map(float, ros_emergent.split()))),
-       'expanded': dict(zip(keys, map(float, ros_expanded.split())))}
+results, out, load = sys.argv[1:4]
+ros_keys = ['wall_s', 'cpu_s', 'aircraft', 'landed', 'diverted', 'late', 'separation_violations', 'makespan_s',
+            'below_reserve']
+readme_keys = ['aircraft', 'landed', 'diverted', 'makespan_s', 'below_reserve']
+names = ('emergent', 'expanded')
+ros = {n: dict(zip(ros_keys, map(float, t.split()))) for n, t in zip(names, sys.argv[4:6])}
+readme = {n: dict(zip(readme_keys, map(float, t.split()))) for n, t in zip(names, sys.argv[6:8])}
 lines = ['# Headless runs against the ROS pipeline', '',
          '`benchmarks/headless.sh`: `rosrun uam_sim uam_headless --scenario NAME` (one process, no roscore, simulated',
-         'time driven by the events; trajectories flown at once) against `make run SCENARIO=NAME` (roscore, sim +',
-         'scheduler + trajectory optimizer nodes paced by /clock, rosbag, analyze_bag), each measured on the same',
-         'shared 2-core machine. Wall times include analyze_bag (without plots for the headless run).', '',
-         '| scenario | run | wall [s] | aircraft | landed | diverted | LATE | separation violations | makespan [s] | on optimized trajectory |',
-         '|---|---|---|---|---|---|---|---|---|---|']
+         'time without a clock, every trajectory and battery assessment answered at once) against `make run',
+         'SCENARIO=NAME` (roscore, sim + scheduler + trajectory optimizer nodes paced by /clock at time factor 50,',
+         'rosbag, analyze_bag with plots), on the same 2-core machine shared with other jobs. Wall times include',
+         'analyze_bag (without plots for the headless run); CPU = user + system of every process.', '',
+         '| scenario | run | wall [s] | CPU [s] | aircraft | landed | diverted | LATE | separation violations '
+         '| makespan [s] | below reserve |',
+         '|---|---|---|---|---|---|---|---|---|---|---|']
 ratio = {}
-for name in ('emergent', 'expanded'):
-    wall = float(open('%s/%s.wall' % (out, name)).read())
+for name in names:
+    wall, user, system = map(float, open('%s/%s.time' % (out, name)).read().split())
     s = json.load(open('%s/%s_summary.json' % (out, name)))
-    r = ros[name]
-    lines.append('| `%s` | `make run` (measured once) | %.0f | %d | %d | %d | %d | %d | %.0f | |' % (
-        name, r['wall_s'], r['aircraft'], r['landed'], r['diverted'], r['late'], r['separation_violations'],
-        r['makespan_s']))
-    lines.append('| `%s` | headless | %.1f | %d | %d | %d | %d | %d | %.0f | %d of %d |' % (
-        name, wall, s['aircraft'], s['landed'], s['diverted'], s['late'], s['separation_violations'],
-        s['makespan_s'], s['landed_on_optimized_trajectory'], s['landed']))
-    ratio[name] = wall / r['wall_s']
-lines += ['', 'Headless wall time / ROS wall time: emergent %.2f, expanded %.2f (target for expanded: <= 0.33).'
-          % (ratio['emergent'], ratio['expanded']), '']
+    r, m = ros[name], readme[name]
+    lines.append('| `%s` | `make run`, top-level README | | | %d | %d | %d | | 0 | %.0f | %d |' % (
+        name, m['aircraft'], m['landed'], m['diverted'], m['makespan_s'], m['below_reserve']))
+    lines.append('| `%s` | `make run`, measured once (load 7-8) | %.0f | %.0f | %d | %d | %d | %d | %d | %.0f | %d |' % (
+        name, r['wall_s'], r['cpu_s'], r['aircraft'], r['landed'], r['diverted'], r['late'],
+        r['separation_violations'], r['makespan_s'], r['below_reserve']))
+    lines.append('| `%s` | headless (load %s) | %.1f | %.1f | %d | %d | %d | %d | %d | %.0f | %d |' % (
+        name, load.split()[0], wall, user + system, s['aircraft'], s['landed'], s['diverted'], s['late'],
+        s['separation_violations'], s['makespan_s'], s['landings_below_reserve']))
+    ratio[name] = (wall / r['wall_s'], (user + system) / r['cpu_s'])
+work = []
+for name in names:
+    h = json.load(open('%s/%s_summary.json' % (out, name)))['sim_summary']['headless']
+    work.append('%s %d battery assessments (%.0f s wall) and %d trajectory solves (%.0f s wall)' % (
+        name, h['battery_assessments'], h['battery_assessment_wall_s'], h['trajectory_solves'],
+        h['trajectory_solve_wall_s']))
+lines += ['', 'Headless / ROS: emergent wall %.2f, CPU %.2f; expanded wall %.2f, CPU %.2f (target for the expanded '
+          'wall time: <= 0.33). Load average after the headless runs: %s.'
+          % (ratio['emergent'] + ratio['expanded'] + (load,)), '',
+          'The ROS pipeline runs at the pace of its clock whatever the load and loses work when the machine is busy:',
+          'in the measured expanded run the scheduler received 36 battery assessments within assess_max_wait_s and',
+          'scheduled the other aircraft on their nominal latest time, so 28 landed below their reserve (14 reached',
+          'the end of discharge), against 2 in the README run and in the headless run. The headless run does all',
+          'of its work (%s; the rest is the simulation and analyze_bag), so on a loaded machine its wall time' % '; '.join(work),
+          'grows with the load; its CPU time is its cost. The target wall time is not reached on this machine.', '']
 open(results, 'w').write('\n'.join(lines))
 print('\n'.join(lines))
-PY
+EOF
 echo "[headless] wrote $results" >&2

@@ -81,8 +81,11 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_uam_scheduler_core uam_schedule)
   # run_command.h: the command-line test helper of uam_vehicle_models (sibling package in src/)
   target_include_directories(test_uam_scheduler_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../uam_vehicle_models/test)
-  catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp)
+  catkin_add_gtest(test_scheduler_node_conversions test/test_main.cpp test/test_node_conversions.cpp
+    test/test_yaml_parameters.cpp)
   target_link_libraries(test_scheduler_node_conversions uam_scheduler_ros)
+  target_compile_definitions(test_scheduler_node_conversions PRIVATE
+    UAM_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config")
   find_package(rostest REQUIRED)
   add_rostest(test/scheduler_node.test DEPENDENCIES uam_scheduler_node)
   add_rostest(test/scheduler_load.test DEPENDENCIES uam_scheduler_node)

@@ -87,6 +87,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_simulator.cpp
     test/test_vehicle_performance.cpp
     test/test_battery_sim.cpp
+    test/test_scenario_overrides.cpp
   )
   target_link_libraries(${PROJECT_NAME}_core_test uam_sim_vehicles gtest_main)
   target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE

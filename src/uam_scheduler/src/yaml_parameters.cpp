@@ -20,7 +20,7 @@ enum class Kind
 /// The rosparam type of a YAML node (yaml_parameters.h).
 Kind kindOf(const YAML::Node& node)
 {
-  if (!node || node.IsNull())
+  if (!node.IsDefined() || node.IsNull())
     return Kind::None;
   if (node.IsSequence())
     return Kind::List;
@@ -67,12 +67,12 @@ YAML::Node YamlParameters::find(const std::string& key) const
   for (const auto& entry : root_)
     if (entry.first.as<std::string>() == key)
       return entry.second;
-  return YAML::Node();
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool YamlParameters::hasParam(const std::string& key) const
 {
-  return static_cast<bool>(find(key));
+  return find(key).IsDefined();
 }
 
 bool YamlParameters::getParam(const std::string& key, bool& value) const

@@ -5,10 +5,11 @@
 
 - the run ends with every aircraft landed or diverted, no separation violation, and the landing, diversion
   and LATE counts of `make run SCENARIO=emergent` (README.md "Results"; benchmarks/results/headless.md);
-- its makespan lies within MAKESPAN_TOLERANCE_S of that run's: the ROS pipeline answers a request one
-  scheduler batch later (batch_period_s = 0.05 s wall = 2.5 s simulated at time factor 50) and flies a
-  trajectory 1-5 s wall (50-250 s simulated) after its RTA, where the headless run does both at once, so
-  aircraft fly other profiles to the same slots; the slots themselves are the same schedule;
+- its makespan lies within MAKESPAN_TOLERANCE_S (151 s, the shortest emergent separation: one landing slot)
+  of that run's. The times differ because the ROS pipeline answers a request one scheduler batch later
+  (batch_period_s = 0.05 s wall = 2.5 s simulated at time factor 50), flies a trajectory 1-5 s wall
+  (50-250 s simulated) after its RTA and gets a battery assessment 0.2-2 s wall after the request, where the
+  headless run does each at once; the sequence is the same, so the last landing moves by less than a slot;
 - two runs with the same seed write identical aircraft CSVs;
 - an unknown --set key fails with exit code 2 and a message naming the key, before any simulation.
 """
@@ -23,22 +24,34 @@ import unittest
 PKG = 'uam_sim'
 # make run SCENARIO=emergent (benchmarks/results/headless.md): 10 aircraft, 7 landed, 3 diverted, makespan.
 ROS_AIRCRAFT, ROS_LANDED, ROS_DIVERTED = 10, 7, 3
-ROS_LATE = 3
+ROS_LATE = 0  # the aircraft that were LATE diverted: their last answer is WITHDRAWN
+ROS_BELOW_RESERVE = 0
 ROS_MAKESPAN_S = 2111.0
-MAKESPAN_TOLERANCE_S = 200.0
+MAKESPAN_TOLERANCE_S = 151.0
 BINARY = None
 
 
-def run_headless(out_dir, name, *extra):
+def start_headless(out_dir, name, *extra):
     cmd = [BINARY, '--scenario', 'emergent', '--out', out_dir, '--name', name] + list(extra)
-    return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=170)
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
+
+
+class Finished(object):
+    def __init__(self, process):
+        self.stdout, self.stderr = process.communicate(timeout=170)
+        self.returncode = process.returncode
+
+
+def run_headless(out_dir, name, *extra):
+    return Finished(start_headless(out_dir, name, *extra))
 
 
 class HeadlessEmergent(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix='uam_headless_test_')
-        cls.runs = [run_headless(cls.tmp.name, name) for name in ('first', 'second')]
+        started = [start_headless(cls.tmp.name, name) for name in ('first', 'second')]  # in parallel
+        cls.runs = [Finished(p) for p in started]
 
     @classmethod
     def tearDownClass(cls):
@@ -63,7 +76,7 @@ class HeadlessEmergent(unittest.TestCase):
         self.assertEqual(s['landed'], ROS_LANDED)
         self.assertEqual(s['diverted'], ROS_DIVERTED)
         self.assertEqual(s['late'], ROS_LATE)
-        self.assertEqual(s['landings_below_reserve'], 0)
+        self.assertEqual(s['landings_below_reserve'], ROS_BELOW_RESERVE)
 
     def test_separations_hold(self):
         s = self.summary('first')

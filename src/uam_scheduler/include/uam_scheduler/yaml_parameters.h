@@ -50,6 +50,7 @@ public:
   std::vector<std::string> keys() const;
 
 private:
+  /// The value of `key` (an undefined node when there is none); remembers the key.
   YAML::Node find(const std::string& key) const;
   YAML::Node root_;
   mutable std::set<std::string> queried_;

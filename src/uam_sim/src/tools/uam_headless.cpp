@@ -17,6 +17,7 @@
 #include <uam_vehicle_models/vehicle.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -179,7 +180,10 @@ class HeadlessRun {
     bool timed_out = false;
     while (!sim_->finished()) {
       // Nothing flying and nothing due: jump, on the node's tick grid, to the tick before the next entry.
-      if (sim_->flyingSnapshots().empty() && ready_.empty() && manager_->queueLength() == 0) {
+      const auto& records = sim_->records();
+      const bool flying = std::any_of(records.begin(), records.end(),
+                                      [](const AircraftRecord& r) { return r.status == AircraftStatus::Flying; });
+      if (!flying && ready_.empty() && manager_->queueLength() == 0) {
         const auto next = entries_.upper_bound(t);
         if (next != entries_.end()) {
           const long skip = static_cast<long>(std::floor((*next - scenario_.start_time_s) / dt)) - 1;
@@ -299,7 +303,9 @@ class HeadlessRun {
   /// now; a commit or withdrawal takes the newest.
   void attachAssessment(const uam_msgs::EtaRequest& msg, uam_scheduler::ArrivalRequest& request) {
     const uam_scheduler::BatteryPolicy& policy = scheduler_params_.manager.battery;
-    if (!policy.battery_aware || !uam_scheduler::needsBatteryAssessment(request, policy)) return;
+    // without the trajectory optimizer there is no assessment service: the latest time stays nominal
+    if (!settings_.use_trajopt || !policy.battery_aware || !uam_scheduler::needsBatteryAssessment(request, policy))
+      return;
     const std::string& id = request.aircraft_id;
     if (request.action != uam_scheduler::RequestAction::Update) {
       request.battery = assess_cache_.newest(id);
@@ -552,7 +558,9 @@ int run(int argc, char** argv) {
   app.add_option("--threads", settings.threads, "concurrent trajectory solves")
       ->capture_default_str()
       ->check(cli::integerRange(1, 64));
-  app.add_flag("--no-trajopt", "no trajectory planner: the sim flies its kinematic fallback (use_trajopt:=false)");
+  app.add_flag("--no-trajopt",
+               "no trajectory optimizer (use_trajopt:=false): the sim flies its kinematic fallback and the "
+               "scheduler gets no battery assessment");
   app.add_flag("--battery-blind", battery_blind, "scheduler without the battery (battery_aware:=false)");
   app.add_flag("--plots", plots, "also write analyze_bag's plots");
   const int parsed = cli::parse(app, argc, argv);
