@@ -56,6 +56,7 @@ add_library(uam_trajopt_core
   src/arrival_assessment.cpp
   src/lateral_ocp.cpp
   src/route_mdp.cpp
+  src/rta_planning.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)

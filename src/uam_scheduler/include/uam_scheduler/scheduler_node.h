@@ -111,6 +111,13 @@ std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArriva
 /// An output as a message (times outside the ROS range, which the manager never produces, become 0).
 uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::Time& stamp,
                                         const uam_msgs::VehicleState& state);
+/// The /uam/rta messages of a step: toRtaAssignment() of each output with the aircraft's newest accepted state
+/// (`states`; an empty state for an aircraft without one) and, for an answer, request_stamp = the newest stamp of
+/// its queued requests exactly (`queued_stamps`, not through double seconds).
+std::vector<uam_msgs::RtaAssignment>
+toRtaAssignments(const StepResult& result, const ros::Time& stamp,
+                 const std::unordered_map<std::string, uam_msgs::VehicleState>& states,
+                 const std::unordered_map<std::string, ros::Time>& queued_stamps);
 
 class SchedulerNode
 {

@@ -251,6 +251,25 @@ uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::
   return m;
 }
 
+std::vector<uam_msgs::RtaAssignment>
+toRtaAssignments(const StepResult& result, const ros::Time& stamp,
+                 const std::unordered_map<std::string, uam_msgs::VehicleState>& states,
+                 const std::unordered_map<std::string, ros::Time>& queued_stamps)
+{
+  const uam_msgs::VehicleState no_state;
+  std::vector<uam_msgs::RtaAssignment> rtas;
+  rtas.reserve(result.outputs.size());
+  for (const AssignmentOutput& out : result.outputs)
+  {
+    const auto state = states.find(out.aircraft_id);
+    rtas.push_back(toRtaAssignment(out, stamp, state != states.end() ? state->second : no_state));
+    const auto queued = queued_stamps.find(out.aircraft_id);
+    if (out.requests_answered > 0 && queued != queued_stamps.end())
+      rtas.back().request_stamp = queued->second;  // exact, not through double seconds
+  }
+  return rtas;
+}
+
 uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop)
 {
   uam_msgs::AssessArrival::Request q;
@@ -943,14 +962,7 @@ void SchedulerNode::runStep(bool only_if_queued)
       const auto it = states_.find(id);
       return it != states_.end() ? it->second : no_state;
     };
-    rtas.reserve(result.outputs.size());
-    for (const AssignmentOutput& out : result.outputs)
-    {
-      rtas.push_back(toRtaAssignment(out, stamp, stateOf(out.aircraft_id)));
-      const auto queued = queued_stamps_.find(out.aircraft_id);
-      if (out.requests_answered > 0 && queued != queued_stamps_.end())
-        rtas.back().request_stamp = queued->second;  // exact, not through double seconds
-    }
+    rtas = toRtaAssignments(result, stamp, states_, queued_stamps_);
     queued_stamps_.clear();
     if (result.changed)
     {

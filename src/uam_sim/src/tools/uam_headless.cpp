@@ -31,6 +31,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
@@ -45,6 +46,7 @@
 #include "uam_sim/traffic.h"
 #include "uam_trajopt/arrival_assessment.h"
 #include "uam_trajopt/ros_conversions.h"
+#include "uam_trajopt/rta_planning.h"
 #include "uam_trajopt/trajectory_planner.h"
 
 namespace fs = std::filesystem;
@@ -354,15 +356,8 @@ class HeadlessRun {
   /// The scheduler node's step: outputs as RtaAssignments (request_stamp exact), unknown aircraft forgotten.
   void schedulerStep(double now) {
     const uam_scheduler::StepResult result = manager_->step(now);
-    const uam_msgs::VehicleState no_state;
-    std::vector<uam_msgs::RtaAssignment> rtas;
-    for (const uam_scheduler::AssignmentOutput& out : result.outputs) {
-      const auto state = states_.find(out.aircraft_id);
-      rtas.push_back(uam_scheduler::toRtaAssignment(out, safeRosTime(now),
-                                                    state != states_.end() ? state->second : no_state));
-      const auto queued = queued_stamps_.find(out.aircraft_id);
-      if (out.requests_answered > 0 && queued != queued_stamps_.end()) rtas.back().request_stamp = queued->second;
-    }
+    const std::vector<uam_msgs::RtaAssignment> rtas =
+        uam_scheduler::toRtaAssignments(result, safeRosTime(now), states_, queued_stamps_);
     queued_stamps_.clear();
     for (auto it = states_.begin(); it != states_.end();)
       it = manager_->knows(it->first) ? std::next(it) : states_.erase(it);
@@ -402,11 +397,7 @@ class HeadlessRun {
     std::vector<std::pair<uam_msgs::RtaAssignment, uam_trajopt::TrajectoryRequest>> jobs;
     for (const uam_msgs::RtaAssignment& a : assignments) {
       const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
-      const auto planned = planned_arrival_.find(a.aircraft_id);
-      if (planned != planned_arrival_.end() && std::fabs(planned->second - arrival.toSec()) < kSameArrival_s) continue;
-      planned_arrival_[a.aircraft_id] = arrival.toSec();
-      for (auto& job : jobs)  // a later assignment of the same aircraft supersedes an earlier one
-        if (job.first.aircraft_id == a.aircraft_id) job.first.aircraft_id.clear();
+      if (!memory_.claim(a.aircraft_id, arrival.toSec())) continue;  // arrival unchanged: already planned
       jobs.emplace_back(a, uam_trajopt::requestFromRta(a, kDefaultConop, false));
     }
     std::vector<std::future<uam_trajopt::TrajectoryResult>> running(jobs.size());
@@ -415,30 +406,26 @@ class HeadlessRun {
     for (std::size_t k = 0; k < jobs.size(); k += static_cast<std::size_t>(settings_.threads)) {
       const std::size_t end = std::min(jobs.size(), k + static_cast<std::size_t>(settings_.threads));
       for (std::size_t i = k; i < end; ++i) {
-        if (jobs[i].first.aircraft_id.empty()) continue;
-        const auto warm = last_result_.find(jobs[i].first.aircraft_id);
-        const uam_trajopt::TrajectoryResult* warm_start = warm != last_result_.end() ? warm->second.get() : nullptr;
-        running[i] = std::async(std::launch::async, [this, &jobs, i, warm_start] {
-          return planner_->plan(jobs[i].second, warm_start);
+        running[i] = std::async(std::launch::async, [this, &jobs, i] {
+          const auto warm_start = memory_.warmStart(jobs[i].first.aircraft_id);
+          return planner_->plan(jobs[i].second, warm_start.get());
         });
       }
       for (std::size_t i = k; i < end; ++i)
-        if (running[i].valid()) results[i] = running[i].get();
+        results[i] = running[i].get();
     }
     solve_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       const uam_msgs::RtaAssignment& a = jobs[i].first;
-      if (a.aircraft_id.empty()) continue;
       ++solves_;
       const uam_trajopt::TrajectoryResult& result = results[i];
       if (result.status != uam_trajopt::PlanStatus::Optimal) {
         ++solves_failed_;
-        planned_arrival_.erase(a.aircraft_id);  // a later update (new state) may succeed
+        const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
+        memory_.release(a.aircraft_id, arrival.toSec());  // a later update (new state) may succeed
         continue;
       }
-      auto keep = std::make_shared<uam_trajopt::TrajectoryResult>(result);
-      keep->profile.clear();
-      last_result_[a.aircraft_id] = keep;
+      memory_.remember(a.aircraft_id, result);
       uam_msgs::Trajectory4D traj =
           uam_trajopt::toTrajectory4D(result, jobs[i].second, a.state.header.stamp, a.aircraft_id, "vertiport");
       traj.rta_revision = a.revision;
@@ -482,7 +469,6 @@ class HeadlessRun {
   }
 
   static constexpr int kDefaultConop = 1;         ///< the trajopt node's default_conop (config/solver/trajopt.yaml)
-  static constexpr double kSameArrival_s = 0.5;   ///< the trajopt node's "arrival unchanged" threshold [s]
 
   ScenarioConfig scenario_;
   HeadlessSettings settings_;
@@ -494,10 +480,9 @@ class HeadlessRun {
   std::unique_ptr<uam_trajopt::ArrivalAssessor> assessor_;
   uam_scheduler::BatteryAssessmentCache assess_cache_;
   std::map<std::string, double> assess_asked_at_s_;
-  std::map<std::string, uam_msgs::VehicleState> states_;
-  std::map<std::string, ros::Time> queued_stamps_;
-  std::map<std::string, double> planned_arrival_;
-  std::map<std::string, std::shared_ptr<const uam_trajopt::TrajectoryResult>> last_result_;
+  std::unordered_map<std::string, uam_msgs::VehicleState> states_;  ///< newest accepted state per aircraft
+  std::unordered_map<std::string, ros::Time> queued_stamps_;  ///< newest stamp of the queued requests per aircraft
+  uam_trajopt::RtaPlanningMemory memory_;
   std::multimap<double, uam_msgs::Trajectory4D> ready_;  ///< trajectories by the time they are flown
   std::set<std::string> withdrawn_;
   std::set<double> entries_;  ///< entry times [s, ROS time]

@@ -7,6 +7,7 @@
 // uam_trajopt::ArrivalAssessor) runs on its own callback queue and thread.
 #include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/ros_conversions.h>
+#include <uam_trajopt/rta_planning.h>
 #include <uam_trajopt/trajectory_planner.h>
 #include <uam_trajopt/worker_pool.h>
 
@@ -278,7 +279,7 @@ private:
       {
         res.trajectory = toTrajectory4D(result, r, start, req.aircraft_id, frame_id_);
         res.trajectory.planner = worker_id_;
-        remember(req.aircraft_id, result);
+        memory_.remember(req.aircraft_id, result);
       }
       ROS_INFO_NAMED("uam_trajopt", "service %s conop %d rta %.1f s: %s (%s) %.3f MJ in %.3f s",
                      r.vehicle_type.c_str(), r.conop, r.time_to_arrival_s, toString(result.status),
@@ -493,7 +494,7 @@ private:
     // queue solves behind each other (num_threads run at once; with linear_solver mumps, one) and
     // deliver trajectories long after their RTA changed. Solve only when the arrival time changes.
     const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
-    if (!claimArrival(a.aircraft_id, arrival))
+    if (!memory_.claim(a.aircraft_id, arrival.toSec()))
     {
       ROS_DEBUG_NAMED("uam_trajopt", "%s: arrival %.1f unchanged, trajectory already planned", a.aircraft_id.c_str(),
                       arrival.toSec());
@@ -506,12 +507,12 @@ private:
     countSolve(result);
     if (result.status != PlanStatus::Optimal)
     {
-      releaseArrival(a.aircraft_id, arrival);  // a later update (new state) may succeed
+      memory_.release(a.aircraft_id, arrival.toSec());  // a later update (new state) may succeed
       ROS_WARN_THROTTLE_NAMED(2.0, "uam_trajopt", "no trajectory for %s (rta in %.1f s): %s: %s", a.aircraft_id.c_str(),
                               r.time_to_arrival_s, toString(result.status), result.message.c_str());
       return;
     }
-    remember(a.aircraft_id, result);
+    memory_.remember(a.aircraft_id, result);
     uam_msgs::Trajectory4D t = toTrajectory4D(result, r, a.state.header.stamp, a.aircraft_id, frame_id_);
     t.rta_revision = a.revision;
     t.scheduler_epoch = a.scheduler_epoch;
@@ -580,45 +581,10 @@ private:
     stat.add("last error", last_error_);
   }
 
-  /// True if `arrival` differs (by more than kSameArrival_s) from the one last planned for `id`; records it.
-  bool claimArrival(const std::string& id, const ros::Time& arrival)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = planned_arrival_.find(id);
-    if (it != planned_arrival_.end() && std::fabs(it->second.toSec() - arrival.toSec()) < kSameArrival_s)
-      return false;
-    planned_arrival_[id] = arrival;
-    return true;
-  }
-  void releaseArrival(const std::string& id, const ros::Time& arrival)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = planned_arrival_.find(id);
-    if (it != planned_arrival_.end() && it->second == arrival)
-      planned_arrival_.erase(it);
-  }
-
-  std::shared_ptr<const TrajectoryResult> last(const std::string& id)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = last_.find(id);
-    return it == last_.end() ? nullptr : it->second;
-  }
   const TrajectoryResult* warmStart(const std::string& id)
   {
-    if (id.empty())
-      return nullptr;
-    held_ = last(id);  // thread_local copy below keeps it alive during the solve
+    held_ = memory_.warmStart(id);  // thread_local copy below keeps it alive during the solve
     return held_.get();
-  }
-  void remember(const std::string& id, const TrajectoryResult& r)
-  {
-    if (id.empty())
-      return;
-    auto keep = std::make_shared<TrajectoryResult>(r);
-    keep->profile.clear();
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_[id] = keep;
   }
 
   ros::NodeHandle nh_, nh_private_;
@@ -647,7 +613,6 @@ private:
   std::map<std::string, uam_msgs::RtaAssignment::ConstPtr> latest_;  ///< latest assignment per aircraft
   std::size_t owned_ = 0, live_workers_ = 1;
 
-  std::mutex mutex_;        ///< guards last_, planned_arrival_
   std::mutex queue_mutex_;  ///< guards pending_, order_, in_progress_, stop_
   std::condition_variable queue_cv_;
   std::map<std::string, uam_msgs::RtaAssignment::ConstPtr> pending_;  ///< latest unplanned RTA per aircraft
@@ -655,9 +620,7 @@ private:
   std::set<std::string> in_progress_;                                  ///< aircraft being planned
   bool stop_ = false;
   std::vector<std::thread> planning_threads_;
-  std::map<std::string, std::shared_ptr<const TrajectoryResult>> last_;
-  std::map<std::string, ros::Time> planned_arrival_;  ///< arrival time of the last RTA planned per aircraft
-  static constexpr double kSameArrival_s = 0.5;       ///< [s] below the sim's 1 s RTA-match tolerance
+  RtaPlanningMemory memory_;  ///< planned arrival and last solution per aircraft
   static thread_local std::shared_ptr<const TrajectoryResult> held_;
 
   std::mutex stats_mutex_;  ///< guards the counters below
