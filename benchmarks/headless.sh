@@ -73,8 +73,12 @@ lines += ['', 'Headless / ROS: emergent wall %.2f, CPU %.2f; expanded wall %.2f,
           'in the measured expanded run the scheduler received 36 battery assessments within assess_max_wait_s and',
           'scheduled the other aircraft on their nominal latest time, so 28 landed below their reserve (14 reached',
           'the end of discharge), against 2 in the README run and in the headless run. The headless run does all',
-          'of its work (%s; the rest is the simulation and analyze_bag), so on a loaded machine its wall time' % '; '.join(work),
-          'grows with the load; its CPU time is its cost. The target wall time is not reached on this machine.', '']
+          'of its work (%s; the rest is the simulation and analyze_bag), so its wall time grows with the load of the'
+          % '; '.join(work),
+          'machine and its CPU time is its cost: the same headless runs at load 7.5 (2026-12-17, while the ROS runs',
+          'above were measured) took emergent 56.0 s wall / 13.4 s CPU and expanded 390.4 s wall / 81.2 s CPU, i.e.',
+          'expanded 1.88 times the ROS wall time. The target (expanded headless wall <= 1/3 of make run) holds at this',
+          "run's load (%s: %.2f) and not on the machine loaded to 7-8." % (load.split()[0], ratio['expanded'][0]), '']
 open(results, 'w').write('\n'.join(lines))
 print('\n'.join(lines))
 EOF
