@@ -603,8 +603,15 @@ int run(int argc, char** argv) {
             << settings.planning_latency_s << " s" << (settings.use_trajopt ? "" : ", no trajectory planner")
             << (scheduler.manager.battery.battery_aware ? "" : ", battery-blind") << std::endl;
   HeadlessRun pipeline(scenario, std::move(traffic), effective.config_dir, scheduler, settings, bag);
-  const bool finished = pipeline.run();
-  const nlohmann::json sim_summary = pipeline.finish();
+  bool finished = false;
+  nlohmann::json sim_summary;
+  try {
+    finished = pipeline.run();
+    sim_summary = pipeline.finish();
+  } catch (const std::exception& e) {  // the configuration was fine: a failure of the run itself
+    std::cerr << "uam_headless: error: the run failed: " << uam_vehicle_models::cli::oneLine(e.what()) << std::endl;
+    return 1;
+  }
   std::cout << "[headless] simulated " << sim_summary["end_time"].get<double>() - scenario.start_time_s << " s in "
             << sim_summary["wall_time_s"].get<double>() << " s wall; analysing " << bag << std::endl;
   const int analysis = analyzeBag(bag, prefix, plots);
@@ -636,10 +643,12 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace uam_sim
 
+/// Exit codes: 0 done, 1 the run failed or hit max_duration_s or its analysis failed, 2 bad arguments, scenario,
+/// override or parameter (one line on stderr, nothing simulated).
 int main(int argc, char** argv) {
   try {
     return uam_sim::run(argc, argv);
-  } catch (const std::exception& e) {  // bad arguments, scenario, override or parameter
+  } catch (const std::exception& e) {
     return uam_vehicle_models::cli::reportError("uam_headless", e.what());
   }
 }
