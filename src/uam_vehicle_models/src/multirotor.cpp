@@ -75,7 +75,7 @@ Eigen::Vector4d MultirotorModel::dynamics(const MultirotorState& y, const Multir
   const double h = y(1), vx = y(2), vh = y(3);
   const double theta = u(0), thrust = u(1);
   const double m = params_.mass_kg;
-  const double rho = density(h), drho_dh = densityDerivative(h);
+  const double rho = density(h), drho_dh = rho * airDensityLogDerivative(h, params_.sea_level_density);
   // D_x = kx rho V_x |V_x|: equal to docs/conops.md's smooth kx rho V_x^2 on the NLP's V_x >= 0, and still
   // opposing the motion when an open-loop re-integration overshoots to V_x < 0
   const double kx = 0.5 * params_.drag_coefficient * params_.flat_plate_front_m2;
@@ -130,7 +130,7 @@ MultirotorScalar MultirotorModel::inducedVelocityResidual(double vi, double thru
   r.d_vh = 2.0 * vi2 * vh + 2.0 * vi3 * cs;
   r.d_theta = 2.0 * vi3 * daxial_dtheta;
   r.d_thrust = -2.0 * c * c * thrust_N / (rho * rho);
-  r.d_altitude = 2.0 * vh4 * densityDerivative(altitude_m) / rho;
+  r.d_altitude = 2.0 * vh4 * airDensityLogDerivative(altitude_m, params_.sea_level_density);  // v_h^4 ~ rho^-2
   return r;
 }
 

@@ -28,7 +28,7 @@ Scalar hoverInducedVelocity(const Params& p, double thrust_N, double altitude_m)
   const double vh = std::sqrt(thrust_N / (p.num_rotors * 2.0 * rho * rotorDiskArea_m2(p.rotor_radius_m)));
   out.value = vh;
   out.d_thrust = vh / (2.0 * thrust_N);
-  out.d_altitude = -vh * airDensityDerivative(altitude_m, p.sea_level_density) / (2.0 * rho);
+  out.d_altitude = -0.5 * vh * airDensityLogDerivative(altitude_m, p.sea_level_density);  // v_h ~ rho^(-1/2)
   return out;
 }
 
@@ -37,8 +37,7 @@ Scalar hoverInducedVelocity(const Params& p, double thrust_N, double altitude_m)
 template <class Scalar, class Params>
 void setHoverVelocityRatioPartials(const Params& p, double thrust_N, double altitude_m, Scalar& ratio) {
   ratio.d_thrust = -ratio.value / (2.0 * thrust_N);
-  ratio.d_altitude = ratio.value * airDensityDerivative(altitude_m, p.sea_level_density) /
-                     (2.0 * airDensity(altitude_m, p.sea_level_density));
+  ratio.d_altitude = 0.5 * ratio.value * airDensityLogDerivative(altitude_m, p.sea_level_density);  // ~ rho^(1/2)
 }
 
 }  // namespace detail

@@ -32,3 +32,12 @@ TEST(Atmosphere, AbsurdAltitudeGivesFiniteDensity) {
   EXPECT_TRUE(std::isfinite(uvm::isaDensity(1e6)));
   EXPECT_GE(uvm::isaDensity(1e6), 0.0);
 }
+
+TEST(Atmosphere, LogDerivativeIsTheDerivativeOverTheDensity) {
+  for (double h : {0.0, 250.0, 500.0, 1500.0, 3000.0, 11000.0}) {
+    const double expected = uvm::isaDensityDerivative(h) / uvm::isaDensity(h);
+    EXPECT_NEAR(uvm::airDensityLogDerivative(h, false), expected, 1e-12 * std::fabs(expected)) << "h = " << h;
+  }
+  EXPECT_EQ(uvm::airDensityLogDerivative(500.0, true), 0.0);
+  EXPECT_EQ(uvm::airDensityLogDerivative(1e6, false), 0.0);  // clamped base: constant density
+}

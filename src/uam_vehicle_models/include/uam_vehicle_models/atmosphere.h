@@ -24,4 +24,9 @@ double airDensity(double altitude_m, bool sea_level_density);
 /// d airDensity / d h [kg/m^4]; 0 when @p sea_level_density.
 double airDensityDerivative(double altitude_m, bool sea_level_density);
 
+/// (d rho / d h) / rho of airDensity() [1/m]: -4.2559 * 2.25577e-5 / (1 - 2.25577e-5 h) in the ISA, 0 when
+/// @p sea_level_density or where the base is clamped. No power function: the models use it for the altitude
+/// partials of quantities ~ rho^a (d/dh = a * value * this).
+double airDensityLogDerivative(double altitude_m, bool sea_level_density);
+
 }  // namespace uam_vehicle_models
