@@ -614,6 +614,11 @@ double MultirotorMission::fixedTodDistance() const
   return (initial_altitude_m - final_altitude_m) / std::tan(tod_glide_angle_rad);
 }
 
+double MultirotorMission::cruiseToFixedTodTime_s() const
+{
+  return (distance_m - std::min(fixedTodDistance(), distance_m)) / std::max(1.0, initial_speed_mps);
+}
+
 std::string MultirotorConopCheck::levelCruiseRule() const
 {
   // the level-speed limit is one of airspeed: the ground speed less the tailwind
@@ -652,10 +657,7 @@ double MultirotorConopKit::fixedTodDistance_m() const
   return std::min(mission_.fixedTodDistance(), mission_.distance_m);
 }
 
-double MultirotorConopKit::cruiseToFixedTodTime_s() const
-{
-  return (mission_.distance_m - fixedTodDistance_m()) / std::max(1.0, mission_.initial_speed_mps);
-}
+double MultirotorConopKit::cruiseToFixedTodTime_s() const { return mission_.cruiseToFixedTodTime_s(); }
 
 void MultirotorConopKit::addCruise(MultirotorSegment shape, double x_end_m, double v_end_mps, double duration_s)
 {

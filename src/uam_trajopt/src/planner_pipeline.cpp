@@ -339,7 +339,7 @@ private:
       return;
     }
     const double lower_bound = problem.arrivalLowerBound_s();
-    if (opt.always_compute_earliest || problem.earliestArrivalFirst() || rta < lower_bound)
+    if (opt.always_compute_earliest || problem.earliestArrivalFirst(rta) || rta < lower_bound)
     {
       res.earliest_feasible_arrival_s = earliest();
       if (rta < lower_bound || (std::isfinite(res.earliest_feasible_arrival_s) && rta < res.earliest_feasible_arrival_s))

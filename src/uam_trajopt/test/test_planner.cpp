@@ -116,6 +116,36 @@ TEST(Planner, Conop5SplitsTheDelayBeyondItsFastestFeasibleFlight)
   }
 }
 
+// CONOPs 2 and 5 (a fixed top of descent) compute their earliest arrival before the RTA solve only for an RTA below
+// 1.02 times the nominal-time estimate (nominal cruise to the TOD + the fastest descent from it): an RTA just above
+// the earliest arrival is judged against it first, a later one is solved at once (no earliest arrival reported),
+// and both solve to the same energy as on a planner that computes the earliest arrival for every request.
+TEST(Planner, FixedTodConopsComputeTheEarliestArrivalOnlyNearIt)
+{
+  static const TrajectoryPlanner always{[] {
+    PlannerOptions o;
+    o.always_compute_earliest = true;
+    return o;
+  }()};
+  for (int conop : {2, 5})
+  {
+    const TrajectoryResult early = planner().plan(ehang(conop, 1200));
+    ASSERT_EQ(early.status, PlanStatus::InfeasibleRta) << conop << ": " << early.message;
+    const double earliest = early.earliest_feasible_arrival_s;
+    ASSERT_TRUE(std::isfinite(earliest)) << conop;
+    const TrajectoryResult near = planner().plan(ehang(conop, earliest + 10.0));
+    ASSERT_EQ(near.status, PlanStatus::Optimal) << conop << ": " << near.message;
+    EXPECT_NEAR(near.earliest_feasible_arrival_s, earliest, 1e-6) << conop;
+    const TrajectoryResult later = planner().plan(ehang(conop, 1500));
+    ASSERT_EQ(later.status, PlanStatus::Optimal) << conop << ": " << later.message;
+    EXPECT_TRUE(std::isnan(later.earliest_feasible_arrival_s)) << conop << ": " << later.earliest_feasible_arrival_s;
+    const TrajectoryResult checked = always.plan(ehang(conop, 1500));
+    ASSERT_EQ(checked.status, PlanStatus::Optimal) << conop << ": " << checked.message;
+    EXPECT_NEAR(checked.earliest_feasible_arrival_s, earliest, 0.01 * earliest) << conop;
+    EXPECT_NEAR(later.energy_J, checked.energy_J, 1e-6 * checked.energy_J) << conop;
+  }
+}
+
 TEST(Planner, TooLateRtaIsInfeasibleWithLatestArrival)
 {
   const TrajectoryResult res = planner().plan(ehang(0, 1e5));

@@ -54,8 +54,9 @@ public:
   virtual bool hasArrivalTime() const { return true; }
   /// No arrival before this [s] (the distance at the top speed): earlier RTAs are INFEASIBLE_RTA.
   virtual double arrivalLowerBound_s() const = 0;
-  /// True if early RTAs are typically infeasible: the earliest arrival is computed before the RTA solve.
-  virtual bool earliestArrivalFirst() const { return false; }
+  /// True if this RTA is likely infeasible (before or near the earliest arrival of a problem whose early RTAs
+  /// typically are): the earliest arrival is computed before the RTA solve.
+  virtual bool earliestArrivalFirst(double /*rta_s*/) const { return false; }
   /// True if an RTA this early may be infeasible: solved tentatively (short restoration leash) first.
   virtual bool maybeInfeasible(double /*rta_s*/) const { return false; }
   /// True if a cold solve starts from a solve on a coarser mesh (PlannerOptions::coarse_mesh_factor).

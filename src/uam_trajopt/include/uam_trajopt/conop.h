@@ -16,6 +16,7 @@ namespace uam_trajopt
 {
 class MultirotorConopKit;
 struct MultirotorConopCheck;
+struct MultirotorMission;
 
 /// One CONOP of the multirotor arrival (tilt-wing and mission requests ignore the CONOP number).
 class ConopBuilder
@@ -37,8 +38,12 @@ public:
   /// 3 deg top of descent to the fix (the nominal descent time), which the planner solves (and caches) first.
   virtual bool needsFastestTodDescent() const { return false; }
   /// True if early RTAs are typically infeasible (a fixed top of descent): the planner computes the
-  /// earliest feasible arrival before every RTA solve and answers INFEASIBLE_RTA at once.
+  /// earliest feasible arrival before the RTA solve of an RTA near or below earliestArrivalEstimate_s()
+  /// (every RTA when there is no estimate) and answers INFEASIBLE_RTA at once.
   virtual bool earliestArrivalFirst() const { return false; }
+  /// The earliest feasible arrival [s] from the mission's nominal times (the cruise at its nominal speed, the
+  /// descent its fastest), NaN when this CONOP has no such estimate. Only earliestArrivalFirst() CONOPs use it.
+  virtual double earliestArrivalEstimate_s(const MultirotorMission& mission) const;
   /// The problem: adds its phases to `kit`, calls kit.assemble() and adds its own constraints.
   virtual FlightOcp build(MultirotorConopKit& kit) const = 0;
 };

@@ -175,6 +175,8 @@ struct MultirotorMission
   AlongTrackWind wind;
   /// Along-track distance of the 3 deg TOD before the fix: (h0 - hf) / tan(angle) [m].
   double fixedTodDistance() const;
+  /// The cruise to the 3 deg TOD at the initial speed [s]: (D - min(D, fixedTodDistance())) / V0.
+  double cruiseToFixedTodTime_s() const;
 };
 
 /// What a multirotor phase of a CONOP allows (each maps to a MultirotorPhaseShape).

@@ -101,7 +101,17 @@ public:
   }
   bool modelsWind() const override { return true; }
   double arrivalLowerBound_s() const override { return mission_.distance_m / topSpeed(); }
-  bool earliestArrivalFirst() const override { return conop_.earliestArrivalFirst(); }
+  /// The CONOP's early RTAs are typically infeasible, and this one is below 1.02 times its nominal-time estimate
+  /// of the earliest arrival (or it has none). On the EHang grid geometry the computed earliest arrival is within
+  /// 0.07 % of the estimate (CONOPs 2 and 5, collective and fixed pitch: 1307.4 and 1308.2 s against 1308.2 s,
+  /// 1693.4 and 1692.8 s against 1693.8 s).
+  bool earliestArrivalFirst(double rta_s) const override
+  {
+    if (!conop_.earliestArrivalFirst())
+      return false;
+    const double estimate = conop_.earliestArrivalEstimate_s(mission_);
+    return !std::isfinite(estimate) || rta_s < 1.02 * estimate;
+  }
   /// Within 25 % of the time at the fastest level speed (far below VMO with fixed pitch) an RTA may be
   /// infeasible, and Ipopt takes seconds to find that out in its restoration phase (fixed pitch, CONOP
   /// 0 at 21 min: 6 s).

@@ -3,6 +3,8 @@
 #include <uam_trajopt/conop.h>
 #include <uam_trajopt/multirotor_ocp.h>
 
+#include <limits>
+
 #include <algorithm>
 
 namespace uam_trajopt
@@ -17,6 +19,13 @@ public:
   std::string summary() const override { return "nominal level cruise to the 3 deg TOD, free descent"; }
   std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
   bool earliestArrivalFirst() const override { return true; }
+  bool needsFastestTodDescent() const override { return true; }  // for the estimate
+  /// The nominal cruise to the TOD, then the fastest descent from it.
+  double earliestArrivalEstimate_s(const MultirotorMission& m) const override
+  {
+    return m.fastest_tod_descent_s > 0.0 ? m.cruiseToFixedTodTime_s() + m.fastest_tod_descent_s :
+                                           std::numeric_limits<double>::quiet_NaN();
+  }
   FlightOcp build(MultirotorConopKit& kit) const override
   {
     const MultirotorMission& m = kit.mission();

@@ -3,11 +3,18 @@
 #include <uam_trajopt/multirotor_ocp.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace uam_trajopt
 {
 namespace
 {
+/// The cruise to the TOD at the nominal speed [s].
+double nominalCruise_s(const MultirotorMission& m)
+{
+  return (m.distance_m - std::min(m.fixedTodDistance(), m.distance_m)) / std::max(1.0, m.nominal_speed_mps);
+}
+
 class SplitConop : public ConopBuilder
 {
 public:
@@ -17,6 +24,13 @@ public:
   std::string badRequest(const MultirotorConopCheck& check) const override { return check.fixedTodRules(); }
   bool earliestArrivalFirst() const override { return true; }
   bool needsFastestTodDescent() const override { return true; }
+  /// The nominal times without delay: neither side of the split can absorb a negative one (the descent is at
+  /// its fastest).
+  double earliestArrivalEstimate_s(const MultirotorMission& m) const override
+  {
+    return m.fastest_tod_descent_s > 0.0 ? nominalCruise_s(m) + m.fastest_tod_descent_s :
+                                           std::numeric_limits<double>::quiet_NaN();
+  }
   FlightOcp build(MultirotorConopKit& kit) const override
   {
     const MultirotorMission& m = kit.mission();
@@ -24,7 +38,7 @@ public:
     // nominal times (docs/conops.md "Nominal time and delay"): the cruise at the nominal speed, the descent its
     // fastest feasible flight from the TOD (the descending-flow bound makes it far longer than d3 / V_nom);
     // the delay beyond them is split equally
-    const double t_nc = x_tod / std::max(1.0, m.nominal_speed_mps);
+    const double t_nc = nominalCruise_s(m);
     const double t_nd = m.fastest_tod_descent_s > 0.0 ? m.fastest_tod_descent_s : d3 / std::max(1.0, m.nominal_speed_mps);
     const double delay_half = 0.5 * (T - t_nc - t_nd);
     kit.addCruise(MultirotorSegment::LevelFree, x_tod, m.initial_speed_mps, std::max(10.0, t_nc + delay_half));

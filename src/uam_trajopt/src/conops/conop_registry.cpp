@@ -1,6 +1,7 @@
 // ConopRegistry and the list of built-in CONOPs (one line each).
 #include <uam_trajopt/conop.h>
 
+#include <limits>
 #include <stdexcept>
 
 namespace uam_trajopt
@@ -36,6 +37,11 @@ std::shared_ptr<const ConopRegistry> builtinConops()
 }
 
 std::string ConopBuilder::badRequest(const MultirotorConopCheck&) const { return ""; }
+
+double ConopBuilder::earliestArrivalEstimate_s(const MultirotorMission&) const
+{
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 void ConopRegistry::add(std::shared_ptr<const ConopBuilder> conop)
 {
