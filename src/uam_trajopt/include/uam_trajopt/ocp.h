@@ -275,7 +275,9 @@ struct SolverOptions
   /// re-solve then takes tens of iterations instead of hundreds.
   bool warm_start_from_coarser_mesh = false;
   CoarserMeshStart coarser_mesh_start = CoarserMeshStart::PrimalDual;
-  int rk4_steps_per_interval = 20;  ///< re-integration check fineness
+  /// Re-integration check fineness: RK4 steps per collocation interval. On the EHang grid (15 s intervals) 10
+  /// steps give the arrival errors of 40 steps within 1 cm; what the check measures is the collocation's error.
+  int rk4_steps_per_interval = 10;
   /// Run the RK4 re-integration check after the solve (PhaseSolution::reintegrated_final_state,
   /// reintegrated_cost, interval_errors). Off for a solve whose only use is a number (a duration, an
   /// earliest time, a warm start); it runs regardless when OcpProblem::reintegration_tolerance is finite.
