@@ -5,6 +5,13 @@ num_threads: 2                 # planning threads = concurrent solves (service c
 default_conop: 1               # CONOP for trajectories planned from /uam/rta (0..5) [1]: nominal level
                                # cruise, delay in the descent (docs/conops.md)
 fixed_pitch: false             # multirotors: fixed-pitch (+-pitch_max_fixed_deg) variant [false]
+# Routed arrivals of the /uam/rta-driven trajectories (docs/lateral_route.md "Routed arrivals"): the start is
+# distance_to_go out along the state's approach_bearing; bad values stop the node at start-up.
+wind_file: ""                  # forecast wind YAML: a path or a name under config/wind/ without .yaml ("" = calm) [""]
+wind_uniform: ""               # uniform wind "SPEED,FROM_DEG" [m/s, deg clockwise from north]; "" = none; not with
+                               # wind_file [""]
+route_planner: straight        # lateral route: straight | mdp | ocp [straight]
+no_fly_file: ""                # airspace YAML with a no_fly list (config/airspace/*.yaml; "" = none) [""]
 frame_id: vertiport            # frame of Trajectory4D / Path [vertiport]
 # Trajectory workers (docs/reliability.md): N nodes share /uam/rta by rendezvous hashing of the
 # aircraft id over the workers heard on /uam/trajopt_workers.

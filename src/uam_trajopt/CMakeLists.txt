@@ -56,6 +56,8 @@ add_library(uam_trajopt_core
   src/arrival_assessment.cpp
   src/lateral_ocp.cpp
   src/route_mdp.cpp
+  src/route_geometry.cpp
+  src/route_arrival.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -112,6 +114,10 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(${PROJECT_NAME}_lateral_test uam_route)
     # run_command.h: the command-line test helper of uam_vehicle_models (sibling package in src/)
     target_include_directories(${PROJECT_NAME}_lateral_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../uam_vehicle_models/test)
+  endif()
+  catkin_add_gtest(${PROJECT_NAME}_route_arrival_test test/test_route_arrival.cpp)
+  if(TARGET ${PROJECT_NAME}_route_arrival_test)
+    target_link_libraries(${PROJECT_NAME}_route_arrival_test uam_trajopt_core gtest_main)
   endif()
   catkin_add_gtest(${PROJECT_NAME}_phantom_test test/test_phantom_mission.cpp)
   if(TARGET ${PROJECT_NAME}_phantom_test)

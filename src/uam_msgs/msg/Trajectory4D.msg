@@ -1,5 +1,7 @@
 # Energy-optimal 4D trajectory of one aircraft from its start state to the meter fix.
-# The 2D (along-track, altitude) profile is placed on the lateral path along approach_bearing.
+# The 2D (along-track, altitude) profile is placed on the lateral route: the planned route polyline when the
+# request has one (OptimizeTrajectory route_planner), else the straight line along approach_bearing. Each point's
+# along_track is the arc length flown along that route; velocity is ground_speed along the route's direction there.
 
 std_msgs/Header header          # stamp: start time t0 of the trajectory (ROS time); frame_id: "vertiport"
 string aircraft_id

@@ -1,9 +1,11 @@
 // Multirotor phases (docs/vehicle_models.md) and the kit the CONOP builders (src/conops/) assemble with.
 #include <uam_trajopt/multirotor_ocp.h>
+#include <uam_trajopt/route_geometry.h>
 
 #include <uam_vehicle_models/atmosphere.h>
 
 #include <algorithm>
+#include <functional>
 #include <sstream>
 #include <cmath>
 #include <limits>
@@ -350,19 +352,51 @@ FlightOcp assemble(const std::shared_ptr<const um::MultirotorModel>& model, cons
 
 }  // namespace
 
-AlongTrackWind alongTrackWindOf(std::shared_ptr<const um::WindField> field, double approach_bearing_rad,
-                                double distance_m)
+AlongTrackWind alongTrackWindOfRoute(std::shared_ptr<const um::WindField> field,
+                                     const std::vector<Eigen::Vector2d>& route_m)
 {
   AlongTrackWind wind;
   if (!field)
     return wind;
-  if (!std::isfinite(approach_bearing_rad) || !std::isfinite(distance_m))
-    throw std::invalid_argument("alongTrackWindOf: bearing and distance must be finite");
-  const Eigen::Vector2d out(std::cos(approach_bearing_rad), std::sin(approach_bearing_rad));
-  const Eigen::Vector2d mid = 0.5 * distance_m * out, track = -out;  // flying from the start toward the vertiport
-  const auto tail = [field, mid, track](double h) {
-    return Eigen::Vector2d(field->windAt(mid.x(), mid.y(), h, 0.0).head<2>()).dot(track);
+  const RoutePolyline route(route_m);
+  struct Segment
+  {
+    Eigen::Vector2d midpoint, direction;
+    double weight;  // L_i / sum L
   };
+  std::vector<Segment> segments;
+  const std::vector<Eigen::Vector2d>& p = route.points();
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+  {
+    const double length = (p[k + 1] - p[k]).norm();
+    segments.push_back({ 0.5 * (p[k] + p[k + 1]), (p[k + 1] - p[k]) / length, length / route.length_m() });
+  }
+  if (segments.size() == 1)
+    segments[0].weight = 1.0;
+  const auto mean = [field, segments](double h) {
+    double w = 0.0;
+    for (const Segment& s : segments)
+      w += s.weight * Eigen::Vector2d(field->windAt(s.midpoint.x(), s.midpoint.y(), h, 0.0).head<2>()).dot(s.direction);
+    return w;
+  };
+  std::function<double(double)> tail = mean;
+  if (segments.size() > 1)
+  {
+    // a many-segment mean costs one wind evaluation per segment: tabulate it every kTableStep_m up to kTableTop_m
+    // (linear between the knots, exact at them) for the solver's many evaluations; above, the mean itself
+    constexpr double kTableStep_m = 1.0, kTableTop_m = 3000.0;
+    auto table = std::make_shared<std::vector<double>>();
+    for (double h = 0.0; h <= kTableTop_m; h += kTableStep_m)
+      table->push_back(mean(h));
+    tail = [mean, table](double h) {
+      if (!(h >= 0.0 && h < kTableTop_m))
+        return mean(h);
+      const double u = h / kTableStep_m;
+      const std::size_t k = static_cast<std::size_t>(u);
+      const double f = u - static_cast<double>(k);
+      return f == 0.0 ? (*table)[k] : (*table)[k] + f * ((*table)[k + 1] - (*table)[k]);
+    };
+  }
   wind.tailwind = [tail](double h, double* d_dh) {
     if (d_dh)
       *d_dh = (tail(h + 1.0) - tail(std::max(0.0, h - 1.0))) / (h + 1.0 - std::max(0.0, h - 1.0));
@@ -375,6 +409,17 @@ AlongTrackWind alongTrackWindOf(std::shared_ptr<const um::WindField> field, doub
     key << ':' << tail(h);
   wind.key = key.str();
   return wind;
+}
+
+AlongTrackWind alongTrackWindOf(std::shared_ptr<const um::WindField> field, double approach_bearing_rad,
+                                double distance_m)
+{
+  if (!field)
+    return AlongTrackWind();
+  if (!std::isfinite(approach_bearing_rad) || !std::isfinite(distance_m))
+    throw std::invalid_argument("alongTrackWindOf: bearing and distance must be finite");
+  const Eigen::Vector2d start = distance_m * Eigen::Vector2d(std::cos(approach_bearing_rad), std::sin(approach_bearing_rad));
+  return alongTrackWindOfRoute(std::move(field), { start, Eigen::Vector2d::Zero() });
 }
 
 MultirotorPhaseDynamics::MultirotorPhaseDynamics(std::shared_ptr<const um::MultirotorModel> model,

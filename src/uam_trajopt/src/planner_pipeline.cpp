@@ -2,6 +2,7 @@
 // build -> earliest/latest arrival -> solve -> refine -> post-process); the vehicle- and CONOP-specific
 // parts come from the ArrivalModel of the vehicle's type (arrival_model.h).
 #include <uam_trajopt/arrival_model.h>
+#include <uam_trajopt/route_geometry.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <algorithm>
@@ -303,7 +304,7 @@ public:
       return;
     }
     if (problem.hasArrivalTime())
-      planArrival(problem, r.time_to_arrival_s, warm);
+      planArrival(problem, r.time_to_arrival_s, warm, routeKey(r.route_m));
     else
       planMission(problem, r.time_to_arrival_s);
   }
@@ -325,11 +326,12 @@ private:
     }
   }
 
-  void planArrival(const ArrivalProblem& problem, double rta, const TrajectoryResult* warm)
+  /// route_key: routeKey() of the request's route (part of the cache key)
+  void planArrival(const ArrivalProblem& problem, double rta, const TrajectoryResult* warm, const std::string& route_key)
   {
     res.latest_feasible_arrival_s = opt.max_time_to_arrival_s;
     const MeshSizes mesh = meshOf(opt);
-    const std::string key = problem.cacheKey();
+    const std::string key = problem.cacheKey() + route_key;
     auto earliest = [&]() { return earliestArrival(problem, key); };
     if (rta > opt.max_time_to_arrival_s)
     {
@@ -517,8 +519,16 @@ TrajectoryResult TrajectoryPlanner::plan(const TrajectoryRequest& request, const
     {
       try
       {
-        const std::unique_ptr<ArrivalProblem> problem = model->resolve(*cfg, request, options_);
-        ctx.plan(*problem, request, warm_start);
+        // a routed request flies the route's length (validateRequest: distance_to_go 0 or within 1 m of it)
+        TrajectoryRequest routed;
+        if (!request.route_m.empty())
+        {
+          routed = request;
+          routed.distance_m = routeLength_m(request.route_m);
+        }
+        const TrajectoryRequest& resolved = request.route_m.empty() ? request : routed;
+        const std::unique_ptr<ArrivalProblem> problem = model->resolve(*cfg, resolved, options_);
+        ctx.plan(*problem, resolved, warm_start);
       }
       catch (const std::exception& e)
       {

@@ -90,18 +90,19 @@ uam_msgs::Trajectory4D toTrajectory4D(const TrajectoryResult& result, const Traj
   t.energy = result.energy_J;
   t.tod_along_track = result.tod_x_m;
   t.tod_time = ros::Duration(result.tod_time_s);
-  const double c = std::cos(approach_bearing_rad), s = std::sin(approach_bearing_rad);
-  const double D = result.distance_m;
+  const TrackPlacement track(request, result.distance_m);
   t.points.reserve(result.profile.size());
   for (const ProfilePoint& p : result.profile)
   {
     uam_msgs::Trajectory4DPoint q;
     q.time_from_start = ros::Duration(p.t);
-    q.position.x = (D - p.x) * c;  // the start lies D from the vertiport along the bearing
-    q.position.y = (D - p.x) * s;
+    Eigen::Vector2d direction;
+    const Eigen::Vector2d position = track.at(p.x, &direction);
+    q.position.x = position.x();
+    q.position.y = position.y();
     q.position.z = p.h;
-    q.velocity.x = -p.vx * c;  // flying toward the vertiport
-    q.velocity.y = -p.vx * s;
+    q.velocity.x = p.vx * direction.x();
+    q.velocity.y = p.vx * direction.y();
     q.velocity.z = p.vh;
     q.along_track = p.x;
     q.altitude = p.h;
@@ -158,6 +159,48 @@ void fillResponse(const TrajectoryResult& r, uam_msgs::OptimizeTrajectory::Respo
   res.reintegration_error_altitude = r.reintegration_error_altitude_m;
   res.p_success = std::numeric_limits<double>::quiet_NaN();
   res.soc_landing_mean = std::numeric_limits<double>::quiet_NaN();
+}
+
+ArrivalRouteInputs routeInputsFromService(const uam_msgs::OptimizeTrajectory::Request& req, const std::string& config_dir,
+                                          std::string& error)
+{
+  ArrivalRouteInputs inputs;
+  error.clear();
+  using Req = uam_msgs::OptimizeTrajectory::Request;
+  switch (req.route_planner)
+  {
+    case Req::ROUTE_STRAIGHT: inputs.planner = toString(RoutePlanner::Straight); break;
+    case Req::ROUTE_MDP: inputs.planner = toString(RoutePlanner::Mdp); break;
+    case Req::ROUTE_OCP: inputs.planner = toString(RoutePlanner::Ocp); break;
+    default:
+      error = "route_planner " + std::to_string(static_cast<int>(req.route_planner)) +
+              " is not ROUTE_STRAIGHT (0), ROUTE_MDP (1) or ROUTE_OCP (2)";
+      return inputs;
+  }
+  try
+  {
+    inputs.wind = requestWind(req.wind_file, req.wind_speed, req.wind_from_deg, config_dir);
+    inputs.zones = requestNoFlyZones(req.no_fly_file);
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+  }
+  return inputs;
+}
+
+void fillRouteResponse(const RouteArrivalResult& route, uam_msgs::OptimizeTrajectory::Response& res)
+{
+  res.route.clear();
+  for (const Eigen::Vector2d& p : route.route_m)
+  {
+    geometry_msgs::Point q;
+    q.x = p.x();
+    q.y = p.y();
+    q.z = route.altitude_m;
+    res.route.push_back(q);
+  }
+  res.route_length = route.length_m;
 }
 
 AssessmentRequest batteryRequestFromService(const uam_msgs::OptimizeTrajectory::Request& req,

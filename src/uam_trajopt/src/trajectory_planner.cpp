@@ -1,5 +1,6 @@
 // TrajectoryPlanner: result bookkeeping, request validation at the boundary and the NLopt outer
 // problem of the fixed-duration mission; plan() itself is src/planner_pipeline.cpp.
+#include <uam_trajopt/route_geometry.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/vehicle.h>
@@ -47,6 +48,41 @@ double TrajectoryResult::phaseDuration(FlightPhase phase) const
   return d;
 }
 
+namespace
+{
+std::string validateRoute(const TrajectoryRequest& r, const PlannerOptions& o)
+{
+  if (r.route_m.empty())
+    return "";
+  if (r.fixed_duration_mission)
+    return "route: a fixed-duration mission has no route (it flies its range along approach_bearing)";
+  for (std::size_t k = 0; k < r.route_m.size(); ++k)
+    if (!r.route_m[k].allFinite())
+      return "route point " + std::to_string(k) + " is not finite";
+  double length = 0.0;
+  try
+  {
+    length = RoutePolyline(r.route_m).length_m();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    return e.what();
+  }
+  if (r.route_m.back().norm() > kRouteEndTolerance_m)
+    return "route ends " + std::to_string(r.route_m.back().norm()) +
+           " m from the vertiport origin (it ends at the meter fix above it, within " +
+           std::to_string(kRouteEndTolerance_m) + " m)";
+  if (length > o.max_distance_to_go_m || length < o.min_distance_to_go_m)
+    return "route length " + std::to_string(length) + " m outside [min_distance_to_go_m, max_distance_to_go_m] = [" +
+           std::to_string(o.min_distance_to_go_m) + ", " + std::to_string(o.max_distance_to_go_m) + "] m";
+  if (r.distance_m > 0.0 && std::fabs(r.distance_m - length) > kRouteLengthTolerance_m)
+    return "distance_to_go " + std::to_string(r.distance_m) + " m disagrees with the route length " +
+           std::to_string(length) + " m (by more than " + std::to_string(kRouteLengthTolerance_m) +
+           " m; 0 = the route's length)";
+  return "";
+}
+}  // namespace
+
 std::string validateRequest(const TrajectoryRequest& r, const PlannerOptions& o)
 {
   if (r.vehicle_type.empty())
@@ -79,6 +115,9 @@ std::string validateRequest(const TrajectoryRequest& r, const PlannerOptions& o)
   if (r.start_time_s + r.time_to_arrival_s > kMaxClockTime_s)
     return "start_time + time_to_arrival (" + std::to_string(r.start_time_s + r.time_to_arrival_s) +
            " s) beyond the largest ROS time " + std::to_string(kMaxClockTime_s) + " s";
+  const std::string bad_route = validateRoute(r, o);
+  if (!bad_route.empty())
+    return bad_route;
   if (!o.conops)
     return "no CONOP registry (PlannerOptions::conops is empty)";
   if (!o.conops->find(r.conop))

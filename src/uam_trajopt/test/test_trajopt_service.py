@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest: /uam_trajopt/optimize_trajectory with good and bad requests, and /uam/rta -> /uam/trajectories."""
 import math
+import os
 import threading
 import unittest
 
@@ -8,6 +9,10 @@ import rospy
 import rostest
 from uam_msgs.msg import RtaAssignment, Trajectory4D
 from uam_msgs.srv import OptimizeTrajectory, OptimizeTrajectoryRequest, OptimizeTrajectoryResponse
+
+
+NO_FLY_DOWNTOWN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "config", "airspace",
+                               "no_fly_downtown.yaml")
 
 
 def rta_assignment(aircraft_id, stamp, rta, distance_m=15000.0, bearing_rad=0.0):
@@ -147,6 +152,41 @@ class TrajoptServiceTest(unittest.TestCase):
         self.assertEqual(received[0].planner, "/uam_trajopt")
         sub.unregister()
         pub.unregister()
+
+    def test_routed_request_in_uniform_wind_flies_the_mdp_route(self):
+        """A 5 m/s easterly (a headwind on the westbound track) and the MDP planner around the downtown zones: OPTIMAL,
+        the route starts at the start 20 km east and ends above the vertiport, and the trajectory flies it."""
+        res = self.call(self.request(aircraft_id="R1", conop=1, wind_speed=5.0, wind_from_deg=90.0,
+                                     route_planner=OptimizeTrajectoryRequest.ROUTE_MDP,
+                                     no_fly_file=NO_FLY_DOWNTOWN))
+        self.assertEqual(res.status, OptimizeTrajectoryResponse.OPTIMAL, res.message)
+        self.assertGreater(len(res.route), 2)
+        first, last = res.route[0], res.route[-1]
+        self.assertAlmostEqual(first.x, 20000.0, delta=1e-6)
+        self.assertAlmostEqual(first.y, 0.0, delta=1e-6)
+        self.assertLess(math.hypot(last.x, last.y), 1e-6)
+        self.assertAlmostEqual(first.z, 500.0, delta=1e-9)
+        length = sum(math.hypot(b.x - a.x, b.y - a.y) for a, b in zip(res.route, res.route[1:]))
+        self.assertAlmostEqual(res.route_length, length, delta=1e-6 * length)
+        self.assertGreater(res.route_length, 20100.0)  # around the zones on the straight line
+        t = res.trajectory
+        self.assertAlmostEqual(t.points[0].position.x, 20000.0, delta=1.0)
+        self.assertLess(math.hypot(t.points[-1].position.x, t.points[-1].position.y), 0.01 * res.route_length)
+        self.assertGreater(max(abs(p.position.y) for p in t.points), 500.0)  # off the straight line
+
+    def test_bad_route_fields_are_bad_requests(self):
+        for fields, needle in (({"route_planner": 7}, "route_planner"),
+                               ({"wind_speed": float("nan")}, "wind_speed"),
+                               ({"wind_speed": 5.0, "wind_from_deg": float("inf")}, "wind_from_deg"),
+                               ({"wind_speed": 5.0, "wind_file": "uniform_west_10"}, "both"),
+                               ({"wind_file": "/nonexistent/wind.yaml"}, "wind_file"),
+                               ({"no_fly_file": "/nonexistent/no_fly.yaml"}, "no_fly_file"),
+                               ({"no_fly_file": NO_FLY_DOWNTOWN}, "no-fly")):  # the straight line crosses them
+            res = self.call(self.request(**fields))
+            self.assertEqual(res.status, OptimizeTrajectoryResponse.BAD_REQUEST, (fields, res.message))
+            self.assertIn(needle, res.message)
+            self.assertEqual(len(res.trajectory.points), 0)
+            self.assertEqual(len(res.route), 0)
 
     def test_too_early_rta_is_infeasible_with_earliest_time(self):
         res = self.call(self.request(time_to_arrival=300.0))

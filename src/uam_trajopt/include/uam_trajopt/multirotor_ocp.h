@@ -42,9 +42,16 @@ struct AlongTrackWind
   }
 };
 
-/// The tailwind profile of @p field along an arrival from @p distance_m out on @p approach_bearing_rad (from the
-/// vertiport to the start, ENU) to the vertiport: W(h) = w(midpoint, h) . track direction, dW/dh by central
-/// differences (1 m); calm for a null field. Its key samples W every 250 m from 0 to 3000 m.
+/// The tailwind profile of @p field along a lateral route @p route_m (ENU polyline [m], flown from its first point to
+/// its last): the length-weighted mean over its segments of the wind at the segment's midpoint dotted with the
+/// segment's direction, W(h) = sum_i L_i w(m_i, h) . u_i / sum_i L_i; dW/dh by central differences (1 m); calm for a
+/// null field. Its key samples W every 250 m from 0 to 3000 m.
+/// @throws std::invalid_argument for a route RoutePolyline refuses (route_geometry.h).
+AlongTrackWind alongTrackWindOfRoute(std::shared_ptr<const uam_vehicle_models::WindField> field,
+                                     const std::vector<Eigen::Vector2d>& route_m);
+
+/// alongTrackWindOfRoute() of the straight track from @p distance_m out on @p approach_bearing_rad (from the
+/// vertiport to the start, ENU) to the vertiport: one segment, W(h) = w(midpoint, h) . track direction.
 AlongTrackWind alongTrackWindOf(std::shared_ptr<const uam_vehicle_models::WindField> field, double approach_bearing_rad,
                                 double distance_m);
 

@@ -9,6 +9,7 @@
 #include <uam_msgs/RtaAssignment.h>
 #include <uam_msgs/Trajectory4D.h>
 #include <uam_trajopt/arrival_assessment.h>
+#include <uam_trajopt/route_arrival.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <nav_msgs/Path.h>
@@ -34,16 +35,26 @@ TrajectoryRequest requestFromService(const uam_msgs::OptimizeTrajectory::Request
 /// pitch variant from the node's parameters.
 TrajectoryRequest requestFromRta(const uam_msgs::RtaAssignment& a, int conop, bool fixed_pitch);
 
-/// Trajectory4D of a planned profile. The start point lies `result.distance_m` from the
-/// vertiport along request.approach_bearing_rad (ENU, 0 = east, CCW); along-track x maps to
-/// position (D - x) (cos b, sin b), altitude to z. start_time: ROS time of t = 0. rta_revision,
-/// scheduler_epoch and planner stay zero / empty (the caller knows them).
+/// Trajectory4D of a planned profile, placed by TrackPlacement (route_arrival.h): on request.route_m at arc length x
+/// (velocity: ground speed times the route segment's unit direction), or without a route from `result.distance_m`
+/// out along request.approach_bearing_rad (ENU, 0 = east, CCW), position (D - x) (cos b, sin b); altitude to z,
+/// vertical speed to velocity z. start_time: ROS time of t = 0. rta_revision, scheduler_epoch and planner stay
+/// zero / empty (the caller knows them).
 uam_msgs::Trajectory4D toTrajectory4D(const TrajectoryResult& result, const TrajectoryRequest& request,
                                       const ros::Time& start_time, const std::string& aircraft_id,
                                       const std::string& frame_id);
 
 /// nav_msgs/Path of a Trajectory4D (rviz).
 nav_msgs::Path toPath(const uam_msgs::Trajectory4D& trajectory);
+
+/// The route inputs of a service request (route_planner, wind_file or wind_speed / wind_from_deg, no_fly_file;
+/// wind names resolve under config_dir/wind, "" = the default config directory). Never throws: a bad field (unknown
+/// planner, NaN, both winds, unreadable file) leaves @p error naming it, else empty.
+ArrivalRouteInputs routeInputsFromService(const uam_msgs::OptimizeTrajectory::Request& req, const std::string& config_dir,
+                                          std::string& error);
+
+/// route (z = the route's altitude) and route_length of the response.
+void fillRouteResponse(const RouteArrivalResult& route, uam_msgs::OptimizeTrajectory::Response& res);
 
 /// Fill the service response from a planner result (p_success and soc_landing_mean NaN: not checked).
 void fillResponse(const TrajectoryResult& result, uam_msgs::OptimizeTrajectory::Response& res);

@@ -10,6 +10,8 @@
 #include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -65,10 +67,20 @@ struct TrajectoryRequest
   /// Forecast wind (ENU, docs/wind.md); null = calm air. Multirotor arrivals fly its tailwind component along the
   /// track (docs/conops.md "Wind"); the other problems refuse a wind they do not model.
   std::shared_ptr<const uam_vehicle_models::WindField> wind;
+  /// Lateral route (ENU [m], vertiport frame) from the start to the meter fix above the vertiport origin; empty =
+  /// the straight line from distance_m out along approach_bearing_rad. With a route, distance_m is its length (0, or
+  /// within 1 m of it), the wind is resolved along its segments (docs/conops.md "Routed arrivals") and the profile
+  /// is placed on it (TrackPlacement, route_arrival.h). Planned by planArrivalRoute() (route_arrival.h).
+  std::vector<Eigen::Vector2d> route_m;
   /// Start time on the caller's clock (ROS time) [s]: start_time_s + time_to_arrival_s must lie
   /// within [0, kMaxClockTime_s].
   double start_time_s = 0.0;
 };
+
+/// Largest disagreement accepted between a request's distance_to_go and its route's length [m].
+constexpr double kRouteLengthTolerance_m = 1.0;
+/// A route ends at the meter fix above the vertiport origin, within this distance [m].
+constexpr double kRouteEndTolerance_m = 1.0;
 
 /// Largest representable clock time (ros::Time holds unsigned 32-bit seconds) [s].
 constexpr double kMaxClockTime_s = 4294967295.0;
@@ -191,7 +203,10 @@ private:
 /// Nonsense check of a request at the boundary (shared by the node, the service and the CLI):
 /// NaN/Inf in any float field, negative distance/altitude/speed/time, distance_to_go outside
 /// [options.min_distance_to_go_m, options.max_distance_to_go_m] (0 = vehicle default), a CONOP
-/// not in options.conops (the message lists the registered ones), unknown cruise mode, start_time_s + time_to_arrival_s outside [0, kMaxClockTime_s].
+/// not in options.conops (the message lists the registered ones), unknown cruise mode, start_time_s + time_to_arrival_s outside [0, kMaxClockTime_s];
+/// a route with a non-finite point, fewer than two distinct points, a last point more than kRouteEndTolerance_m from
+/// the vertiport origin, a length outside the distance_to_go limits, a distance_to_go differing from its length by
+/// more than kRouteLengthTolerance_m, or on a fixed-duration mission.
 /// Empty when fine, else a message naming the field (and the limit).
 std::string validateRequest(const TrajectoryRequest& request, const PlannerOptions& options = PlannerOptions());
 

@@ -39,7 +39,8 @@ public:
       nominal = std::min(nominal, o.fixed_pitch_speed_margin * model_->maxLevelSpeed(m.pitch_max_rad, m.initial_altitude_m));
     // in wind the nominal cruise is flown at the nominal airspeed: its ground speed is V + W(h0) (docs/conops.md
     // "Wind"), within the ground speed bounds
-    m.wind = alongTrackWindOf(r.wind, r.approach_bearing_rad, m.distance_m);
+    m.wind = r.route_m.empty() ? alongTrackWindOf(r.wind, r.approach_bearing_rad, m.distance_m)
+                               : alongTrackWindOfRoute(r.wind, r.route_m);
     m.nominal_speed_mps =
         std::clamp(nominal + m.wind.at(m.initial_altitude_m), 1.0, std::min(p.ground_speed_max_mps, p.vmo_mps));
     m.initial_speed_mps = r.initial_speed_mps > 0 ? r.initial_speed_mps : m.nominal_speed_mps;

@@ -7,6 +7,7 @@
 // uam_trajopt::ArrivalAssessor) runs on its own callback queue and thread.
 #include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/ros_conversions.h>
+#include <uam_trajopt/route_arrival.h>
 #include <uam_trajopt/trajectory_planner.h>
 #include <uam_trajopt/worker_pool.h>
 
@@ -16,6 +17,7 @@
 #include <ros/ros.h>
 #include <uam_msgs/Schedule.h>
 #include <uam_msgs/WorkerHeartbeat.h>
+#include <uam_vehicle_models/wind_config.h>
 
 #include <algorithm>
 #include <cmath>
@@ -68,6 +70,7 @@ public:
       pool_(worker_id_, workerParams(nh_private)), diagnostics_(nh, nh_private)
   {
     planner_ = std::make_unique<TrajectoryPlanner>(plannerOptions());
+    rta_route_ = rtaRouteInputs();
     assessor_ = std::make_unique<ArrivalAssessor>(*planner_, assessorParams());
     nh_private_.param("default_conop", default_conop_, kDefaultConop);
     nh_private_.param("fixed_pitch", fixed_pitch_, false);
@@ -107,9 +110,12 @@ public:
     assess_service_ = assess.advertiseService("assess_arrival", &TrajoptNode::onAssess, this);
     assess_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &assess_queue_);
     assess_spinner_->start();
-    ROS_INFO_NAMED("uam_trajopt", "%s ready (conop %d, frame %s, heartbeat %.2f s, worker timeout %.2f s)",
+    ROS_INFO_NAMED("uam_trajopt",
+                   "%s ready (conop %d, frame %s, heartbeat %.2f s, worker timeout %.2f s, route %s, %s, %zu no-fly "
+                   "zones)",
                    worker_id_.c_str(), default_conop_, frame_id_.c_str(), pool_.params().heartbeat_period_s,
-                   pool_.params().worker_timeout_s);
+                   pool_.params().worker_timeout_s, rta_route_.planner.c_str(), rta_route_.wind ? "wind" : "calm",
+                   rta_route_.zones.circles.size() + rta_route_.zones.polygons.size());
   }
 
   ~TrajoptNode()
@@ -185,6 +191,41 @@ private:
     return o;
   }
 
+  /// Route inputs of the /uam/rta-driven trajectories from ~wind_file, ~wind_uniform, ~route_planner, ~no_fly_file;
+  /// a bad value throws std::invalid_argument naming the parameter.
+  ArrivalRouteInputs rtaRouteInputs() const
+  {
+    ArrivalRouteInputs inputs;
+    std::string wind_file, wind_uniform, no_fly_file;
+    nh_private_.param("wind_file", wind_file, std::string());
+    nh_private_.param("wind_uniform", wind_uniform, std::string());
+    nh_private_.param("route_planner", inputs.planner, inputs.planner);
+    nh_private_.param("no_fly_file", no_fly_file, std::string());
+    if (!routePlannerOf(inputs.planner))
+      throw std::invalid_argument("~route_planner must be one of " + routePlannerNames() + ", got '" + inputs.planner +
+                                  "'");
+    if (!wind_file.empty() && !wind_uniform.empty())
+      throw std::invalid_argument("~wind_file and ~wind_uniform are both set: give one wind");
+    try
+    {
+      inputs.wind = uam_vehicle_models::windFromOptions(windFilePath(wind_file, planner_->options().config_dir),
+                                                        wind_uniform);
+    }
+    catch (const std::exception& e)
+    {
+      throw std::invalid_argument(std::string(wind_file.empty() ? "~wind_uniform: " : "~wind_file: ") + e.what());
+    }
+    try
+    {
+      inputs.zones = requestNoFlyZones(no_fly_file);
+    }
+    catch (const std::exception& e)
+    {
+      throw std::invalid_argument(std::string("~") + e.what());
+    }
+    return inputs;
+  }
+
   /// ArrivalAssessor parameters from ~battery_* (defaults: ArrivalAssessorParams); bad values throw naming them.
   ArrivalAssessorParams assessorParams() const
   {
@@ -246,12 +287,29 @@ private:
     const bool answered = guarded("optimize_trajectory", [&] {
       const ros::Time now = ros::Time::now();
       const ros::Time start = req.start_time.isZero() ? now : req.start_time;
-      const TrajectoryRequest r = requestFromService(req, now);
-      TrajectoryResult result = planner_->plan(r, warmStart(req.aircraft_id));
+      TrajectoryRequest r = requestFromService(req, now);
+      std::string bad_route;
+      const ArrivalRouteInputs inputs = routeInputsFromService(req, planner_->options().config_dir, bad_route);
+      const std::string bad = bad_route.empty() ? validateRequest(r, planner_->options()) : bad_route;
+      RouteArrivalResult route;
+      if (bad.empty())
+        route = routeRequest(r, inputs, planner_->options().config_dir);
+      TrajectoryResult result;
+      if (!bad.empty() || !route.ok())
+      {
+        result.status = bad.empty() ? route.status : PlanStatus::BadRequest;
+        result.message = bad.empty() ? route.message : bad;
+      }
+      else
+        result = planner_->plan(r, warmStart(req.aircraft_id));
       const AssessmentRequest battery_request = batteryRequestFromService(req, r);
       const std::string bad_battery = ArrivalAssessor::validateBatteryInput(battery_request, false);
       BatteryCheck check;
-      if (!bad_battery.empty())
+      if (!bad.empty() || !route.ok())
+      {
+        // the route stage answered
+      }
+      else if (!bad_battery.empty())
       {
         result = TrajectoryResult();
         result.status = PlanStatus::BadRequest;
@@ -273,6 +331,8 @@ private:
       }
       fillResponse(result, res);
       fillBatteryResponse(check, res);
+      if (result.status == PlanStatus::Optimal)
+        fillRouteResponse(route, res);
       countSolve(result);
       if (result.status == PlanStatus::Optimal)
       {
@@ -280,9 +340,9 @@ private:
         res.trajectory.planner = worker_id_;
         remember(req.aircraft_id, result);
       }
-      ROS_INFO_NAMED("uam_trajopt", "service %s conop %d rta %.1f s: %s (%s) %.3f MJ in %.3f s",
-                     r.vehicle_type.c_str(), r.conop, r.time_to_arrival_s, toString(result.status),
-                     result.message.c_str(), result.energy_J * 1e-6, result.solve_time_s);
+      ROS_INFO_NAMED("uam_trajopt", "service %s conop %d rta %.1f s route %s %.0f m: %s (%s) %.3f MJ in %.3f s",
+                     r.vehicle_type.c_str(), r.conop, r.time_to_arrival_s, toString(route.planner), route.length_m,
+                     toString(result.status), result.message.c_str(), result.energy_J * 1e-6, result.solve_time_s);
     });
     if (!answered)
       answerInternalError(res);
@@ -501,8 +561,18 @@ private:
       pool_.planned(a.aircraft_id, keyOf(a));
       return;
     }
-    const TrajectoryRequest r = requestFromRta(a, default_conop_, fixed_pitch_);
-    const TrajectoryResult result = planner_->plan(r, warmStart(a.aircraft_id));
+    TrajectoryRequest r = requestFromRta(a, default_conop_, fixed_pitch_);
+    const std::string bad = validateRequest(r, planner_->options());
+    const RouteArrivalResult route =
+        bad.empty() ? routeRequest(r, rta_route_, planner_->options().config_dir) : RouteArrivalResult();
+    TrajectoryResult result;
+    if (!bad.empty() || !route.ok())
+    {
+      result.status = bad.empty() ? route.status : PlanStatus::BadRequest;
+      result.message = bad.empty() ? route.message : bad;
+    }
+    else
+      result = planner_->plan(r, warmStart(a.aircraft_id));
     countSolve(result);
     if (result.status != PlanStatus::Optimal)
     {
@@ -626,6 +696,7 @@ private:
   const double start_wall_s_ = wallNow();  ///< [s, wall clock]
   std::unique_ptr<TrajectoryPlanner> planner_;
   std::unique_ptr<ArrivalAssessor> assessor_;  ///< references *planner_
+  ArrivalRouteInputs rta_route_;                ///< route planner, wind and zones of /uam/rta-driven trajectories
   ros::Publisher trajectory_pub_, path_pub_, heartbeat_pub_;
   ros::ServiceServer service_;
   ros::CallbackQueue intake_queue_;

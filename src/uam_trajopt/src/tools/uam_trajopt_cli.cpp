@@ -1,6 +1,7 @@
 // rosrun uam_trajopt uam_trajopt_cli --vehicle NAME --conop C --time-to-arrival S [--distance M]
 //   [--altitude M] [--final-altitude M] [--fixed-pitch] [--output OUT.csv]
-//   [--wind FILE | --wind-uniform SPEED,FROM_DEG] [--approach-bearing RAD]
+//   [--wind FILE | --wind-uniform SPEED,FROM_DEG] [--approach-bearing RAD] [--planner straight|mdp|ocp]
+//   [--no-fly FILE]
 //   extensions: [--initial-speed V] [--cruise-mode constant|free] [--cruise-speed V]
 //               [--mesh-factor F] [--hessian exact|limited-memory] [--mesh-check] [--warm-resolve DT]
 //               [--linear-solver multifrontal|mumps]
@@ -12,8 +13,11 @@
 // vehicle's pack (README "Battery in the optimizer"); --assess adds the assessment over the feasible times
 // to arrival as the last JSON line (exit 0 when its status is OK). Limits: times in [0, 86400] s, distance in
 // [0, 500000] m, altitudes in [0, 20000] m, speeds in [0, 200] m/s, --conop a registered CONOP
-// (uam_trajopt::builtinConops(): 0..5).
+// (uam_trajopt::builtinConops(): 0..5). --planner plans the lateral route from the start (distance out along the
+// approach bearing) to the vertiport in the wind and around the --no-fly zones (docs/lateral_route.md "Routed
+// arrivals"); the JSON's route_length_m is the distance flown along it.
 #include <uam_trajopt/arrival_assessment.h>
+#include <uam_trajopt/route_arrival.h>
 #include <uam_trajopt/trajectory_planner.h>
 
 #include <uam_vehicle_models/cli_util.h>
@@ -78,7 +82,8 @@ uam_vehicle_models::json::Object assessmentJson(const uam_trajopt::ArrivalAssess
 
 /// Plans, prints the phases, writes OUT.csv and the JSON line; 0 if optimal, 1 if not, 2 if OUT.csv fails.
 int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& options, const std::string& output,
-        bool mesh_check, bool optimize_speed, double warm_resolve_dt, BatteryOptions battery)
+        bool mesh_check, bool optimize_speed, double warm_resolve_dt, BatteryOptions battery,
+        const uam_trajopt::RouteArrivalResult& route)
 {
   const uam_trajopt::TrajectoryPlanner planner(options);
   double optimal_speed = std::nan("");
@@ -166,6 +171,8 @@ int run(uam_trajopt::TrajectoryRequest req, const uam_trajopt::PlannerOptions& o
   summary["distance_m"] = json::number(res.distance_m);
   summary["cruise_speed_mps"] = json::number(res.cruise_speed_mps);
   summary["range_m"] = json::number(res.profile.empty() ? 0.0 : res.profile.back().x);
+  summary["route_planner"] = uam_trajopt::toString(route.planner);
+  summary["route_length_m"] = json::number(route.length_m);
   summary["mesh_energy_change"] = json::number(mesh_change);
   summary["warm_resolve_status"] = warm_status;
   summary["warm_resolve_energy_J"] = json::number(warm_energy);
@@ -245,6 +252,13 @@ int main(int argc, char** argv)
   app.add_option("--approach-bearing", req.approach_bearing_rad,
                  "direction from the vertiport to the start [rad, ENU counter-clockwise from east]")
       ->check(cli::finiteRange(-2.0 * M_PI, 2.0 * M_PI, "rad"));
+  std::string route_planner = "straight", no_fly_file;
+  app.add_option("--planner", route_planner,
+                 "lateral route: straight (the direct line) | mdp (decision-step planner in wind) | ocp (minimum-energy "
+                 "lateral route), around the --no-fly zones")
+      ->check(CLI::IsMember({ "straight", "mdp", "ocp" }))
+      ->capture_default_str();
+  app.add_option("--no-fly", no_fly_file, "airspace YAML with a no_fly list (config/airspace/*.yaml)");
   app.add_option("--cruise-mode", cruise_mode, "constant | free")->check(CLI::IsMember({ "constant", "free" }));
   app.add_option("--cruise-speed", req.cruise_speed_mps, "constant cruise speed [m/s] (0: nominal)")
       ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
@@ -354,8 +368,30 @@ int main(int argc, char** argv)
   }
   try
   {
-    req.wind = uam_vehicle_models::windFromOptions(wind_file, wind_uniform);
-    return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt, battery);
+    uam_trajopt::ArrivalRouteInputs route_inputs;
+    route_inputs.planner = route_planner;
+    route_inputs.wind = uam_vehicle_models::windFromOptions(wind_file, wind_uniform);
+    route_inputs.zones = uam_trajopt::requestNoFlyZones(no_fly_file);
+    req.wind = route_inputs.wind;
+    uam_trajopt::RouteArrivalResult route;
+    // a mission has no route; a request the planner refuses is answered by it (BAD_REQUEST in the JSON)
+    if (!req.fixed_duration_mission && uam_trajopt::validateRequest(req, options).empty())
+    {
+      route = uam_trajopt::routeRequest(req, route_inputs, options.config_dir);
+      if (!route.ok())
+      {
+        uam_vehicle_models::json::Object failed;
+        failed["status"] = uam_trajopt::toString(route.status);
+        failed["message"] = route.message;
+        failed["route_planner"] = uam_trajopt::toString(route.planner);
+        std::printf("status %s: %s\n", uam_trajopt::toString(route.status), route.message.c_str());
+        std::cout << uam_vehicle_models::json::line(failed) << std::endl;
+        return 1;
+      }
+      std::printf("route %s: %zu points, %.1f m\n", uam_trajopt::toString(route.planner), route.route_m.size(),
+                  route.length_m);
+    }
+    return run(req, options, output, mesh_check, optimize_speed, warm_resolve_dt, battery, route);
   }
   catch (const std::exception& e)
   {
