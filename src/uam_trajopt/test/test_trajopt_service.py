@@ -154,7 +154,7 @@ class TrajoptServiceTest(unittest.TestCase):
         pub.unregister()
 
     def test_routed_request_in_uniform_wind_flies_the_mdp_route(self):
-        """A 5 m/s easterly (a headwind on the westbound track) and the MDP planner around the downtown zones: OPTIMAL,
+        """A 5 m/s easterly (a tailwind on the westbound track) and the MDP planner around the downtown zones: OPTIMAL,
         the route starts at the start 20 km east and ends above the vertiport, and the trajectory flies it."""
         res = self.call(self.request(aircraft_id="R1", conop=1, wind_speed=5.0, wind_from_deg=90.0,
                                      route_planner=OptimizeTrajectoryRequest.ROUTE_MDP,
