@@ -382,19 +382,32 @@ AlongTrackWind alongTrackWindOfRoute(std::shared_ptr<const um::WindField> field,
   std::function<double(double)> tail = mean;
   if (segments.size() > 1)
   {
-    // a many-segment mean costs one wind evaluation per segment: tabulate it every kTableStep_m up to kTableTop_m
-    // (linear between the knots, exact at them) for the solver's many evaluations; above, the mean itself
-    constexpr double kTableStep_m = 1.0, kTableTop_m = 3000.0;
-    auto table = std::make_shared<std::vector<double>>();
-    for (double h = 0.0; h <= kTableTop_m; h += kTableStep_m)
-      table->push_back(mean(h));
-    tail = [mean, table](double h) {
+    // a many-segment mean costs one wind evaluation per segment: tabulate it every metre up to kTableTop_m (exact at
+    // the knots, cubic Hermite between them on fourth-order slopes) for the solver's many evaluations; above, the
+    // mean itself
+    constexpr double kTableTop_m = 3000.0;
+    const int n = static_cast<int>(kTableTop_m) + 1;
+    auto value = std::make_shared<std::vector<double>>(n), slope = std::make_shared<std::vector<double>>(n);
+    std::vector<double>& y = *value;
+    for (int k = 0; k < n; ++k)
+      y[k] = mean(k);
+    for (int k = 0; k < n; ++k)
+      (*slope)[k] = k >= 2 && k + 2 < n ? (y[k - 2] - 8.0 * y[k - 1] + 8.0 * y[k + 1] - y[k + 2]) / 12.0
+                    : k >= 1 && k + 1 < n ? 0.5 * (y[k + 1] - y[k - 1])
+                    : k == 0             ? y[1] - y[0]
+                                         : y[k] - y[k - 1];
+    tail = [mean, value, slope, kTableTop_m](double h) {
       if (!(h >= 0.0 && h < kTableTop_m))
         return mean(h);
-      const double u = h / kTableStep_m;
-      const std::size_t k = static_cast<std::size_t>(u);
-      const double f = u - static_cast<double>(k);
-      return f == 0.0 ? (*table)[k] : (*table)[k] + f * ((*table)[k + 1] - (*table)[k]);
+      const std::size_t k = static_cast<std::size_t>(h);
+      const double t = h - static_cast<double>(k);
+      const std::vector<double>& v = *value;
+      const std::vector<double>& m = *slope;
+      if (t == 0.0)
+        return v[k];
+      const double t2 = t * t, t3 = t2 * t;
+      return (2.0 * t3 - 3.0 * t2 + 1.0) * v[k] + (t3 - 2.0 * t2 + t) * m[k] + (3.0 * t2 - 2.0 * t3) * v[k + 1] +
+             (t3 - t2) * m[k + 1];
     };
   }
   wind.tailwind = [tail](double h, double* d_dh) {

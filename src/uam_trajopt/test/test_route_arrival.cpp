@@ -13,6 +13,7 @@
 #include "ehang_request.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -92,6 +93,26 @@ TEST(RoutedArrival, AlongTrackWindIsTheLengthWeightedMeanOfTheSegments)
   EXPECT_TRUE(alongTrackWindOfRoute(nullptr, { { 1.0, 0.0 }, { 0.0, 0.0 } }).calm());
 }
 
+// With power-law shear w(h) = w_ref (h / 10 m)^(1/7) the route's mean scales the same way, W(h) = W_ref (h / 10)^(1/7)
+// and dW/dh = W(h) / (7 h): the many-segment mean between its 1 m knots within 1e-6 relative, its slope within 1 %.
+TEST(RoutedArrival, ShearedAlongTrackWindOfARouteScalesWithHeight)
+{
+  um::PowerLawWindParams shear;
+  shear.speed_mps = 8.0;
+  shear.from_deg = 30.0;
+  shear.shear_exponent = 1.0 / 7.0;
+  const auto wind = std::make_shared<um::PowerLawWind>(shear);
+  const AlongTrackWind w = alongTrackWindOfRoute(wind, { { 3000.0, 4000.0 }, { 3000.0, 0.0 }, { 0.0, 0.0 } });
+  const double w_ref = (4000.0 * 8.0 * std::cos(M_PI / 6.0) + 3000.0 * 8.0 * std::sin(M_PI / 6.0)) / 7000.0;
+  for (double h : { 20.25, 333.5, 1234.75, 2999.5, 3500.0 })
+  {
+    const double expected = w_ref * std::pow(h / 10.0, 1.0 / 7.0);
+    double d_dh = 0.0;
+    EXPECT_NEAR(w.at(h, &d_dh), expected, 1e-6 * expected) << "h = " << h;
+    EXPECT_NEAR(d_dh, expected / (7.0 * h), 0.01 * expected / (7.0 * h)) << "h = " << h;
+  }
+}
+
 // In calm air the two-point route from the start to the vertiport is today's straight arrival: the same energy
 // (1e-9 relative), the same profile, positions within 1e-6 m of (D - x)(cos b, sin b); without a route the
 // placement is that formula exactly. The straight planner on the request's own track leaves the request unrouted
@@ -135,6 +156,8 @@ TEST(RoutedArrival, StraightRouteInCalmAirIsTheUnroutedPlan)
   EXPECT_DOUBLE_EQ(line.altitude_m, 500.0);
 }
 
+void expectRoutedAroundTheZones(const std::string& planner_name);
+
 /// Every sample of @p res placed on @p request's route lies on @p route (< 1e-6 m) and outside every zone.
 void expectOnTheRouteAndClear(const TrajectoryRequest& request, const TrajectoryResult& res,
                               const RouteArrivalResult& route, const NoFlyZones& zones)
@@ -150,15 +173,33 @@ void expectOnTheRouteAndClear(const TrajectoryRequest& request, const Trajectory
 }
 
 // Around the stadium and the hospital of config/airspace/no_fly_downtown.yaml (both on the straight line from 20 km
-// east): the MDP route starts at the start and ends at the vertiport; the arrival flies its length; every output
-// sample lies on the route and outside every zone; the detour costs more energy than the straight line (through
-// the zones). The straight planner refuses the line through them.
+// east), with the MDP and the OCP planner: the route starts at the start and ends at the vertiport; the arrival
+// flies its length; every output sample lies on the route and outside every zone; the detour costs more energy
+// than the straight line (through the zones). The straight planner refuses the line through them.
 TEST(RoutedArrival, AroundTheDowntownZonesEverySampleIsOnTheRouteAndClear)
+{
+  for (const char* planner_name : { "mdp", "ocp" })
+  {
+    SCOPED_TRACE(planner_name);
+    expectRoutedAroundTheZones(planner_name);
+    if (HasFatalFailure())
+      return;
+  }
+  const NoFlyZones zones = downtownZones();
+  const Eigen::Vector2d start(20000.0, 0.0);
+  TrajectoryRequest through = ehang(1, 1500);
+  const RouteArrivalResult refused = planArrivalRoute("straight", start, nullptr, zones, ehangConfig(), through);
+  EXPECT_EQ(refused.status, PlanStatus::BadRequest);
+  expectContains(refused.message, "no-fly");
+  EXPECT_TRUE(through.route_m.empty());
+}
+
+void expectRoutedAroundTheZones(const std::string& planner_name)
 {
   const NoFlyZones zones = downtownZones();
   TrajectoryRequest request = ehang(1, 1500);
   const Eigen::Vector2d start(20000.0, 0.0);
-  const RouteArrivalResult route = planArrivalRoute("mdp", start, nullptr, zones, ehangConfig(), request);
+  const RouteArrivalResult route = planArrivalRoute(planner_name, start, nullptr, zones, ehangConfig(), request);
   ASSERT_TRUE(route.ok()) << route.message;
   ASSERT_GE(route.route_m.size(), 3u);
   EXPECT_EQ(route.route_m.front(), start);
@@ -175,12 +216,9 @@ TEST(RoutedArrival, AroundTheDowntownZonesEverySampleIsOnTheRouteAndClear)
   const TrajectoryResult straight = planner().plan(ehang(1, 1500));
   ASSERT_EQ(straight.status, PlanStatus::Optimal) << straight.message;
   EXPECT_GT(res.energy_J, straight.energy_J);
-
-  TrajectoryRequest through = ehang(1, 1500);
-  const RouteArrivalResult refused = planArrivalRoute("straight", start, nullptr, zones, ehangConfig(), through);
-  EXPECT_EQ(refused.status, PlanStatus::BadRequest);
-  expectContains(refused.message, "no-fly");
-  EXPECT_TRUE(through.route_m.empty());
+  std::printf("[ %s ] route %.1f m, %zu points, clearance %.1f m, planned in %.3f s; %.3f MJ (straight %.3f MJ)\n",
+              planner_name.c_str(), route.length_m, route.route_m.size(), route.min_no_fly_clearance_m,
+              route.planning_time_s, res.energy_J * 1e-6, straight.energy_J * 1e-6);
 }
 
 // The request's route is checked at the boundary: distance_to_go more than 1 m from its length, a non-finite point,
