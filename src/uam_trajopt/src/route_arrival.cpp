@@ -128,13 +128,10 @@ RouteArrivalResult planArrivalRoute(const std::string& planner, const Eigen::Vec
   o.altitude_m = r.altitude_m;
   try
   {
-    for (const Eigen::Vector2d* end : { &start_m, static_cast<const Eigen::Vector2d*>(nullptr) })
-    {
-      const Eigen::Vector2d p = end ? *end : Eigen::Vector2d::Zero();
-      if (noFlyClearance_m(p, zones.circles, zones.polygons) <= 0.0)
-        return failure(r, PlanStatus::BadRequest,
-                       std::string(end ? "the start point" : "the vertiport") + " lies in a no-fly zone");
-    }
+    if (noFlyClearance_m(start_m, zones.circles, zones.polygons) <= 0.0)
+      return failure(r, PlanStatus::BadRequest, "the start point lies in a no-fly zone");
+    if (noFlyClearance_m(Eigen::Vector2d::Zero(), zones.circles, zones.polygons) <= 0.0)
+      return failure(r, PlanStatus::BadRequest, "the vertiport lies in a no-fly zone");
     if (r.planner == RoutePlanner::Straight)
       r.route_m = { start_m, Eigen::Vector2d::Zero() };
     else
