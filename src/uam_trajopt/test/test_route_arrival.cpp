@@ -11,6 +11,9 @@
 #include <uam_vehicle_models/wind_config.h>
 
 #include "ehang_request.h"
+#include "run_command.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -296,5 +299,37 @@ TEST(RoutedArrival, RequestWindFieldsAreCheckedNamingTheField)
   expectInvalid("/nonexistent/wind.yaml", 0.0, 0.0, "/nonexistent/wind.yaml");
   EXPECT_THROW(requestNoFlyZones("/nonexistent/no_fly.yaml"), std::invalid_argument);
   EXPECT_TRUE(requestNoFlyZones("").circles.empty());
+}
+uam_test::RunResult runCli(const std::string& args)
+{
+  return uam_test::runCommand(UAM_TRAJOPT_CLI_EXE, args, ::testing::TempDir() + "/uam_trajopt_cli_err.txt");
+}
+
+// uam_trajopt_cli --planner / --no-fly: the MDP route around the downtown zones is flown (its length the distance,
+// route_length_m in the JSON); without a planner the straight 20 km; the straight line through the zones is
+// refused (exit 1, BAD_REQUEST naming the zones); an unknown planner and an unreadable airspace file are bad input
+// (exit 2).
+TEST(RoutedArrivalCli, PlannerAndNoFlyOptions)
+{
+  const std::string base = "--vehicle ehang184 --conop 1 --time-to-arrival 1500";
+  const std::string zones = um::defaultConfigDir() + "/airspace/no_fly_downtown.yaml";
+  const uam_test::RunResult routed = runCli(base + " --planner mdp --no-fly " + zones);
+  ASSERT_EQ(routed.exit_code, 0) << routed.out;
+  const nlohmann::json j = nlohmann::json::parse(uam_test::lastLine(routed.out));
+  EXPECT_EQ(j.at("status"), "OPTIMAL");
+  EXPECT_EQ(j.at("route_planner"), "mdp");
+  EXPECT_GT(j.at("route_length_m").get<double>(), 20100.0);
+  EXPECT_NEAR(j.at("distance_m").get<double>(), j.at("route_length_m").get<double>(), 1e-6);
+  const uam_test::RunResult straight = runCli(base);
+  ASSERT_EQ(straight.exit_code, 0) << straight.out;
+  EXPECT_NEAR(nlohmann::json::parse(uam_test::lastLine(straight.out)).at("route_length_m").get<double>(), 20000.0,
+              1e-6);
+  const uam_test::RunResult through = runCli(base + " --planner straight --no-fly " + zones);
+  EXPECT_EQ(through.exit_code, 1);
+  const nlohmann::json jt = nlohmann::json::parse(uam_test::lastLine(through.out));
+  EXPECT_EQ(jt.at("status"), "BAD_REQUEST");
+  expectContains(jt.at("message").get<std::string>(), "no-fly");
+  EXPECT_EQ(runCli(base + " --planner dijkstra").exit_code, 2);
+  EXPECT_EQ(runCli(base + " --no-fly /nonexistent/no_fly.yaml").exit_code, 2);
 }
 }  // namespace
