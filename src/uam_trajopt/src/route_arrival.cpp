@@ -216,6 +216,29 @@ RouteArrivalResult routeRequest(TrajectoryRequest& request, const ArrivalRouteIn
   return planArrivalRoute(inputs.planner, requestStart_m(request, vehicle), inputs.wind, inputs.zones, vehicle, request);
 }
 
+RoutedPlan planRoutedArrival(const TrajectoryPlanner& planner, TrajectoryRequest& request,
+                             const ArrivalRouteInputs& inputs, const TrajectoryResult* warm_start)
+{
+  RoutedPlan p;
+  const std::string bad = validateRequest(request, planner.options());
+  if (!bad.empty())
+  {
+    p.result.status = PlanStatus::BadRequest;
+    p.result.message = bad;
+    return p;
+  }
+  p.route = routeRequest(request, inputs, planner.options().config_dir);
+  if (!p.route.ok())
+  {
+    p.result.status = p.route.status;
+    p.result.message = p.route.message;
+    return p;
+  }
+  p.result = planner.plan(request, warm_start);
+  p.planned = true;
+  return p;
+}
+
 std::string windFilePath(const std::string& name_or_path, const std::string& config_dir)
 {
   namespace fs = std::filesystem;

@@ -270,6 +270,32 @@ TEST(RoutedArrival, BadRoutesAndPlannerInputsAreClearAnswers)
   EXPECT_EQ(routeRequest(nobody, mdp).status, PlanStatus::UnknownVehicle);
 }
 
+// planRoutedArrival answers from its first failing stage: a NaN request (validation), a straight line through the
+// zones (the route), else the planner with the route filled in.
+TEST(RoutedArrival, RoutedPlanAnswersFromTheFirstFailingStage)
+{
+  ArrivalRouteInputs inputs;
+  inputs.zones = downtownZones();
+  TrajectoryRequest nan = ehang(1, 1500);
+  nan.initial_speed_mps = NAN;
+  const RoutedPlan refused = planRoutedArrival(planner(), nan, inputs);
+  EXPECT_FALSE(refused.planned);
+  EXPECT_EQ(refused.result.status, PlanStatus::BadRequest);
+  expectContains(refused.result.message, "initial_speed");
+  TrajectoryRequest through = ehang(1, 1500);
+  const RoutedPlan blocked = planRoutedArrival(planner(), through, inputs);
+  EXPECT_FALSE(blocked.planned);
+  EXPECT_EQ(blocked.result.status, PlanStatus::BadRequest);
+  expectContains(blocked.result.message, "no-fly");
+  inputs.planner = "mdp";
+  TrajectoryRequest around = ehang(1, 1500);
+  const RoutedPlan flown = planRoutedArrival(planner(), around, inputs);
+  ASSERT_TRUE(flown.planned);
+  ASSERT_EQ(flown.result.status, PlanStatus::Optimal) << flown.result.message;
+  EXPECT_EQ(around.route_m, flown.route.route_m);
+  EXPECT_NEAR(flown.result.distance_m, flown.route.length_m, 1e-9 * flown.route.length_m);
+}
+
 // The wind of the request's fields: a name under config/wind/, a uniform wind, neither (calm); both, NaN and an
 // unreadable file are errors naming the field.
 TEST(RoutedArrival, RequestWindFieldsAreCheckedNamingTheField)

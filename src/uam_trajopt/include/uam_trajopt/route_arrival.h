@@ -88,6 +88,19 @@ struct ArrivalRouteInputs
 RouteArrivalResult routeRequest(TrajectoryRequest& request, const ArrivalRouteInputs& inputs,
                                 const std::string& config_dir = "");
 
+/// A routed plan: the route stage's answer and the planner's.
+struct RoutedPlan
+{
+  RouteArrivalResult route;  ///< the route flown (empty when the request was refused before it)
+  TrajectoryResult result;   ///< the planner's result, or the refusal (status and message) of an earlier stage
+  bool planned = false;      ///< TrajectoryPlanner::plan() ran (the request and its route were fine)
+};
+
+/// validateRequest(), routeRequest() and TrajectoryPlanner::plan() in turn on @p request (filled with the route);
+/// the first stage that fails answers with its status and message.
+RoutedPlan planRoutedArrival(const TrajectoryPlanner& planner, TrajectoryRequest& request,
+                             const ArrivalRouteInputs& inputs, const TrajectoryResult* warm_start = nullptr);
+
 /// A wind file argument: @p name_or_path if it names an existing file, else <config_dir>/wind/NAME.yaml
 /// (config_dir "" = the default config directory); "" stays "".
 std::string windFilePath(const std::string& name_or_path, const std::string& config_dir = "");

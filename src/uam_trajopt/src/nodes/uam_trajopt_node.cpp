@@ -290,32 +290,25 @@ private:
       TrajectoryRequest r = requestFromService(req, now);
       std::string bad_route;
       const ArrivalRouteInputs inputs = routeInputsFromService(req, planner_->options().config_dir, bad_route);
-      const std::string bad = bad_route.empty() ? validateRequest(r, planner_->options()) : bad_route;
-      RouteArrivalResult route;
-      if (bad.empty())
-        route = routeRequest(r, inputs, planner_->options().config_dir);
-      TrajectoryResult result;
-      if (!bad.empty() || !route.ok())
-      {
-        result.status = bad.empty() ? route.status : PlanStatus::BadRequest;
-        result.message = bad.empty() ? route.message : bad;
-      }
+      RoutedPlan plan;
+      if (bad_route.empty())
+        plan = planRoutedArrival(*planner_, r, inputs, warmStart(req.aircraft_id));
       else
-        result = planner_->plan(r, warmStart(req.aircraft_id));
+      {
+        plan.result.status = PlanStatus::BadRequest;
+        plan.result.message = bad_route;
+      }
+      TrajectoryResult& result = plan.result;
       const AssessmentRequest battery_request = batteryRequestFromService(req, r);
       const std::string bad_battery = ArrivalAssessor::validateBatteryInput(battery_request, false);
       BatteryCheck check;
-      if (!bad.empty() || !route.ok())
-      {
-        // the route stage answered
-      }
-      else if (!bad_battery.empty())
+      if (plan.planned && !bad_battery.empty())
       {
         result = TrajectoryResult();
         result.status = PlanStatus::BadRequest;
         result.message = bad_battery;
       }
-      else
+      else if (plan.planned)
       {
         try
         {
@@ -332,7 +325,7 @@ private:
       fillResponse(result, res);
       fillBatteryResponse(check, res);
       if (result.status == PlanStatus::Optimal)
-        fillRouteResponse(route, res);
+        fillRouteResponse(plan.route, res);
       countSolve(result);
       if (result.status == PlanStatus::Optimal)
       {
@@ -341,8 +334,9 @@ private:
         remember(req.aircraft_id, result);
       }
       ROS_INFO_NAMED("uam_trajopt", "service %s conop %d rta %.1f s route %s %.0f m: %s (%s) %.3f MJ in %.3f s",
-                     r.vehicle_type.c_str(), r.conop, r.time_to_arrival_s, toString(route.planner), route.length_m,
-                     toString(result.status), result.message.c_str(), result.energy_J * 1e-6, result.solve_time_s);
+                     r.vehicle_type.c_str(), r.conop, r.time_to_arrival_s, toString(plan.route.planner),
+                     plan.route.length_m, toString(result.status), result.message.c_str(), result.energy_J * 1e-6,
+                     result.solve_time_s);
     });
     if (!answered)
       answerInternalError(res);
@@ -562,17 +556,7 @@ private:
       return;
     }
     TrajectoryRequest r = requestFromRta(a, default_conop_, fixed_pitch_);
-    const std::string bad = validateRequest(r, planner_->options());
-    const RouteArrivalResult route =
-        bad.empty() ? routeRequest(r, rta_route_, planner_->options().config_dir) : RouteArrivalResult();
-    TrajectoryResult result;
-    if (!bad.empty() || !route.ok())
-    {
-      result.status = bad.empty() ? route.status : PlanStatus::BadRequest;
-      result.message = bad.empty() ? route.message : bad;
-    }
-    else
-      result = planner_->plan(r, warmStart(a.aircraft_id));
+    const TrajectoryResult result = planRoutedArrival(*planner_, r, rta_route_, warmStart(a.aircraft_id)).result;
     countSolve(result);
     if (result.status != PlanStatus::Optimal)
     {
