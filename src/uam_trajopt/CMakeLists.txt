@@ -44,6 +44,7 @@ add_library(uam_trajopt_core
   src/ocp/mesh_refinement.cpp
   src/standard_problems.cpp
   src/flight_types.cpp
+  src/along_track_wind.cpp
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
@@ -92,6 +93,10 @@ if(CATKIN_ENABLE_TESTING)
     test/test_tiltwing.cpp test/test_conop_registry.cpp)
   if(TARGET ${PROJECT_NAME}_planner_test)
     target_link_libraries(${PROJECT_NAME}_planner_test uam_trajopt_core gtest_main)
+  endif()
+  catkin_add_gtest(${PROJECT_NAME}_tiltwing_wind_test test/test_tiltwing_wind.cpp)
+  if(TARGET ${PROJECT_NAME}_tiltwing_wind_test)
+    target_link_libraries(${PROJECT_NAME}_tiltwing_wind_test uam_trajopt_core gtest_main)
   endif()
   catkin_add_gtest(${PROJECT_NAME}_delay_placement_test test/test_delay_placement.cpp)
   if(TARGET ${PROJECT_NAME}_delay_placement_test)

@@ -77,8 +77,10 @@ void descentGuess(const um::TiltWingModel& model, double h0, double hf, double m
 }  // namespace
 
 TiltWingPhaseDynamics::TiltWingPhaseDynamics(std::shared_ptr<const um::TiltWingModel> model, FlightPhase kind,
-                                             double altitude_m, double x_m, double thrust_rate_weight)
-  : model_(std::move(model)), kind_(kind), altitude_m_(altitude_m), x_m_(x_m), thrust_rate_weight_(thrust_rate_weight)
+                                             double altitude_m, double x_m, double thrust_rate_weight,
+                                             double tailwind_mps)
+  : model_(std::move(model)), kind_(kind), altitude_m_(altitude_m), x_m_(x_m), thrust_rate_weight_(thrust_rate_weight),
+    tailwind_mps_(tailwind_mps)
 {
 }
 
@@ -105,10 +107,11 @@ void TiltWingPhaseDynamics::evaluate(const double* w, double* out, double* J) co
   {
     case FlightPhase::Cruise:
     {
-      const double V = w[1], alpha = w[2], T = w[3];
-      const um::TiltWingScalar acc = model_->cruiseAcceleration(V, alpha, T, h0);
-      const um::TiltWingScalar res = model_->cruiseVerticalForceResidual(V, alpha, T, h0);
-      const um::TiltWingScalar P = model_->cruisePower(V, alpha, T);
+      // x advances at the ground speed V, the wing flies the airspeed (d/dV = d/dV_a: W_0 is constant)
+      const double V = w[1], airspeed = V - tailwind_mps_, alpha = w[2], T = w[3];
+      const um::TiltWingScalar acc = model_->cruiseAcceleration(airspeed, alpha, T, h0);
+      const um::TiltWingScalar res = model_->cruiseVerticalForceResidual(airspeed, alpha, T, h0);
+      const um::TiltWingScalar P = model_->cruisePower(airspeed, alpha, T);
       const um::TiltWingScalar cl = model_->liftCoefficient(alpha);
       out[0] = V;
       out[1] = acc.value;
@@ -132,7 +135,7 @@ void TiltWingPhaseDynamics::evaluate(const double* w, double* out, double* J) co
     case FlightPhase::Transition:
     {
       const double V = w[1];
-      const um::TiltWingScalar acc = model_->transitionAcceleration(V, h0);
+      const um::TiltWingScalar acc = model_->transitionAcceleration(V - tailwind_mps_, h0);
       out[0] = V;
       out[1] = acc.value;
       out[2] = model_->transitionPower(h0).value;
@@ -240,6 +243,19 @@ void TiltWingPhaseDynamics::alongTrackAltitude(const Eigen::VectorXd& state, dou
   }
 }
 
+TiltWingTransition tiltWingTransition(const um::TiltWingModel& model, double initial_speed_mps, double altitude_m,
+                                      double tailwind_mps)
+{
+  TiltWingTransition t;
+  t.start_airspeed_mps = initial_speed_mps - tailwind_mps;
+  t.end_ground_speed_mps = model.params().transition_end_speed_mps + std::max(0.0, tailwind_mps);
+  t.end_airspeed_mps = t.end_ground_speed_mps - tailwind_mps;
+  t.duration_s = model.transitionTime_s(t.start_airspeed_mps, altitude_m, t.end_airspeed_mps);
+  t.air_distance_m = model.transitionDistance_m(t.start_airspeed_mps, altitude_m, t.end_airspeed_mps);
+  t.distance_m = t.air_distance_m + tailwind_mps * t.duration_s;
+  return t;
+}
+
 FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, const TiltWingMission& m,
                                OcpObjective objective, double time_to_arrival_s, const MeshSizes& mesh)
 {
@@ -247,7 +263,10 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
   const double W = model->weight_N();
   const double D = m.distance_m, h0 = m.initial_altitude_m, hf = m.final_altitude_m, V0 = m.initial_speed_mps;
   const double Tmax = objective == OcpObjective::Energy ? time_to_arrival_s : 1e5;
-  const double t_tr = model->transitionTime_s(V0, h0), x_tr = model->transitionDistance_m(V0, h0);
+  // the level phases fly the airspeed V - W0; the hover and the descent are stationary over the ground
+  const double W0 = m.wind.at(h0);
+  const TiltWingTransition tr = tiltWingTransition(*model, V0, h0, W0);
+  const double t_tr = tr.duration_s, x_tr = tr.distance_m;
   // the vertical descent lasts at most 5 % longer than its fastest (VRS-limited) one: delay waits at cruise
   // altitude, above the pad, not low over it (docs/conops.md "Tilt-wing")
   constexpr double kDescentTimeFactor = 1.05;
@@ -261,17 +280,17 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
 
   // 1. cruise
   PhaseSpec c;
-  const auto cruise = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Cruise, h0, D);
+  const auto cruise = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Cruise, h0, D, 0.0, W0);
   c.initialize(cruise, "cruise", mesh.intervalsFor(t_cruise, 0));
-  c.state_lower << 0.0, p.cruise_speed_min_mps;
-  c.state_upper << D, std::min(p.cruise_speed_max_mps, p.vmo_mps);
+  c.state_lower << 0.0, p.cruise_speed_min_mps + W0;  // airspeed bounds on the ground speed
+  c.state_upper << D, std::min(p.cruise_speed_max_mps, p.vmo_mps) + W0;
   c.initial_state_lower << 0.0, V0;
   c.initial_state_upper << 0.0, V0;
   c.control_lower << -0.2, 0.0;
   c.control_upper << 0.5, p.thrust_max_N;
   c.path_lower << 0.0, -kInf, -kInf, m.constant_speed ? 0.0 : -kInf;
   c.path_upper << 0.0, p.max_power_W, p.cl_max, m.constant_speed ? 0.0 : kInf;
-  const um::TiltWingCruiseTrim trim = model->cruiseTrim(V0, h0);
+  const um::TiltWingCruiseTrim trim = model->cruiseTrim(tr.start_airspeed_mps, h0);
   c.guess_initial_state << 0.0, V0;
   c.guess_final_state << x_cruise, V0;
   c.guess_control << trim.alpha_rad, trim.thrust_N;
@@ -286,20 +305,22 @@ FlightOcp buildTiltWingArrival(std::shared_ptr<const um::TiltWingModel> model, c
 
   // 2. transition (the drag-only deceleration is fast at first: a finer mesh)
   PhaseSpec t;
-  const auto transition = std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Transition, h0, D);
+  const auto transition =
+      std::make_shared<const TiltWingPhaseDynamics>(model, FlightPhase::Transition, h0, D, 0.0, W0);
   t.initialize(transition, "transition", std::max(40, mesh.intervalsFor(t_tr, 1)));
   t.state_lower << 0.0, 0.0;
-  t.state_upper << D, p.vmo_mps;
-  t.final_state_lower << D, p.transition_end_speed_mps;
-  t.final_state_upper << D, p.transition_end_speed_mps;
+  t.state_upper << D, p.vmo_mps + W0;
+  t.final_state_lower << D, tr.end_ground_speed_mps;
+  t.final_state_upper << D, tr.end_ground_speed_mps;
   t.guess_initial_state << x_cruise, V0;
-  t.guess_final_state << D, p.transition_end_speed_mps;
-  t.guess_function = [V0, k_inv = x_tr / std::log(V0 / p.transition_end_speed_mps), x_cruise, t_tr](
+  t.guess_final_state << D, tr.end_ground_speed_mps;
+  const double Va0 = tr.start_airspeed_mps;
+  t.guess_function = [Va0, W0, k_inv = tr.air_distance_m / std::log(Va0 / tr.end_airspeed_mps), x_cruise, t_tr](
                          double tau, Eigen::VectorXd& x, Eigen::VectorXd& u, Eigen::VectorXd& z) {
-    // analytic V(t) = V0 / (1 + k V0 t), x(t) = ln(1 + k V0 t) / k
+    // analytic airspeed V_a(t) = V_a0 / (1 + k V_a0 t), x(t) = ln(1 + k V_a0 t) / k + W0 t
     const double time = tau * t_tr, k = 1.0 / k_inv;
     x.resize(2);
-    x << x_cruise + std::log(1.0 + k * V0 * time) / k, V0 / (1.0 + k * V0 * time);
+    x << x_cruise + std::log(1.0 + k * Va0 * time) / k + W0 * time, Va0 / (1.0 + k * Va0 * time) + W0;
     u.resize(0);
     z.resize(0);
   };

@@ -113,15 +113,15 @@ TEST(ArrivalWind, EarliestArrivalFollowsTheGroundSpeed)
   EXPECT_GT(head.earliest_feasible_arrival_s, calm.earliest_feasible_arrival_s);
 }
 
-// A problem that does not model wind refuses one (the Vahana arrival, the Phantom mission).
+// The Vahana arrival flies a wind (test_tiltwing_wind.cpp); a problem that does not model wind refuses one (the
+// Phantom mission).
 TEST(ArrivalWind, ProblemsWithoutWindRefuseIt)
 {
   TrajectoryRequest vahana;
   vahana.vehicle_type = "vahana";
   vahana.time_to_arrival_s = 1500;
   const TrajectoryResult r = planner().plan(inWind(vahana, "5,90"));
-  EXPECT_EQ(r.status, PlanStatus::BadRequest);
-  EXPECT_NE(r.message.find("wind"), std::string::npos) << r.message;
+  EXPECT_EQ(r.status, PlanStatus::Optimal) << r.message;
   TrajectoryRequest mission;
   mission.vehicle_type = "phantom4";
   mission.fixed_duration_mission = true;

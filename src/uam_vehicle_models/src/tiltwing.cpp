@@ -222,13 +222,21 @@ TiltWingScalar TiltWingModel::transitionPower(double altitude_m) const {
 }
 
 double TiltWingModel::transitionTime_s(double initial_speed, double altitude_m) const {
-  const double v_end = params_.transition_end_speed_mps;
+  return transitionTime_s(initial_speed, altitude_m, params_.transition_end_speed_mps);
+}
+
+double TiltWingModel::transitionTime_s(double initial_speed, double altitude_m, double v_end) const {
+  require(std::isfinite(v_end) && v_end > 0.0, "transitionTime_s end_speed_mps", "> 0", v_end);
   if (initial_speed <= v_end) return 0.0;
   return (1.0 / v_end - 1.0 / initial_speed) / transitionDragFactor(altitude_m);
 }
 
 double TiltWingModel::transitionDistance_m(double initial_speed, double altitude_m) const {
-  const double v_end = params_.transition_end_speed_mps;
+  return transitionDistance_m(initial_speed, altitude_m, params_.transition_end_speed_mps);
+}
+
+double TiltWingModel::transitionDistance_m(double initial_speed, double altitude_m, double v_end) const {
+  require(std::isfinite(v_end) && v_end > 0.0, "transitionDistance_m end_speed_mps", "> 0", v_end);
   if (initial_speed <= v_end) return 0.0;
   return std::log(initial_speed / v_end) / transitionDragFactor(altitude_m);
 }

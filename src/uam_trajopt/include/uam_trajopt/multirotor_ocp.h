@@ -3,6 +3,7 @@
 /// (conop.h, src/conops/) assemble their problems with.
 #pragma once
 
+#include <uam_trajopt/along_track_wind.h>
 #include <uam_trajopt/conop.h>
 #include <uam_trajopt/flight_types.h>
 #include <uam_trajopt/ocp.h>
@@ -19,35 +20,6 @@
 
 namespace uam_trajopt
 {
-/// The wind along an arrival's track as a function of altitude (docs/conops.md "Wind"): the tailwind component
-/// [m/s] (positive pushes the aircraft toward the fix; a headwind is negative) and its altitude derivative [1/s].
-/// Drag, rotor inflow and power use the airspeed V_x - W(h); the ground speed bounds stay ground speed bounds.
-struct AlongTrackWind
-{
-  /// W(h) [m/s]; writes dW/dh [1/s] if the pointer is non-null. Empty: calm air.
-  std::function<double(double altitude_m, double* d_dh)> tailwind;
-  /// Identifies the profile in cache keys (empty for calm air).
-  std::string key;
-  bool calm() const { return !tailwind; }
-  /// W(h) and dW/dh (0 in calm air).
-  double at(double altitude_m, double* d_dh = nullptr) const
-  {
-    if (!tailwind)
-    {
-      if (d_dh)
-        *d_dh = 0.0;
-      return 0.0;
-    }
-    return tailwind(altitude_m, d_dh);
-  }
-};
-
-/// The tailwind profile of @p field along an arrival from @p distance_m out on @p approach_bearing_rad (from the
-/// vertiport to the start, ENU) to the vertiport: W(h) = w(midpoint, h) . track direction, dW/dh by central
-/// differences (1 m); calm for a null field. Its key samples W every 250 m from 0 to 3000 m.
-AlongTrackWind alongTrackWindOf(std::shared_ptr<const uam_vehicle_models::WindField> field, double approach_bearing_rad,
-                                double distance_m);
-
 /// The multirotor point-mass model (docs/vehicle_models.md) as a phase. Its controls theta, T are carried as
 /// states driven by their rates (continuous controls across phases, no control ringing on the
 /// singular arcs of the energy-optimal problem): w = [x, h, V_x, V_h, theta, T | dtheta/dt,

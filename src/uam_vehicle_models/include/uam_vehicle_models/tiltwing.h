@@ -125,8 +125,13 @@ class TiltWingModel {
   /// Time to decelerate from V0 to transition_end_speed_mps at constant altitude:
   /// (1/k)(1/V_end - 1/V0), k = rho S_ref (cd0_fuselage + C_D sin alpha_w) / (2 m) [s]; 0 if V0 <= V_end.
   double transitionTime_s(double initial_speed_mps, double altitude_m) const;
+  /// The same deceleration from airspeed V0 to airspeed @p end_speed_mps (> 0) [s]; 0 if V0 <= V_end.
+  double transitionTime_s(double initial_speed_mps, double altitude_m, double end_speed_mps) const;
   /// Distance flown in that deceleration: (1/k) ln(V0 / V_end) [m]; 0 if V0 <= V_end.
   double transitionDistance_m(double initial_speed_mps, double altitude_m) const;
+  /// Distance through the air of the deceleration from airspeed V0 to airspeed @p end_speed_mps (> 0) [m];
+  /// 0 if V0 <= V_end.
+  double transitionDistance_m(double initial_speed_mps, double altitude_m, double end_speed_mps) const;
   /// Energy of that deceleration: transitionPower(h) * transitionTime_s [J].
   double transitionEnergy_J(double initial_speed_mps, double altitude_m) const;
 
