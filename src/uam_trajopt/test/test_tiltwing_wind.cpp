@@ -62,7 +62,8 @@ TrajectoryRequest inWind(TrajectoryRequest r, const std::string& uniform)
   return r;
 }
 
-/// Each request solved once per test binary.
+/// Each request solved once per test binary, all on one planner (its caches keyed by the wind profile: the earliest
+/// arrivals of one geometry differ by wind).
 const TrajectoryResult& planned(double speed_mps, double rta_s, const std::string& wind)
 {
   static std::map<std::string, TrajectoryResult> results;
@@ -265,6 +266,18 @@ TEST(TiltWingWind, TransitionEndsWhereDragAloneCanStop)
   EXPECT_NEAR(tail.duration_s, calm.duration_s, 1e-9);
   EXPECT_NEAR(tail.air_distance_m, model.transitionDistance_m(50.0, kAltitude_m, 1.0), 1e-9);
   EXPECT_NEAR(tail.distance_m, tail.air_distance_m + 5.0 * tail.duration_s, 1e-9);
+}
+
+// A headwind at least as fast as the cruise airspeed leaves no ground speed: BAD_REQUEST naming it (no solve). The
+// speed bounds are airspeed bounds: 45.5 m/s against a 5 m/s headwind (40.5 m/s over the ground) is accepted.
+TEST(TiltWingWind, HeadwindFasterThanTheAirspeedIsBadRequest)
+{
+  const TrajectoryResult r = planner().plan(inWind(vahana(0.0, 1500.0), "50,270"));
+  EXPECT_EQ(r.status, PlanStatus::BadRequest);
+  EXPECT_NE(r.message.find("headwind"), std::string::npos) << r.message;
+  const TrajectoryResult& slow = planned(0.0, 1500.0, "5,270");
+  ASSERT_EQ(slow.status, PlanStatus::Optimal) << slow.message;
+  EXPECT_NEAR(slow.cruise_speed_mps, 45.5 - kWind_mps, 1e-9);
 }
 
 // The measured table of docs/conops.md "Wind" (energies and earliest arrivals, calm / tail / head).
