@@ -58,7 +58,9 @@ private:
   double tailwind_mps_;        ///< W_0 of the level phases [m/s]
 };
 
-/// Resolved tilt-wing mission.
+/// Resolved tilt-wing mission. In wind the cruise speed is an airspeed: the nominal cruise speed and
+/// TrajectoryRequest::cruise_speed_mps of CruiseMode::ConstantSpeed are flown through the air, over the ground at that
+/// airspeed plus W(initial_altitude_m); TrajectoryRequest::initial_speed_mps of CruiseMode::FreeSpeed is a ground speed.
 struct TiltWingMission
 {
   double distance_m = 50000.0;
