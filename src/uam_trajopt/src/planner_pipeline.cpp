@@ -288,7 +288,7 @@ public:
   {
     problem.describe(res);
     const std::string bad = r.wind && !problem.modelsWind() ?
-                                "wind: this problem does not model wind (multirotor arrivals do; docs/conops.md \"Wind\")" :
+                                "wind: this problem does not model wind (multirotor and tilt-wing arrivals do; docs/conops.md \"Wind\")" :
                                 problem.badRequest();
     if (!bad.empty())
     {

@@ -64,8 +64,8 @@ struct TrajectoryRequest
   /// Direction from the vertiport to the start point [rad, ENU counter-clockwise from east] (placement, and the
   /// track the wind is resolved on; must be finite).
   double approach_bearing_rad = 0.0;
-  /// Forecast wind (ENU, docs/wind.md); null = calm air. Multirotor arrivals fly its tailwind component along the
-  /// track (docs/conops.md "Wind"); the other problems refuse a wind they do not model.
+  /// Forecast wind (ENU, docs/wind.md); null = calm air. Multirotor and tilt-wing arrivals fly its tailwind component
+  /// along the track (docs/conops.md "Wind"); the Phantom mission refuses a wind.
   std::shared_ptr<const uam_vehicle_models::WindField> wind;
   /// Lateral route (ENU [m], vertiport frame) from the start to the meter fix above the vertiport origin; empty =
   /// the straight line from distance_m out along approach_bearing_rad. With a route, distance_m is its length (0, or

@@ -244,7 +244,7 @@ int main(int argc, char** argv)
       ->check(cli::finiteRange(0.0, kMaxSpeed_mps, "m/s"));
   app.add_flag("--fixed-pitch", req.fixed_pitch, "fixed-pitch multirotor (no collective)");
   std::string wind_file, wind_uniform;
-  auto* wind_opt = app.add_option("--wind", wind_file, "forecast wind YAML (config/wind/*.yaml; multirotor arrivals)");
+  auto* wind_opt = app.add_option("--wind", wind_file, "forecast wind YAML (config/wind/*.yaml; multirotor and tilt-wing arrivals)");
   app.add_option("--wind-uniform", wind_uniform,
                  "uniform wind SPEED,FROM_DEG [m/s, deg clockwise from north; 10,270 = a 10 m/s westerly]")
       ->check(cli::numberPair(360.0, "SPEED,FROM_DEG"))
