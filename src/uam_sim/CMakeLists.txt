@@ -23,6 +23,7 @@ add_library(uam_sim_core
   src/simulator.cpp
   src/aircraft_battery.cpp
   src/battery_telemetry.cpp
+  src/wind_flight.cpp
 )
 target_include_directories(uam_sim_core PUBLIC include)
 target_link_libraries(uam_sim_core PUBLIC uam_vehicle_models nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
@@ -47,6 +48,13 @@ target_link_libraries(uam_traffic uam_sim_core ${uam_vehicle_models_LIBRARIES} n
 target_include_directories(uam_traffic PRIVATE include ${catkin_INCLUDE_DIRS})
 target_compile_options(uam_traffic PRIVATE -Wall -Wextra)
 
+# ---- launch helper: rosrun uam_sim uam_scenario_param --scenario-file F --config-dir D --key K (the value the
+# trajectory optimizer gets from the scenario: wind_file, route_planner, no_fly_file) ----
+add_executable(uam_scenario_param src/tools/scenario_param.cpp)
+target_link_libraries(uam_scenario_param uam_sim_core ${uam_vehicle_models_LIBRARIES})
+target_include_directories(uam_scenario_param PRIVATE include ${catkin_INCLUDE_DIRS})
+target_compile_options(uam_scenario_param PRIVATE -Wall -Wextra)
+
 # ---- benchmark: rosrun uam_sim uam_sim_battery_bench --config-dir DIR (per-tick cost of the packs) ----
 add_executable(uam_sim_battery_bench src/tools/sim_battery_bench.cpp)
 target_link_libraries(uam_sim_battery_bench uam_sim_vehicles nlohmann_json::nlohmann_json)
@@ -64,6 +72,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_simulator.cpp
     test/test_vehicle_performance.cpp
     test/test_battery_sim.cpp
+    test/test_wind_sim.cpp
   )
   target_link_libraries(${PROJECT_NAME}_core_test uam_sim_vehicles gtest_main)
   target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE

@@ -59,6 +59,13 @@
     <arg name="respawn" value="$(arg respawn_trajopt)"/>
     <arg name="launch_prefix" value="nice -n 10"/>
   </include>
+  <!-- the scenario's forecast wind (wind.forecast), route_planner and no_fly for every worker's planning
+       (after workers.launch: these values win over the solver config's) -->
+  <include if="$(arg use_trajopt)" file="$(find uam_sim)/launch/trajopt_scenario_params.launch">
+    <arg name="scenario_file" value="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="num_workers" value="$(arg num_trajopt_workers)"/>
+  </include>
 
   <node pkg="uam_sim" type="uam_sim_node" name="uam_sim" output="screen" required="$(arg sim_required)">
     <param name="config_dir" value="$(arg config_dir)"/>

@@ -39,6 +39,19 @@ ProfileSample FlightProfile::sample(double t) const {
   return s;
 }
 
+double FlightProfile::energy_J(double from_s, double to_s) const {
+  if (samples_.empty() || !(to_s > from_s)) return 0.0;
+  double energy = 0.0, t_prev = from_s, p_prev = sample(from_s).power_W;
+  auto it = std::upper_bound(samples_.begin(), samples_.end(), t_prev,
+                             [](double v, const ProfileSample& k) { return v < k.time_s; });
+  for (; it != samples_.end() && it->time_s < to_s; ++it) {
+    energy += 0.5 * (p_prev + it->power_W) * (it->time_s - t_prev);
+    t_prev = it->time_s;
+    p_prev = it->power_W;
+  }
+  return energy + 0.5 * (p_prev + sample(to_s).power_W) * (to_s - t_prev);
+}
+
 double timeToMf1_s(double d, double v, Operations ops, const VertiportConfig& vp) {
   d = std::max(0.0, d);
   if (ops == Operations::Emergent) return d / v;
@@ -156,11 +169,11 @@ FallbackPlan buildFallbackProfile(const FallbackStart& start, double pad_x, doub
 }
 
 FlightProfile buildNominalProfile(const FallbackStart& start, double pad_x, double pad_y, double hold_until_s,
-                                  const VehiclePerformance& veh) {
+                                  const VehiclePerformance& veh, double ground_speed_mps) {
   std::vector<ProfileSample> s{startSample(start, veh)};
   const double d = std::hypot(pad_x - start.x_m, pad_y - start.y_m);
-  appendLeg(&s, pad_x, pad_y, start.altitude_m, d / veh.cruise_speed_mps, cruisePower(veh, veh.cruise_speed_mps),
-            Phase::Cruise);
+  const double ground = ground_speed_mps > 0.0 ? ground_speed_mps : veh.cruise_speed_mps;
+  appendLeg(&s, pad_x, pad_y, start.altitude_m, d / ground, cruisePower(veh, veh.cruise_speed_mps), Phase::Cruise);
   const double hold = std::max(1e-3, hold_until_s - s.back().time_s);
   appendLeg(&s, pad_x, pad_y, start.altitude_m, hold, veh.hover_power_W, Phase::Hover);
   restAtEnd(&s);

@@ -1,6 +1,7 @@
 #include "uam_sim/scenario.h"
 
 #include <yaml-cpp/yaml.h>
+#include <uam_vehicle_models/wind_config.h>
 #include <uam_vehicle_models/yaml_util.h>
 
 #include <algorithm>
@@ -85,7 +86,75 @@ std::string namedFile(const std::string& scenario_path, const std::string& key, 
   return path;
 }
 
+/// The wind file @p file (resolved), loaded; a WindConfigError becomes a ScenarioError naming the scenario key.
+uam_vehicle_models::WindModel loadScenarioWind(const std::string& scenario_path, const std::string& key,
+                                               const std::string& file) {
+  try {
+    return uam_vehicle_models::loadWindField(file);
+  } catch (const std::exception& e) {
+    throw ScenarioError(scenario_path + ": " + key + ": " + e.what());
+  }
+}
+
+/// The `wind` block: forecast, truth (default: the forecast) and turbulence (default: the truth file's).
+ScenarioWind parseWind(const YAML::Node& w, const std::string& path, const std::string& config_dir) {
+  check(w.IsMap(), path, "wind must be a map of forecast, truth, turbulence");
+  for (const auto& kv : w) {
+    const std::string key = kv.first.as<std::string>();
+    check(key == "forecast" || key == "truth" || key == "turbulence", path + ": wind",
+          "unknown key '" + key + "' (forecast, truth, turbulence)");
+  }
+  const std::string where = path + ": wind";
+  ScenarioWind out;
+  out.forecast_file =
+      resolveConfigFile(path, "wind.forecast", get<std::string>(w, "forecast", "", where), config_dir, "wind");
+  std::optional<uam_vehicle_models::TurbulenceParams> file_turbulence;
+  if (!out.forecast_file.empty()) {
+    const uam_vehicle_models::WindModel m = loadScenarioWind(path, "wind.forecast", out.forecast_file);
+    out.forecast = m.field;
+    file_turbulence = m.turbulence;
+  }
+  out.truth_file = out.forecast_file;
+  out.truth = out.forecast;
+  if (w["truth"]) {
+    out.truth_file = resolveConfigFile(path, "wind.truth", get<std::string>(w, "truth", "", where), config_dir, "wind");
+    out.truth = nullptr;
+    file_turbulence.reset();
+    if (!out.truth_file.empty()) {
+      const uam_vehicle_models::WindModel m = loadScenarioWind(path, "wind.truth", out.truth_file);
+      out.truth = m.field;
+      file_turbulence = m.turbulence;
+    }
+  }
+  out.turbulence = file_turbulence;
+  if (const YAML::Node t = w["turbulence"]) {
+    // the wind file format's own turbulence block, parsed and checked by the wind library
+    YAML::Node holder(YAML::NodeType::Map);
+    holder["type"] = "calm";
+    holder["turbulence"] = t;
+    try {
+      out.turbulence = uam_vehicle_models::windFieldFromYaml(holder, where).turbulence;
+    } catch (const std::exception& e) {
+      throw ScenarioError(e.what());
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string resolveConfigFile(const std::string& scenario_path, const std::string& key, const std::string& value,
+                              const std::string& config_dir, const std::string& subdir) {
+  if (value.empty()) return "";
+  const bool is_path = value.find('/') != std::string::npos ||
+                       (value.size() > 5 && value.compare(value.size() - 5, 5, ".yaml") == 0);
+  if (!is_path) return namedFile(scenario_path, key, value, config_dir + "/" + subdir);
+  const std::filesystem::path p(value);
+  const std::string full = p.is_absolute() ? value : config_dir + "/" + value;
+  if (!std::filesystem::is_regular_file(full))
+    throw ScenarioError(scenario_path + ": " + key + " '" + value + "': no file '" + full + "'");
+  return full;
+}
 
 AircraftClass parseAircraftClass(const std::string& text, const std::string& context) {
   const std::string t = lower(text);
@@ -227,6 +296,12 @@ ScenarioConfig loadScenarioFile(const std::string& path, const std::string& conf
       throw ScenarioError(path + ": " + e.what());
     }
   }
+  if (const YAML::Node w = y["wind"]) s.wind = parseWind(w, path, config_dir);
+  s.route_planner = lower(get<std::string>(y, "route_planner", s.route_planner, path));
+  check(std::any_of(std::begin(kRoutePlanners), std::end(kRoutePlanners),
+                    [&](const char* name) { return s.route_planner == name; }),
+        path, "route_planner '" + s.route_planner + "' is not one of straight, mdp, ocp");
+  s.no_fly_file = resolveConfigFile(path, "no_fly", get<std::string>(y, "no_fly", "", path), config_dir, "airspace");
   check(s.start_time_s > 0.0, path, "start_time_s must be > 0 (zero times mean 'unset' in the messages)");
   check(s.time_factor > 0.0, path, "time_factor must be > 0");
   check(s.max_duration_s > 0.0, path, "max_duration_s must be > 0");

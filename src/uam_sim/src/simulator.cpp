@@ -32,6 +32,11 @@ TrafficSimulator::TrafficSimulator(const ScenarioConfig& scenario, std::vector<A
         rec.monitor.emplace(veh.pack, scenario_.battery_telemetry, scenario_.seed, rec.arrival.id,
                             rec.arrival.vehicle_type);
     }
+    const double entry_x = rec.arrival.distance_m * std::cos(rec.arrival.bearing_rad);
+    const double entry_y = rec.arrival.distance_m * std::sin(rec.arrival.bearing_rad);
+    etaGroundSpeed_mps(rec, entry_x, entry_y, scenario_.start_time_s + rec.arrival.entry_time_s, veh.cruise_speed_mps);
+    if (scenario_.wind.turbulence)
+      rec.gust.emplace(*scenario_.wind.turbulence, records_.size(), scenario_.start_time_s + rec.arrival.entry_time_s);
     records_.push_back(std::move(rec));
   }
 }
@@ -55,11 +60,29 @@ void TrafficSimulator::padPosition(int pad, double* x, double* y) const {
   *y = v.pad_y_m[p];
 }
 
+double TrafficSimulator::etaGroundSpeed_mps(const AircraftRecord& rec, double x, double y, double time_s,
+                                            double airspeed) const {
+  const double d = std::hypot(x, y);
+  double end = 0.0;  // distance from the centroid where the cruise of the ETA ends
+  if (scenario_.operations == Operations::Expanded) {
+    end = scenario_.vertiport.metering_gate_radius_m;
+    if (d <= end) return airspeed;  // inside the metering gate the ETA is the transition time alone
+  }
+  const double f = d > 0.0 ? end / d : 0.0;
+  return forecastGroundSpeed_mps(scenario_.wind.forecast.get(), x, y, f * x, f * y, rec.arrival.altitude_m, time_s,
+                                 airspeed, rec.arrival.id);
+}
+
 double TrafficSimulator::predictedEta(const AircraftRecord& rec, bool at_vmo) const {
   const ProfileSample& s = rec.last_sample;
   const VehiclePerformance& veh = vehicles_.at(rec.arrival.vehicle_type);
-  return rec.last_time_s + timeToMf1_s(std::hypot(s.x_m, s.y_m), at_vmo ? veh.vmo_mps : veh.cruise_speed_mps,
-                                       scenario_.operations, scenario_.vertiport);
+  const double ground =
+      etaGroundSpeed_mps(rec, s.x_m, s.y_m, rec.last_time_s, at_vmo ? veh.vmo_mps : veh.cruise_speed_mps);
+  return rec.last_time_s + timeToMf1_s(std::hypot(s.x_m, s.y_m), ground, scenario_.operations, scenario_.vertiport);
+}
+
+void TrafficSimulator::planEnergy(AircraftRecord* rec, const FlightProfile& planned) {
+  rec->energy_planned_J = rec->energy_J + planned.energy_J(now_s_, planned.endTime());
 }
 
 void TrafficSimulator::sampleTelemetry(AircraftRecord* rec) {
@@ -81,20 +104,8 @@ void TrafficSimulator::integrateTo(AircraftRecord* rec, double t, bool exact) {
                           [this, rec](const AircraftBattery&) { sampleTelemetry(rec); });
   }
   if (t <= rec->last_time_s) return;
-  const ProfileSample next = rec->profile.sample(t);
-  // Trapezoid over the profile's own breakpoints keeps energy exact for piecewise-linear power.
-  double t_prev = rec->last_time_s, p_prev = rec->last_sample.power_W;
-  const auto& samples = rec->profile.samples();
-  auto it = std::upper_bound(samples.begin(), samples.end(), t_prev,
-                             [](double v, const ProfileSample& k) { return v < k.time_s; });
-  for (; it != samples.end() && it->time_s < t; ++it) {
-    const ProfileSample& k = *it;
-    rec->energy_J += 0.5 * (p_prev + k.power_W) * (k.time_s - t_prev);
-    t_prev = k.time_s;
-    p_prev = k.power_W;
-  }
-  rec->energy_J += 0.5 * (p_prev + next.power_W) * (t - t_prev);
-  rec->last_sample = next;
+  rec->energy_J += rec->profile.energy_J(rec->last_time_s, t);
+  rec->last_sample = rec->profile.sample(t);
   rec->last_time_s = t;
 }
 
@@ -119,11 +130,14 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
     if (rec.status == AircraftStatus::Pending && entry <= t) {
       FallbackStart start{entry, rec.arrival.distance_m * std::cos(rec.arrival.bearing_rad),
                           rec.arrival.distance_m * std::sin(rec.arrival.bearing_rad), rec.arrival.altitude_m};
-      const double hold_until = entry + rec.arrival.distance_m / veh.cruise_speed_mps + settings_.rta_wait_timeout_s;
-      rec.profile = buildNominalProfile(start, 0.0, 0.0, hold_until, veh);
+      const double ground = etaGroundSpeed_mps(rec, start.x_m, start.y_m, entry, veh.cruise_speed_mps);
+      const double hold_until = entry + rec.arrival.distance_m / ground + settings_.rta_wait_timeout_s;
+      rec.profile = buildNominalProfile(start, 0.0, 0.0, hold_until, veh,
+                                        scenario_.wind.forecast ? ground : 0.0);
       rec.status = AircraftStatus::Flying;
       rec.last_sample = rec.profile.sample(entry);
       rec.last_time_s = entry;
+      rec.energy_planned_J = rec.profile.energy_J(entry, rec.profile.endTime());
       sampleTelemetry(&rec);  // the first measurement starts the onboard filter at entry
       rec.first_eta_s = rec.last_eta_s = predictedEta(rec);
       rec.last_eta_time_s = entry;
@@ -145,6 +159,7 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
         rec.soc_landing_estimate_std = rec.monitor->estimate().std;
       }
       rec.below_reserve = rec.soc_landing < veh.reserve_soc;
+      if (rec.has_assignment) rec.mf1_arrival_error_s = rec.mf1_time_s - rec.assignment.rta_s;
       events.push_back({SimEvent::Type::Landed, rec.arrival.id, rec.landing_time_s, 0.0, ""});
       continue;
     }
@@ -200,6 +215,11 @@ std::vector<SimEvent> TrafficSimulator::advance(double t) {
 }
 
 nlohmann::json summaryToJson(const SimSummary& s) {
+  nlohmann::json results = nlohmann::json::object();
+  for (const AircraftResult& r : s.results)
+    results[r.id] = {{"mf1_arrival_error_s", r.mf1_arrival_error_s},
+                     {"energy_planned_J", r.energy_planned_J},
+                     {"energy_flown_J", r.energy_flown_J}};
   return {{"aircraft", s.aircraft},
           {"landed", s.landed},
           {"diverted", s.diverted},
@@ -224,7 +244,12 @@ nlohmann::json summaryToJson(const SimSummary& s) {
           {"end_of_discharge_ids", s.end_of_discharge_ids},
           {"priority_ids", s.priority_ids},
           {"battery_reserve_soc", s.reserve_soc},
-          {"battery_model", s.battery_model}};
+          {"battery_model", s.battery_model},
+          {"aircraft_results", results},
+          {"mean_abs_mf1_arrival_error_s", s.mean_abs_mf1_arrival_error_s},
+          {"max_abs_mf1_arrival_error_s", s.max_abs_mf1_arrival_error_s},
+          {"mean_abs_energy_error_J", s.mean_abs_energy_error_J},
+          {"max_abs_energy_error_J", s.max_abs_energy_error_J}};
 }
 
 bool TrafficSimulator::isNewer(const std::string& id, const Assignment& a) const {
@@ -305,6 +330,8 @@ void TrafficSimulator::flyFallback(AircraftRecord* rec, const Assignment& a) {
   FallbackPlan plan = buildFallbackProfile(start, px, py, a.rta_s, a.landing_time_s,
                                            scenario_.vertiport.meter_fix_altitude_m, veh);
   rec->profile = std::move(plan.profile);
+  rec->mf1_time_s = plan.mf1_time_s;
+  planEnergy(rec, rec->profile);
   rec->source = ProfileSource::Fallback;
   rec->flew_fallback = true;
   rec->last_sample = rec->profile.sample(now_s_);
@@ -365,7 +392,17 @@ bool TrafficSimulator::setTrajectory(const std::string& id, const FlightProfile&
   }
   ++rec->trajectories_received;
   integrateTo(rec, now_s_, true);
-  rec->profile = traj;
+  planEnergy(rec, traj);
+  const double mf1_plan_time = rec->has_assignment ? rec->assignment.rta_s : traj_rta;
+  if (scenario_.wind.calm()) {
+    rec->profile = traj;
+    if (mf1_plan_time >= now_s_ && mf1_plan_time <= traj.endTime()) rec->mf1_time_s = mf1_plan_time;
+  } else {
+    WindFlight flight = flyPlanInWind(traj, now_s_, mf1_plan_time, scenario_.wind.forecast.get(),
+                                      scenario_.wind.truth.get(), rec->gust ? &*rec->gust : nullptr);
+    rec->profile = std::move(flight.profile);
+    if (std::isfinite(flight.mf1_time_s)) rec->mf1_time_s = flight.mf1_time_s;
+  }
   rec->source = ProfileSource::Optimized;
   rec->trajectory_rta_s = traj_rta;
   rec->last_sample = rec->profile.sample(now_s_);
@@ -475,6 +512,7 @@ SimSummary TrafficSimulator::summary() const {
         s.optimized_ids.push_back(r.arrival.id);
       }
       if (r.source == ProfileSource::Fallback) ++s.landed_on_fallback;
+      s.results.push_back({r.arrival.id, r.mf1_arrival_error_s, r.energy_planned_J, r.energy_J});
     }
     if (r.status == AircraftStatus::Diverted) {
       ++s.diverted;
@@ -495,6 +533,20 @@ SimSummary TrafficSimulator::summary() const {
     }
   }
   s.mean_delay_s = assigned ? delay_sum / assigned : 0.0;
+  double error_sum = 0.0, energy_sum = 0.0;
+  int errors = 0;
+  for (const AircraftResult& r : s.results) {
+    const double energy = std::fabs(r.energy_flown_J - r.energy_planned_J);
+    energy_sum += energy;
+    s.max_abs_energy_error_J = std::isfinite(s.max_abs_energy_error_J) ? std::max(s.max_abs_energy_error_J, energy) : energy;
+    if (!std::isfinite(r.mf1_arrival_error_s)) continue;
+    const double error = std::fabs(r.mf1_arrival_error_s);
+    error_sum += error;
+    s.max_abs_mf1_arrival_error_s = errors ? std::max(s.max_abs_mf1_arrival_error_s, error) : error;
+    ++errors;
+  }
+  if (!s.results.empty()) s.mean_abs_energy_error_J = energy_sum / s.results.size();
+  if (errors) s.mean_abs_mf1_arrival_error_s = error_sum / errors;
   for (const auto& [type, veh] : vehicles_) {
     s.reserve_soc[type] = veh.reserve_soc;
     s.battery_model[type] = veh.pack ? "pack" : veh.battery_capacity_J > 0.0 ? "energy" : "none";

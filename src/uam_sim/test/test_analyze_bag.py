@@ -6,7 +6,8 @@ one line on stderr that names the file (and, for an unindexed bag, the `rosbag r
 AnalyzeBagBattery analyses a small hand-written bag and checks the battery columns, counts and the SoC
 trace against the numbers written into it. AnalyzeBagEstimation does the same for the onboard SoC estimate
 against the sim's true SoC (sensor_msgs/BatteryState on /uam/sim/battery_truth), and checks that a bag
-without the true SoC gives neither the estimation block nor its files.
+without the true SoC gives neither the estimation block nor its files. AnalyzeBagWind checks the arrival
+error and energy columns and the route-over-wind plot of a bag with wind markers and a trajectory.
 """
 import csv
 import json
@@ -24,7 +25,9 @@ import rospy
 import rostest
 from sensor_msgs.msg import BatteryState
 from std_msgs.msg import String
-from uam_msgs.msg import EtaRequest, RtaAssignment, VehicleState
+from geometry_msgs.msg import Point
+from uam_msgs.msg import EtaRequest, RtaAssignment, Trajectory4D, Trajectory4DPoint, VehicleState
+from visualization_msgs.msg import Marker, MarkerArray
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pipeline_checks import load_analysis  # noqa: E402
@@ -348,6 +351,68 @@ class AnalyzeBagEstimation(unittest.TestCase):
         self.assertGreater(os.path.getsize(path), 0)
 
 
+class AnalyzeBagWind(unittest.TestCase):
+    """Two aircraft from t0 = 1000 s; the sim's summary gives A an arrival error of -12.5 s and 31.0 / 30.0 MJ
+    planned / flown, B +4.5 s and 20.0 / 20.5 MJ; the bag holds 4 forecast wind arrows and A's trajectory."""
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix='analyze_bag_wind_')
+        self.bag = os.path.join(self.dir, 'windy.bag')
+        with rosbag.Bag(self.bag, 'w') as bag:
+            for k, aid in enumerate(('A', 'B')):
+                eta = EtaRequest()
+                eta.header.stamp = rospy.Time.from_sec(1000.0 + k)
+                eta.aircraft_id, eta.vehicle_type = aid, 'ehang184'
+                eta.action = EtaRequest.ACTION_UPDATE
+                eta.eta = rospy.Time.from_sec(1500.0)
+                eta.state = state(aid, 'ehang184', 1000.0 + k, 0.9, 700.0)
+                bag.write('/uam/eta_requests', eta, eta.header.stamp)
+                m = state(aid, 'ehang184', 1600.0 + k, 0.7, 690.0, VehicleState.PHASE_LANDED)
+                bag.write('/uam/landings', m, m.header.stamp)
+            arrows = MarkerArray(markers=[Marker(action=Marker.DELETEALL)])
+            for k, (x, y) in enumerate(((-1000.0, 0.0), (1000.0, 0.0), (0.0, -1000.0), (0.0, 1000.0))):
+                arrows.markers.append(Marker(type=Marker.ARROW, id=k, points=[Point(x, y, 500.0),
+                                                                              Point(x + 400.0, y, 500.0)]))
+            bag.write('/uam/wind_markers', arrows, rospy.Time.from_sec(1000.0))
+            t = Trajectory4D()
+            t.header.stamp = rospy.Time.from_sec(1010.0)
+            t.aircraft_id = 'A'
+            for k in range(3):
+                p = Trajectory4DPoint()
+                p.position = Point(4000.0 - 2000.0 * k, 500.0 * k * (2 - k), 500.0)
+                p.time_from_start = rospy.Duration(100.0 * k)
+                t.points.append(p)
+            bag.write('/uam/trajectories', t, t.header.stamp)
+            summary = {'start_time': 1000.0,
+                       'aircraft_results': {
+                           'A': {'mf1_arrival_error_s': -12.5, 'energy_planned_J': 31.0e6, 'energy_flown_J': 30.0e6},
+                           'B': {'mf1_arrival_error_s': 4.5, 'energy_planned_J': 20.0e6, 'energy_flown_J': 20.5e6}}}
+            bag.write('/uam/sim_summary', String(data=json.dumps(summary)), rospy.Time.from_sec(1700.0))
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_arrival_error_and_energy_columns_and_routes_plot(self):
+        s, files = load_analysis().analyze(self.bag, plots=True)
+        rows = {r['id']: r for r in csv.DictReader(open(files[0]))}
+        self.assertEqual(float(rows['A']['mf1_arrival_error_s']), -12.5)
+        self.assertEqual(float(rows['A']['energy_planned_J']), 31.0e6)
+        self.assertEqual(float(rows['A']['energy_flown_J']), 30.0e6)
+        self.assertEqual(float(rows['B']['mf1_arrival_error_s']), 4.5)
+        self.assertAlmostEqual(s['mean_abs_mf1_arrival_error_s'], (12.5 + 4.5) / 2, places=12)
+        self.assertEqual(s['max_abs_mf1_arrival_error_s'], 12.5)
+        self.assertAlmostEqual(s['mean_abs_energy_error_J'], (1.0e6 + 0.5e6) / 2, places=3)
+        self.assertAlmostEqual(s['max_abs_energy_error_J'], 1.0e6, places=3)
+        png = [f for f in files if f.endswith('_routes_wind.png')]
+        self.assertEqual(len(png), 1)
+        self.assertGreater(os.path.getsize(png[0]), 0)
+        code, out, err = run(self.bag)
+        self.assertEqual(code, 0, err)
+        self.assertIn('wind: mean |MF1 arrival error| 8.5 s (max 12.5 s), mean |energy flown - planned| 0.750 MJ '
+                      '(max 1.000 MJ)', out)
+
+
 if __name__ == '__main__':
-    # every TestCase of this file (AnalyzeBagErrors, AnalyzeBagBattery, AnalyzeBagEstimation) in one result file
+    # every TestCase of this file (AnalyzeBagErrors, AnalyzeBagBattery, AnalyzeBagEstimation, AnalyzeBagWind) in
+    # one result file
     rostest.rosrun('uam_sim', 'analyze_bag_errors', '__main__', sys.argv)

@@ -42,6 +42,9 @@ class FlightProfile {
   double endTime() const { return samples_.back().time_s; }
   ProfileSample sample(double time_s) const;
   const std::vector<ProfileSample>& samples() const { return samples_; }
+  /// Energy [J] of the power flown from @p from_s to @p to_s [s] (0 if to_s <= from_s): the trapezoid over the
+  /// profile's own breakpoints, exact for its piecewise-linear power.
+  double energy_J(double from_s, double to_s) const;
 
  private:
   std::vector<ProfileSample> samples_;
@@ -100,9 +103,11 @@ FallbackPlan buildFallbackProfile(const FallbackStart& start, double pad_x_m, do
                                   double rta_s, double landing_time_s, double meter_fix_altitude_m,
                                   const VehiclePerformance& vehicle);
 
-/// Nominal cruise (no RTA yet): straight toward MF1 above (pad_x, pad_y) at cruise speed, then a
-/// hover at MF1 until @p hold_until_s.
+/// Nominal cruise (no RTA yet): straight toward MF1 above (pad_x, pad_y) at cruise airspeed, then a
+/// hover at MF1 until @p hold_until_s. @p ground_speed_mps: its speed over the ground in the forecast wind
+/// (<= 0: the cruise speed, calm air); the power is the cruise power at the cruise airspeed either way.
 FlightProfile buildNominalProfile(const FallbackStart& start, double pad_x_m, double pad_y_m,
-                                  double hold_until_s, const VehiclePerformance& vehicle);
+                                  double hold_until_s, const VehiclePerformance& vehicle,
+                                  double ground_speed_mps = 0.0);
 
 }  // namespace uam_sim

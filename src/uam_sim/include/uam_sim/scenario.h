@@ -5,9 +5,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <uam_vehicle_models/wind.h>
+#include <uam_vehicle_models/wind_turbulence.h>
 
 #include "uam_sim/battery_telemetry.h"
 
@@ -66,6 +70,22 @@ struct VertiportConfig {
   double map_x_m = 0.0, map_y_m = 0.0, map_z_m = 0.0;  ///< position of `vertiport` in `map` [m]
 };
 
+/// The wind of a scenario (YAML block `wind`, docs/wind.md): the forecast the ETAs and the trajectory optimizer
+/// use, and the truth the simulated aircraft fly (its field plus seeded turbulence).
+struct ScenarioWind {
+  std::string forecast_file;  ///< wind YAML of `wind.forecast` (resolved path; "" = calm)
+  std::string truth_file;     ///< wind YAML of `wind.truth` (resolved path; "" = calm); default forecast_file
+  uam_vehicle_models::WindFieldPtr forecast;  ///< forecast field; null = calm
+  uam_vehicle_models::WindFieldPtr truth;     ///< true field; null = calm (the same object as forecast by default)
+  /// Turbulence on top of the truth: `wind.turbulence`, else the truth file's `turbulence:` block; none = steady.
+  std::optional<uam_vehicle_models::TurbulenceParams> turbulence;
+  /// True when the aircraft fly their plans unchanged: calm forecast and truth, no turbulence.
+  bool calm() const { return !forecast && !truth && !turbulence; }
+};
+
+/// Lateral route planners of the trajectory optimizer (its `route_planner` parameter).
+constexpr const char* kRoutePlanners[] = {"straight", "mdp", "ocp"};
+
 /// Whole scenario: traffic, vertiport, simulation settings.
 struct ScenarioConfig {
   std::string name = "scenario";
@@ -85,6 +105,13 @@ struct ScenarioConfig {
   bool battery_spread = false;
   /// Pack telemetry and onboard SoC estimation (YAML block battery_telemetry; battery_telemetry.h).
   BatteryTelemetryParams battery_telemetry;
+  /// Forecast and true wind (YAML block `wind`); default calm.
+  ScenarioWind wind;
+  /// Lateral route planner handed to the trajectory optimizer: straight | mdp | ocp (YAML key route_planner).
+  std::string route_planner = "straight";
+  /// No-fly zones file handed to the trajectory optimizer (YAML key no_fly: a config/airspace name or a
+  /// path; resolved path, "" = none).
+  std::string no_fly_file;
 };
 
 /// Places num_pads pads around the centroid: point (1 pad at the centroid), line (evenly spaced
@@ -106,6 +133,17 @@ VertiportConfig loadVertiportFile(const std::string& path);
 /// degrees (bearing_deg, bearing_spread_deg). Throws ScenarioError naming the file and key for an
 /// unknown profile or vertiport name (listing the available ones) and for `operations` or `num_pads`
 /// in the scenario (they live in the profile and the vertiport).
+/// The wind keys (`wind.forecast`, `wind.truth`: a config/wind name or a path) are loaded with
+/// uam_vehicle_models::loadWindField(), `wind.turbulence` is a turbulence block of the wind file format, `no_fly`
+/// is a config/airspace name or a path; an unknown name is an error naming it (listing the available ones),
+/// an unknown key of the `wind` block, a bad wind file or turbulence value, or a `route_planner` other than
+/// straight | mdp | ocp an error naming the key.
 ScenarioConfig loadScenarioFile(const std::string& path, const std::string& config_dir);
+
+/// The file a scenario names with @p key: @p value is a path when it contains '/' or ends in ".yaml" (relative
+/// to @p config_dir), else the name of <config_dir>/<subdir>/<value>.yaml; "" stays "". Throws ScenarioError
+/// naming @p scenario_path, the key and the value (listing the available names) when the file does not exist.
+std::string resolveConfigFile(const std::string& scenario_path, const std::string& key, const std::string& value,
+                              const std::string& config_dir, const std::string& subdir);
 
 }  // namespace uam_sim

@@ -20,6 +20,7 @@
 #include "uam_sim/battery_telemetry.h"
 #include "uam_sim/profile.h"
 #include "uam_sim/traffic.h"
+#include "uam_sim/wind_flight.h"
 
 namespace uam_sim {
 
@@ -108,6 +109,16 @@ struct AircraftRecord {
   double soc_landing_estimate_std = std::numeric_limits<double>::quiet_NaN();
   /// Priority of the newest assignment received (also one refused while descending).
   bool priority = false;
+  /// When the current profile reaches MF1 [s]: the fallback's MF1 time, or the flown time at which an
+  /// optimized trajectory reaches its point of the RTA; NaN while unknown (nominal cruise).
+  double mf1_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// At landing: mf1_time_s - the assignment's RTA at MF1 [s] (NaN: not landed or unknown).
+  double mf1_arrival_error_s = std::numeric_limits<double>::quiet_NaN();
+  /// Energy the aircraft plans to use [J]: what it used up to its last profile change plus that profile's
+  /// energy as planned (an optimized trajectory's as received, before it is flown in the true wind).
+  double energy_planned_J = 0.0;
+  /// Its turbulence (the scenario's wind.turbulence, its own stream); empty in steady wind.
+  std::optional<GustSeries> gust;
   // current flight
   FlightProfile profile;
   ProfileSample last_sample;
@@ -152,6 +163,14 @@ struct AircraftSnapshot {
   double battery_voltage_V = std::numeric_limits<double>::quiet_NaN();  ///< pack voltage [V]; NaN without a pack
 };
 
+/// Arrival and energy of one landed aircraft against its plan.
+struct AircraftResult {
+  std::string id;
+  double mf1_arrival_error_s = std::numeric_limits<double>::quiet_NaN();  ///< actual MF1 time - RTA [s]
+  double energy_planned_J = 0.0;  ///< AircraftRecord::energy_planned_J [J]
+  double energy_flown_J = 0.0;    ///< energy used [J]
+};
+
 /// Run summary numbers (times relative to the scenario start).
 struct SimSummary {
   int aircraft = 0, landed = 0, diverted = 0, late = 0, pending = 0;
@@ -171,19 +190,31 @@ struct SimSummary {
   /// Per vehicle type: reserve SoC (NaN: none) and battery model ("pack", "energy" counting, or "none").
   std::map<std::string, double> reserve_soc;
   std::map<std::string, std::string> battery_model;
+  /// Landed aircraft: arrival error at MF1 and planned / flown energy, in landing order of the records.
+  std::vector<AircraftResult> results;
+  /// Mean and largest |mf1_arrival_error_s| over the landed aircraft with a known one [s] (NaN: none).
+  double mean_abs_mf1_arrival_error_s = std::numeric_limits<double>::quiet_NaN();
+  double max_abs_mf1_arrival_error_s = std::numeric_limits<double>::quiet_NaN();
+  /// Mean and largest |energy_flown_J - energy_planned_J| over the landed aircraft [J] (NaN: none landed).
+  double mean_abs_energy_error_J = std::numeric_limits<double>::quiet_NaN();
+  double max_abs_energy_error_J = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The run's results as the sim summary's JSON keys (aircraft, landed, diverted, late, not_finished,
 /// landed_on_optimized_trajectory, landed_on_fallback, flew_fallback, makespan_s, mean_delay_s,
 /// max_delay_s, total_energy_J, late_ids, diverted_ids, optimized_ids, go_arounds, landings_below_reserve,
 /// end_of_discharge, priority_landings, min_soc_landing, below_reserve_ids, end_of_discharge_ids,
-/// priority_ids, battery_reserve_soc and battery_model per vehicle type). The library escapes
+/// priority_ids, battery_reserve_soc and battery_model per vehicle type, aircraft_results per aircraft id
+/// {mf1_arrival_error_s, energy_planned_J, energy_flown_J}, mean_abs_mf1_arrival_error_s,
+/// max_abs_mf1_arrival_error_s, mean_abs_energy_error_J, max_abs_energy_error_J). The library escapes
 /// every string; NaN and Inf are written as null by dump().
 nlohmann::json summaryToJson(const SimSummary& summary);
 
 class TrafficSimulator {
  public:
   /// @param vehicles performance per vehicle_type; every arrival's type must be present (throws ScenarioError).
+  /// Throws ScenarioError naming the aircraft when its ground speed at cruise speed in the scenario's forecast
+  /// wind, straight from its entry point to MF1, is <= kMinGroundSpeed_mps.
   TrafficSimulator(const ScenarioConfig& scenario, std::vector<Arrival> arrivals,
                    std::map<std::string, VehiclePerformance> vehicles, SimSettings settings);
 
@@ -207,7 +238,8 @@ class TrafficSimulator {
   /// (committed), else an EtaRequest with its current ETA and its window (earliest at VMO and the
   /// latest time it holds, when it holds one and can still make it).
   std::vector<SimEvent> reannounce(double time_s) const;
-  /// Replaces the aircraft's profile by an optimized trajectory from the current time on;
+  /// Replaces the aircraft's profile by an optimized trajectory from the current time on, flown in the
+  /// scenario's true wind (flyPlanInWind(); as received in calm air);
   /// false if unknown, finished, the trajectory ends before now, or it was planned for another
   /// RTA than the current assignment (@p trajectory_rta_s must be within rta_match_tolerance_s of the
   /// assignment's RTA at MF1 or of its scheduled landing: either reading of "RTA" is accepted).
@@ -244,7 +276,15 @@ class TrafficSimulator {
   void reportedStateOfCharge(const AircraftRecord& rec, double true_soc, double* soc, double* soc_std) const;
   /// Takes the monitor's samples due on the pack's step grid.
   void sampleTelemetry(AircraftRecord* rec);
+  /// ETA at MF1 from the current state at cruise speed (@p at_vmo: at VMO) through the air, over the ground
+  /// at that airspeed plus the forecast tailwind along the straight track to MF1 at the cruise altitude.
+  /// @throws ScenarioError naming the aircraft for a ground speed <= kMinGroundSpeed_mps.
   double predictedEta(const AircraftRecord& rec, bool at_vmo = false) const;
+  /// Mean ground speed [m/s] at @p airspeed_mps from (@p x_m, @p y_m) to MF1's cruise part (forecastGroundSpeed_mps).
+  double etaGroundSpeed_mps(const AircraftRecord& rec, double x_m, double y_m, double time_s, double airspeed_mps) const;
+  /// The profile just set from now on is what the aircraft plans: energy_planned_J = energy used + @p planned's
+  /// energy from now to its end.
+  void planEnergy(AircraftRecord* rec, const FlightProfile& planned);
   bool matchesAssignment(double trajectory_rta_s, const Assignment& a) const;
   /// The aircraft keeps its current slot (RTA at MF1 and pad).
   SimEvent commitEvent(const AircraftRecord& rec, double time_s, const std::string& reason) const;

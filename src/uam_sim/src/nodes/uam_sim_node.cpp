@@ -170,6 +170,8 @@ class UamSimNode {
     state_pub_ = nh_.advertise<uam_msgs::VehicleState>("/uam/vehicle_states", 1000);
     landing_pub_ = nh_.advertise<uam_msgs::VehicleState>("/uam/landings", 100, true);
     marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/uam/markers", 10);
+    wind_marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/uam/wind_markers", 1, true);
+    route_marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/uam/route_markers", 100);
     summary_pub_ = nh_.advertise<std_msgs::String>("/uam/sim_summary", 1, true);
     battery_pub_ = nh_.advertise<sensor_msgs::BatteryState>("/uam/battery_states", 1000);
     battery_truth_pub_ = nh_.advertise<sensor_msgs::BatteryState>("/uam/sim/battery_truth", 1000);
@@ -188,6 +190,7 @@ class UamSimNode {
     publishClock(sim_->now());
     publishStaticTf();
     waitForPeers();
+    publishWindMarkers();
     const double dt = scenario_.time_factor / params_.tick_rate_hz;
     ros::WallRate rate(params_.tick_rate_hz);
     const auto wall_start = std::chrono::steady_clock::now();
@@ -206,7 +209,13 @@ class UamSimNode {
         break;
       }
       publishClock(t);
-      handle(sim_->advance(t));
+      try {
+        handle(sim_->advance(t));
+      } catch (const ScenarioError& e) {  // e.g. an aircraft that cannot make headway in the forecast wind
+        ROS_ERROR_NAMED(kLog, "the simulation cannot go on: %s", e.what());
+        sim_error_ = e.what();
+        break;
+      }
       publishTelemetry();
       ros::spinOnce();  // RTAs and trajectories, applied at the current simulated time
       reannounceIfDue();
@@ -238,7 +247,7 @@ class UamSimNode {
       ros::spinOnce();
       tail.sleep();
     }
-    return timed_out ? 1 : 0;
+    return timed_out || !sim_error_.empty() ? 1 : 0;
   }
 
  private:
@@ -329,6 +338,12 @@ class UamSimNode {
                        type.c_str(), v.cruise_speed_mps, v.vmo_mps, v.min_speed_mps, v.descent_time_s,
                        v.hover_power_W / 1e3);
       }
+      const ScenarioWind& w = scenario_.wind;
+      ROS_INFO_NAMED(kLog, "wind: forecast %s, truth %s, turbulence %s; route planner %s, no-fly zones %s",
+                     w.forecast_file.empty() ? "calm" : w.forecast_file.c_str(),
+                     w.truth_file.empty() ? "calm" : w.truth_file.c_str(),
+                     w.turbulence ? ("seed " + std::to_string(w.turbulence->seed)).c_str() : "none",
+                     scenario_.route_planner.c_str(), scenario_.no_fly_file.empty() ? "none" : scenario_.no_fly_file.c_str());
       sim_ = std::make_unique<TrafficSimulator>(scenario_, std::move(traffic), std::move(vehicles), p.sim);
       ok_ = true;
     } catch (const std::exception& e) {
@@ -560,6 +575,7 @@ class UamSimNode {
                                                      : uam_msgs::VehicleState::PHASE_DIVERTED;
           landing_pub_.publish(m);
           ++count_landings_;
+          deleteRoute(rec->arrival.id);
           if (e.type == SimEvent::Type::Landed)
             ROS_INFO_NAMED(kLog, "%s landed at t = %.1f s (pad %d, %s)", rec->arrival.id.c_str(),
                            e.time_s - scenario_.start_time_s, rec->assignment.pad,
@@ -806,6 +822,7 @@ class UamSimNode {
                                  m.rta.toSec(), &why))
           throw ScenarioError(why);
         ++count_traj_used_;
+        publishRoute(m);
       } catch (const std::exception& e) {
         ++count_traj_rejected_;
         ROS_WARN_THROTTLE_NAMED(10.0, kLog, "trajectory for %s not flown: %s", m.aircraft_id.c_str(), e.what());
@@ -958,6 +975,108 @@ class UamSimNode {
     ++count_markers_;
   }
 
+  /// A marker of namespace @p ns in the vertiport frame at time @p t_s.
+  static visualization_msgs::Marker vertiportMarker(const std::string& ns, int id, int type, double t_s) {
+    visualization_msgs::Marker m;
+    m.header.stamp = safeRosTime(t_s);
+    m.header.frame_id = "vertiport";
+    m.ns = ns;
+    m.id = id;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.color.a = 1.0;
+    return m;
+  }
+
+  /// The forecast wind as arrows on a grid over the traffic area at the highest cruise altitude, latched: arrow
+  /// length wind_arrow_m_per_mps_ per m/s of horizontal wind, the longest arrow 0.8 grid spacings.
+  void publishWindMarkers() {
+    visualization_msgs::MarkerArray arr;
+    visualization_msgs::Marker clear;
+    clear.action = visualization_msgs::Marker::DELETEALL;
+    arr.markers.push_back(clear);
+    const uam_vehicle_models::WindField* field = scenario_.wind.forecast.get();
+    double extent = 0.0, altitude = 0.0;
+    for (const AirwayConfig& a : scenario_.airways) {
+      extent = std::max(extent, a.start_distance_m);
+      altitude = std::max(altitude, a.cruise_altitude_m);
+    }
+    constexpr int kHalfCells = 8;
+    const double spacing = extent / kHalfCells, t = sim_->now();
+    if (field) {
+      std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> arrows;
+      double max_speed = 0.0;
+      for (int i = -kHalfCells; i <= kHalfCells; ++i)
+        for (int j = -kHalfCells; j <= kHalfCells; ++j) {
+          const Eigen::Vector2d at(i * spacing, j * spacing);
+          const Eigen::Vector3d w = field->windAt(at.x(), at.y(), altitude, t);
+          if (!w.allFinite()) continue;
+          arrows.emplace_back(at, w.head<2>());
+          max_speed = std::max(max_speed, w.head<2>().norm());
+        }
+      wind_arrow_m_per_mps_ = max_speed > 0.0 ? 0.8 * spacing / max_speed : 0.0;
+      int id = 0;
+      for (const auto& [at, w] : arrows) {
+        if (w.norm() <= 0.0) continue;
+        auto m = vertiportMarker("forecast_wind", id++, visualization_msgs::Marker::ARROW, t);
+        geometry_msgs::Point tail, head;
+        tail.x = at.x();
+        tail.y = at.y();
+        tail.z = head.z = altitude;
+        head.x = at.x() + wind_arrow_m_per_mps_ * w.x();
+        head.y = at.y() + wind_arrow_m_per_mps_ * w.y();
+        m.points = {tail, head};
+        m.scale.x = 0.02 * spacing;  // shaft diameter
+        m.scale.y = 0.06 * spacing;  // head diameter
+        m.scale.z = 0.1 * spacing;   // head length
+        m.color.r = 0.3;
+        m.color.g = 0.8;
+        m.color.b = 1.0;
+        m.color.a = 0.8;
+        arr.markers.push_back(m);
+      }
+    }
+    wind_marker_pub_.publish(arr);
+    ++count_wind_markers_;
+  }
+
+  /// Stable marker id of an aircraft (its index in the traffic).
+  int aircraftIndex(const std::string& id) const {
+    const auto& records = sim_->records();
+    for (std::size_t i = 0; i < records.size(); ++i)
+      if (records[i].arrival.id == id) return static_cast<int>(i);
+    return -1;
+  }
+
+  /// The planned path of a trajectory that is flown (its Trajectory4D positions) as a LINE_STRIP.
+  void publishRoute(const uam_msgs::Trajectory4D& traj) {
+    const int index = aircraftIndex(traj.aircraft_id);
+    if (index < 0) return;
+    visualization_msgs::MarkerArray arr;
+    auto m = vertiportMarker("planned_routes", index, visualization_msgs::Marker::LINE_STRIP, sim_->now());
+    for (const auto& p : traj.points) m.points.push_back(p.position);
+    m.scale.x = 40.0;  // line width [m]
+    m.color.r = 1.0;
+    m.color.g = 0.9;
+    m.color.b = 0.2;
+    m.text = traj.aircraft_id;
+    arr.markers.push_back(m);
+    route_marker_pub_.publish(arr);
+    ++count_route_markers_;
+  }
+
+  void deleteRoute(const std::string& id) {
+    const int index = aircraftIndex(id);
+    if (index < 0) return;
+    visualization_msgs::MarkerArray arr;
+    auto m = vertiportMarker("planned_routes", index, visualization_msgs::Marker::LINE_STRIP, sim_->now());
+    m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+    route_marker_pub_.publish(arr);
+    ++count_route_markers_;
+  }
+
   void finish(double t, double wall_s, bool timed_out) {
     const SimSummary s = sim_->summary();
     const int fallback_only = s.landed_on_fallback;
@@ -971,6 +1090,15 @@ class UamSimNode {
     j["time_factor"] = scenario_.time_factor;
     j["wall_time_s"] = wall_s;
     j["timed_out"] = timed_out;
+    j["error"] = sim_error_;
+    const ScenarioWind& wind = scenario_.wind;
+    j["wind"] = {{"forecast_file", wind.forecast_file},
+                 {"truth_file", wind.truth_file},
+                 {"turbulence_seed", wind.turbulence ? nlohmann::json(wind.turbulence->seed) : nlohmann::json()},
+                 {"route_planner", scenario_.route_planner},
+                 {"no_fly_file", scenario_.no_fly_file},
+                 {"arrow_m_per_mps", wind_arrow_m_per_mps_}};
+    j["markers_published"] = {{"/uam/wind_markers", count_wind_markers_}, {"/uam/route_markers", count_route_markers_}};
     // the true entry charge per aircraft (its reports carry the onboard estimate): the traffic as flown
     nlohmann::json initial_soc = nlohmann::json::object();
     for (const AircraftRecord& r : sim_->records()) initial_soc[r.arrival.id] = r.arrival.initial_soc;
@@ -1022,6 +1150,9 @@ class UamSimNode {
          << "battery: landed below reserve " << s.landings_below_reserve << ", end of discharge " << s.end_of_discharge
          << ", priority landings " << s.priority_landings << ", min SoC at landing "
          << (std::isfinite(s.min_soc_landing) ? std::to_string(s.min_soc_landing) : std::string("n/a")) << "\n"
+         << "wind: mean |MF1 arrival error| " << s.mean_abs_mf1_arrival_error_s << " s (max "
+         << s.max_abs_mf1_arrival_error_s << " s), mean |energy flown - planned| " << s.mean_abs_energy_error_J / 1e6
+         << " MJ (max " << s.max_abs_energy_error_J / 1e6 << " MJ)\n"
          << "simulated " << t - scenario_.start_time_s << " s in " << wall_s << " s wall (factor "
          << scenario_.time_factor << ")\n"
          << "messages: " << count_eta_ << " ETA requests (" << count_commits_ << " commits), " << count_rta_
@@ -1039,7 +1170,10 @@ class UamSimNode {
   std::unique_ptr<TrafficSimulator> sim_;
   bool ok_ = false;
   ros::Publisher clock_pub_, eta_pub_, state_pub_, landing_pub_, marker_pub_, summary_pub_;
-  ros::Publisher battery_pub_, battery_truth_pub_;
+  ros::Publisher battery_pub_, battery_truth_pub_, wind_marker_pub_, route_marker_pub_;
+  long count_wind_markers_ = 0, count_route_markers_ = 0;
+  double wind_arrow_m_per_mps_ = 0.0;  ///< length of a forecast wind arrow per m/s [m]
+  std::string sim_error_;              ///< why the simulation stopped early ("" = it did not)
   long count_telemetry_ = 0;
   std::set<std::string> stopped_filters_;  ///< aircraft whose onboard filter stopped (warned once each)
   ros::Subscriber rta_sub_, traj_sub_, schedule_sub_, epoch_sub_;
