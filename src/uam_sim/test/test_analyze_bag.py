@@ -27,7 +27,10 @@ from sensor_msgs.msg import BatteryState
 from std_msgs.msg import String
 from geometry_msgs.msg import Point
 from uam_msgs.msg import EtaRequest, RtaAssignment, Trajectory4D, Trajectory4DPoint, VehicleState
-from visualization_msgs.msg import Marker, MarkerArray
+
+import genmsg
+import genmsg.msg_loader
+import genpy.dynamic
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pipeline_checks import load_analysis  # noqa: E402
@@ -351,6 +354,17 @@ class AnalyzeBagEstimation(unittest.TestCase):
         self.assertGreater(os.path.getsize(path), 0)
 
 
+def marker_classes():
+    """visualization_msgs/MarkerArray and Marker generated from their .msg files (Debian installs the C++
+    headers and the definitions, not the Python module; rosbag reads such messages the same way)."""
+    ctx = genmsg.MsgContext.create_default()
+    search = {p: ['/usr/share/%s/msg' % p] for p in ('visualization_msgs', 'std_msgs', 'geometry_msgs')}
+    spec = genmsg.msg_loader.load_msg_by_type(ctx, 'visualization_msgs/MarkerArray', search)
+    genmsg.msg_loader.load_depends(ctx, spec, search)
+    classes = genpy.dynamic.generate_dynamic('visualization_msgs/MarkerArray', genmsg.compute_full_text(ctx, spec))
+    return classes['visualization_msgs/MarkerArray'], classes['visualization_msgs/Marker']
+
+
 class AnalyzeBagWind(unittest.TestCase):
     """Two aircraft from t0 = 1000 s; the sim's summary gives A an arrival error of -12.5 s and 31.0 / 30.0 MJ
     planned / flown, B +4.5 s and 20.0 / 20.5 MJ; the bag holds 4 forecast wind arrows and A's trajectory."""
@@ -358,6 +372,7 @@ class AnalyzeBagWind(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix='analyze_bag_wind_')
         self.bag = os.path.join(self.dir, 'windy.bag')
+        MarkerArray, Marker = marker_classes()
         with rosbag.Bag(self.bag, 'w') as bag:
             for k, aid in enumerate(('A', 'B')):
                 eta = EtaRequest()
