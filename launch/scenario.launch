@@ -3,6 +3,10 @@
      profile (config/scheduler/) and its vertiport (config/vertiports/); the sim and the scheduler read them.
        roslaunch launch/scenario.launch                      (emergent: 1 pad, 10 arrivals in 30 min)
        roslaunch launch/scenario.launch scenario:=expanded   (4 pads, 100 arrivals in one hour)
+       roslaunch launch/scenario.launch scenario:=windy      (emergent traffic, 10 m/s westerly forecast, turbulent truth)
+     A scenario's wind (wind.forecast / wind.truth / wind.turbulence), route_planner and no_fly come from its YAML:
+     the sim flies the truth, the trajectory workers get the forecast file, the planner and the no-fly file as
+     ~wind_file, ~route_planner, ~no_fly_file (src/uam_sim/README.md "Wind in the sim").
      `make run SCENARIO=<name>` runs this file with scenario:=<name>. A new scenario is one new YAML file.
      Args (all optional): scenario (emergent), time_factor (0 = the scenario's), use_trajopt, use_scheduler,
      traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, divert_battery_late (true), rviz,

@@ -22,6 +22,7 @@ double progressRate(const FlightProfile& plan, double tau_s, double t_s, const v
   if (hi == samples.begin() || hi == samples.end()) return 1.0;
   const ProfileSample& a = *(hi - 1);
   const ProfileSample& b = *hi;
+  if (a.phase == Phase::Transition || a.phase == Phase::Hover) return 1.0;  // flown over the ground
   const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
   const double g = std::hypot(dx, dy) / (b.time_s - a.time_s);
   if (g <= kMinGroundSpeed_mps) return 1.0;

@@ -232,6 +232,25 @@ TEST(WindSim, TurbulenceIsDeterministicForASeed) {
   EXPECT_EQ(g2.at(1234.5), late);
 }
 
+// A transition from 20 m/s to 2 m/s over the ground is flown in the plan's time whatever the wind; the cruise
+// before it at 25 m/s is 100 s of 2500 m, flown at 25 - 5 + 10 = 30 m/s in 83.33 s.
+TEST(WindSim, TransitionAndHoverAreFlownOverTheGround) {
+  const FlightProfile p({at(0.0, 4000.0, 500.0, -25.0, 0.0, Phase::Cruise, 40000.0),
+                         at(100.0, 1500.0, 500.0, -20.0, 0.0, Phase::Transition, 90000.0),
+                         at(250.0, 0.0, 500.0, -2.0, 0.0, Phase::Hover, 90000.0),
+                         at(300.0, 0.0, 500.0, 0.0, 0.0, Phase::Hover, 90000.0)},
+                        "winged plan");
+  const vm::WindFieldPtr forecast = uniform(5.0, 90.0), truth = uniform(10.0, 90.0);
+  const WindFlight f = flyPlanInWind(p, 0.0, 250.0, forecast.get(), truth.get(), nullptr);
+  const double cruise_s = 2500.0 / 30.0;
+  EXPECT_NEAR(f.mf1_time_s, cruise_s + 150.0, 1e-9);
+  EXPECT_NEAR(f.profile.endTime(), cruise_s + 200.0, 1e-9);
+  EXPECT_NEAR(f.profile.sample(cruise_s).x_m, 1500.0, 1e-9);
+  // the cruise's power ramps 40 -> 90 kW in plan time: flown shorter at a mean of 65 kW
+  EXPECT_NEAR(f.profile.energy_J(0.0, f.profile.endTime()), p.energy_J(0.0, 300.0) - 65000.0 * (100.0 - cruise_s),
+              1e-6 * p.energy_J(0.0, 300.0));
+}
+
 TEST(WindSim, SummaryHasTheArrivalErrorsAndEnergies) {
   const vm::WindFieldPtr forecast = uniform(5.0, 90.0);
   TrafficSimulator sim(scenario(forecast, uniform(10.0, 90.0)), {arrival("a", 5000.0)}, {{"ehang184", ehang()}}, {});

@@ -71,8 +71,10 @@ struct WindFlight {
  * forecast tailwind W_f (the forecast at the planned position and altitude at tau), and it advances along
  * the path at that airspeed plus the true tailwind W_t (the true field at the same point at the flown time
  * t, plus the gust): d tau / d t = max(kMinPlanProgress, 1 + (W_t - W_f) / g). g and the track are those of
- * the plan segment (between two samples) that tau is in; segments with g <= kMinGroundSpeed_mps (hover,
- * vertical descent) are flown in the plan's time (rate 1). Reported velocities are the plan's times the rate. The power at tau is the
+ * the plan segment (between two samples) that tau is in. Segments with g <= kMinGroundSpeed_mps (hover,
+ * vertical descent) and segments whose first sample is in the Transition or Hover phase (a winged aircraft
+ * slowing down to its hover point over the pad, which it flies over the ground) are flown in the plan's time
+ * (rate 1). Reported velocities are the plan's times the rate. The power at tau is the
  * plan's: the airspeed is the plan's, the true wind changes only the ground speed (crosswind and vertical
  * wind are not modelled). Explicit Euler in the flown time with steps of at most kWindFlightStep_s that end
  * on every plan breakpoint and at @p mf1_plan_time_s, so with W_t = W_f the flight is the plan.
