@@ -127,6 +127,11 @@ def check_bag_holds_sim_counts(test, summary, counts):
         test.assertEqual(counts.get(topic, 0), summary['published'][topic], topic)
     for topic in UPSTREAM_TOPICS:
         test.assertEqual(counts.get(topic, 0), summary['received'][topic], topic)
+    # the forecast wind once (latched); a route marker for every trajectory flown and a deletion per landing
+    markers = summary['markers_published']
+    test.assertEqual(markers['/uam/wind_markers'], 1)
+    test.assertEqual(counts.get('/uam/wind_markers', 0), 1, '/uam/wind_markers')
+    test.assertGreaterEqual(markers['/uam/route_markers'], summary['received']['trajectories_flown'])
 
 
 def check_upstream_instances(test, summary, bag_path):

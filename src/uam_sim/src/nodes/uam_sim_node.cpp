@@ -211,14 +211,14 @@ class UamSimNode {
       publishClock(t);
       try {
         handle(sim_->advance(t));
+        publishTelemetry();
+        ros::spinOnce();  // RTAs and trajectories, applied at the current simulated time
+        reannounceIfDue();
       } catch (const ScenarioError& e) {  // e.g. an aircraft that cannot make headway in the forecast wind
         ROS_ERROR_NAMED(kLog, "the simulation cannot go on: %s", e.what());
         sim_error_ = e.what();
         break;
       }
-      publishTelemetry();
-      ros::spinOnce();  // RTAs and trajectories, applied at the current simulated time
-      reannounceIfDue();
       if (ros::WallTime::now() >= next_diagnostics_) {
         diag_.force_update();
         next_diagnostics_ = ros::WallTime::now() + ros::WallDuration(1.0);
