@@ -927,18 +927,7 @@ class UamSimNode {
     visualization_msgs::Marker clear;
     clear.action = visualization_msgs::Marker::DELETEALL;
     arr.markers.push_back(clear);
-    auto base = [&](const std::string& ns, int id, int type) {
-      visualization_msgs::Marker m;
-      m.header.stamp = safeRosTime(t);
-      m.header.frame_id = "vertiport";
-      m.ns = ns;
-      m.id = id;
-      m.type = type;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1.0;
-      m.color.a = 1.0;
-      return m;
-    };
+    auto base = [t](const std::string& ns, int id, int type) { return vertiportMarker(ns, id, type, t); };
     for (int i = 0; i < scenario_.vertiport.num_pads; ++i) {
       auto m = base("pads", i, visualization_msgs::Marker::CYLINDER);
       m.pose.position.x = scenario_.vertiport.pad_x_m[i];
