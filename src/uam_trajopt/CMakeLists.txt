@@ -44,6 +44,7 @@ add_library(uam_trajopt_core
   src/ocp/mesh_refinement.cpp
   src/standard_problems.cpp
   src/flight_types.cpp
+  src/along_track_wind.cpp
   src/multirotor_ocp.cpp
   src/tiltwing_ocp.cpp
   src/trajectory_planner.cpp
@@ -57,6 +58,8 @@ add_library(uam_trajopt_core
   src/lateral_ocp.cpp
   src/route_mdp.cpp
   src/rta_planning.cpp
+  src/route_geometry.cpp
+  src/route_arrival.cpp
 )
 target_include_directories(uam_trajopt_core PUBLIC include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${IPOPT_INCLUDE_DIRS} PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_options(uam_trajopt_core PUBLIC ${IPOPT_CFLAGS_OTHER} PRIVATE -Wall -Wextra)
@@ -94,6 +97,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_planner_test)
     target_link_libraries(${PROJECT_NAME}_planner_test uam_trajopt_core gtest_main)
   endif()
+  catkin_add_gtest(${PROJECT_NAME}_tiltwing_wind_test test/test_tiltwing_wind.cpp)
+  if(TARGET ${PROJECT_NAME}_tiltwing_wind_test)
+    target_link_libraries(${PROJECT_NAME}_tiltwing_wind_test uam_trajopt_core gtest_main)
+  endif()
   catkin_add_gtest(${PROJECT_NAME}_delay_placement_test test/test_delay_placement.cpp)
   if(TARGET ${PROJECT_NAME}_delay_placement_test)
     target_link_libraries(${PROJECT_NAME}_delay_placement_test uam_trajopt_core gtest_main)
@@ -115,6 +122,13 @@ if(CATKIN_ENABLE_TESTING)
     # run_command.h: the command-line test helper of uam_vehicle_models (sibling package in src/)
     target_include_directories(${PROJECT_NAME}_lateral_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../uam_vehicle_models/test)
   endif()
+  catkin_add_gtest(${PROJECT_NAME}_route_arrival_test test/test_route_arrival.cpp)
+  if(TARGET ${PROJECT_NAME}_route_arrival_test)
+    target_link_libraries(${PROJECT_NAME}_route_arrival_test uam_trajopt_core gtest_main nlohmann_json::nlohmann_json)
+    target_compile_definitions(${PROJECT_NAME}_route_arrival_test PRIVATE UAM_TRAJOPT_CLI_EXE="$<TARGET_FILE:uam_trajopt_cli>")
+    add_dependencies(${PROJECT_NAME}_route_arrival_test uam_trajopt_cli)
+    target_include_directories(${PROJECT_NAME}_route_arrival_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../uam_vehicle_models/test)
+  endif()
   catkin_add_gtest(${PROJECT_NAME}_phantom_test test/test_phantom_mission.cpp)
   if(TARGET ${PROJECT_NAME}_phantom_test)
     target_link_libraries(${PROJECT_NAME}_phantom_test uam_trajopt_core gtest_main)
@@ -127,4 +141,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/trajopt_service.test DEPENDENCIES uam_trajopt_node)
   add_rostest(test/trajopt_workers.test DEPENDENCIES uam_trajopt_node)
   add_rostest(test/trajopt_battery.test DEPENDENCIES uam_trajopt_node)
+  add_rostest(test/trajopt_route.test DEPENDENCIES uam_trajopt_node)
 endif()

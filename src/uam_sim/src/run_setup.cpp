@@ -34,6 +34,12 @@ nlohmann::json runSummaryJson(const TrafficSimulator& sim, double end_time_s, do
   j["time_factor"] = scenario.time_factor;
   j["wall_time_s"] = wall_s;
   j["timed_out"] = timed_out;
+  const ScenarioWind& wind = scenario.wind;
+  j["wind"] = {{"forecast_file", wind.forecast_file},
+               {"truth_file", wind.truth_file},
+               {"turbulence_seed", wind.turbulence ? nlohmann::json(wind.turbulence->seed) : nlohmann::json()},
+               {"route_planner", scenario.route_planner},
+               {"no_fly_file", scenario.no_fly_file}};
   nlohmann::json initial_soc = nlohmann::json::object();
   for (const AircraftRecord& r : sim.records()) initial_soc[r.arrival.id] = r.arrival.initial_soc;
   j["initial_soc"] = initial_soc;

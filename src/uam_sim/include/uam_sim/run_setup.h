@@ -22,7 +22,8 @@ std::map<std::string, VehiclePerformance> loadVehiclePerformances(const std::vec
                                                                   double fallback_min_speed_fraction);
 
 /// The sim summary JSON without message counts: summaryToJson() plus scenario, operations, seed, num_pads,
-/// start_time, end_time (@p end_time_s), time_factor, wall_time_s, timed_out and initial_soc (the true entry
+/// start_time, end_time (@p end_time_s), time_factor, wall_time_s, timed_out, wind (forecast and
+/// truth files, turbulence seed, route planner, no-fly file) and initial_soc (the true entry
 /// charge per aircraft: the traffic as flown).
 nlohmann::json runSummaryJson(const TrafficSimulator& sim, double end_time_s, double wall_s, bool timed_out);
 

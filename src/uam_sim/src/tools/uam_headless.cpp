@@ -46,6 +46,7 @@
 #include "uam_sim/traffic.h"
 #include "uam_trajopt/arrival_assessment.h"
 #include "uam_trajopt/ros_conversions.h"
+#include "uam_trajopt/route_arrival.h"
 #include "uam_trajopt/rta_planning.h"
 #include "uam_trajopt/trajectory_planner.h"
 
@@ -164,6 +165,10 @@ class HeadlessRun {
     uam_trajopt::PlannerOptions options;
     options.config_dir = config_dir;
     planner_ = std::make_unique<uam_trajopt::TrajectoryPlanner>(options);
+    // the trajopt workers' wind_file, route_planner and no_fly_file (launch/trajopt_scenario_params.launch)
+    route_.planner = scenario.route_planner;
+    route_.wind = scenario.wind.forecast;
+    route_.zones = uam_trajopt::requestNoFlyZones(scenario.no_fly_file);
     uam_trajopt::ArrivalAssessorParams assessor;
     assessor.threads = 2;  // the trajopt node's default
     assessor_ = std::make_unique<uam_trajopt::ArrivalAssessor>(*planner_, assessor);
@@ -408,7 +413,7 @@ class HeadlessRun {
       for (std::size_t i = k; i < end; ++i) {
         running[i] = std::async(std::launch::async, [this, &jobs, i] {
           const auto warm_start = memory_.warmStart(jobs[i].first.aircraft_id);
-          return planner_->plan(jobs[i].second, warm_start.get());
+          return uam_trajopt::planRoutedArrival(*planner_, jobs[i].second, route_, warm_start.get()).result;
         });
       }
       for (std::size_t i = k; i < end; ++i)
@@ -477,6 +482,7 @@ class HeadlessRun {
   std::unique_ptr<TrafficSimulator> sim_;
   std::unique_ptr<uam_scheduler::ArrivalManager> manager_;
   std::unique_ptr<uam_trajopt::TrajectoryPlanner> planner_;
+  uam_trajopt::ArrivalRouteInputs route_;  ///< route planner, forecast wind and no-fly zones of the scenario
   std::unique_ptr<uam_trajopt::ArrivalAssessor> assessor_;
   uam_scheduler::BatteryAssessmentCache assess_cache_;
   std::map<std::string, double> assess_asked_at_s_;
