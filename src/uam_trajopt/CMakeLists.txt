@@ -57,6 +57,7 @@ add_library(uam_trajopt_core
   src/arrival_assessment.cpp
   src/lateral_ocp.cpp
   src/route_mdp.cpp
+  src/rta_planning.cpp
   src/route_geometry.cpp
   src/route_arrival.cpp
 )
@@ -104,7 +105,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_delay_placement_test)
     target_link_libraries(${PROJECT_NAME}_delay_placement_test uam_trajopt_core gtest_main)
   endif()
-  catkin_add_gtest(${PROJECT_NAME}_worker_pool_test test/test_worker_pool.cpp test/test_request_validation.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_worker_pool_test test/test_worker_pool.cpp test/test_request_validation.cpp
+    test/test_rta_planning.cpp)
   if(TARGET ${PROJECT_NAME}_worker_pool_test)
     target_link_libraries(${PROJECT_NAME}_worker_pool_test uam_trajopt_core gtest_main)
   endif()

@@ -21,15 +21,16 @@ namespace
 const char* kLogger = "uam_scheduler";
 constexpr double kLogPeriod_s = 5.0;  // throttle of repeated warnings [s]
 
-template <typename T>
-T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
+template <typename T, class Source>
+T param(const Source& nh, const std::string& name, const T& fallback)
 {
   T value;
   nh.param(name, value, fallback);
   return value;
 }
 
-double positiveOrZero(const ros::NodeHandle& nh, const std::string& name, double fallback)
+template <class Source>
+double positiveOrZero(const Source& nh, const std::string& name, double fallback)
 {
   const double v = param(nh, name, fallback);
   if (!std::isfinite(v) || v < 0.0)
@@ -37,7 +38,8 @@ double positiveOrZero(const ros::NodeHandle& nh, const std::string& name, double
   return v;
 }
 
-int intInRange(const ros::NodeHandle& nh, const std::string& name, int fallback, int low, int high)
+template <class Source>
+int intInRange(const Source& nh, const std::string& name, int fallback, int low, int high)
 {
   const int v = param(nh, name, fallback);
   if (v < low || v > high)
@@ -249,6 +251,25 @@ uam_msgs::RtaAssignment toRtaAssignment(const AssignmentOutput& out, const ros::
   return m;
 }
 
+std::vector<uam_msgs::RtaAssignment>
+toRtaAssignments(const StepResult& result, const ros::Time& stamp,
+                 const std::unordered_map<std::string, uam_msgs::VehicleState>& states,
+                 const std::unordered_map<std::string, ros::Time>& queued_stamps)
+{
+  const uam_msgs::VehicleState no_state;
+  std::vector<uam_msgs::RtaAssignment> rtas;
+  rtas.reserve(result.outputs.size());
+  for (const AssignmentOutput& out : result.outputs)
+  {
+    const auto state = states.find(out.aircraft_id);
+    rtas.push_back(toRtaAssignment(out, stamp, state != states.end() ? state->second : no_state));
+    const auto queued = queued_stamps.find(out.aircraft_id);
+    if (out.requests_answered > 0 && queued != queued_stamps.end())
+      rtas.back().request_stamp = queued->second;  // exact, not through double seconds
+  }
+  return rtas;
+}
+
 uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg, uint8_t conop)
 {
   uam_msgs::AssessArrival::Request q;
@@ -294,20 +315,15 @@ std::optional<BatteryAssessment> fromAssessResponse(const uam_msgs::AssessArriva
   }
 }
 
-SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
+namespace
+{
+/// The parameters from `nh` (a ros::NodeHandle or a YamlParameters: param(), getParam(), hasParam()) with the
+/// pad count of the vertiport (0: none; `pads_source` names its file).
+template <class Source>
+SchedulerNodeParams schedulerParamsFrom(const Source& nh, int vertiport_pads, const std::string& pads_source)
 {
   SchedulerNodeParams node;
   ArrivalManagerParams& p = node.manager;
-  std::string pads_source;
-  int vertiport_pads = 0;
-  try
-  {
-    vertiport_pads = padsFromScenarioOrVertiport(nh, &pads_source);
-  }
-  catch (const std::exception& e)
-  {
-    throw std::runtime_error(std::string("configuration: ") + e.what());
-  }
   try
   {
     p.rules.mode = parseOperationsMode(param<std::string>(nh, "operations", "emergent"));
@@ -438,6 +454,28 @@ SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
     throw std::runtime_error(std::string("parameter ~") + e.what());
   }
   return node;
+}
+}  // namespace
+
+SchedulerNodeParams loadSchedulerNodeParams(const ros::NodeHandle& nh)
+{
+  std::string pads_source;
+  int vertiport_pads = 0;
+  try
+  {
+    vertiport_pads = padsFromScenarioOrVertiport(nh, &pads_source);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error(std::string("configuration: ") + e.what());
+  }
+  return schedulerParamsFrom(nh, vertiport_pads, pads_source);
+}
+
+SchedulerNodeParams loadSchedulerNodeParams(const YamlParameters& params, int vertiport_pads,
+                                            const std::string& pads_source)
+{
+  return schedulerParamsFrom(params, vertiport_pads, pads_source);
 }
 
 SchedulerNode::SchedulerNode(ros::NodeHandle nh, ros::NodeHandle nh_private)
@@ -575,8 +613,6 @@ void SchedulerNode::submitRequest(const uam_msgs::EtaRequest& msg, const Arrival
   }
 }
 
-namespace
-{
 AssessedState assessedState(const uam_msgs::EtaRequest& msg)
 {
   AssessedState s;
@@ -586,7 +622,6 @@ AssessedState assessedState(const uam_msgs::EtaRequest& msg)
   s.state_of_charge_std = std::isfinite(msg.state.state_of_charge_std) ? msg.state.state_of_charge_std : 0.0;
   return s;
 }
-}  // namespace
 
 bool SchedulerNode::routeToAssessment(const uam_msgs::EtaRequest::ConstPtr& msg, ArrivalRequest& request)
 {
@@ -927,14 +962,7 @@ void SchedulerNode::runStep(bool only_if_queued)
       const auto it = states_.find(id);
       return it != states_.end() ? it->second : no_state;
     };
-    rtas.reserve(result.outputs.size());
-    for (const AssignmentOutput& out : result.outputs)
-    {
-      rtas.push_back(toRtaAssignment(out, stamp, stateOf(out.aircraft_id)));
-      const auto queued = queued_stamps_.find(out.aircraft_id);
-      if (out.requests_answered > 0 && queued != queued_stamps_.end())
-        rtas.back().request_stamp = queued->second;  // exact, not through double seconds
-    }
+    rtas = toRtaAssignments(result, stamp, states_, queued_stamps_);
     queued_stamps_.clear();
     if (result.changed)
     {
