@@ -1,5 +1,5 @@
 # The emergent traffic (config/scenarios/emergent.yaml: a single pad, 10 arrivals in 30 minutes, 50/50
-# winged/wingless) in a 10 m/s westerly: the ETAs and the trajectory optimizer use the forecast, the simulated
+# winged/wingless) in the gridded urban wind: the ETAs and the trajectory optimizer use the forecast, the simulated
 # aircraft fly a turbulent truth (src/uam_sim/README.md "Wind in the sim", docs/wind.md).
 # Times are seconds after the scenario start; angles in degrees (ENU: 0 = east, counter-clockwise);
 # bearing = direction from the vertiport to the entry point.
@@ -12,22 +12,17 @@ time_factor: 50.0           # simulated seconds per wall second (launch arg time
 max_duration_s: 7200.0      # hard stop [s]
 wind:
   # what the ETAs, the earliest times and the trajectory optimizer (its wind_file) use: a config/wind/<name>.yaml
-  # name or a path (relative to config/); "" or absent = calm
-  forecast: uniform_west_10
-  # what the aircraft fly (optional, default the forecast): the same westerly ...
-  truth: uniform_west_10
-  # ... with a forecast error and gusts (TurbulentWind, docs/wind.md "Turbulence"; optional, default the truth
-  # file's own turbulence block): 1.5 m/s more westerly than forecast, Gauss-Markov gusts of 1.5 m/s (east,
-  # north) and 0.8 m/s (up) with a correlation time of 10 s, each aircraft its own stream of this seed
-  turbulence:
-    seed: 11
-    bias_mps: [1.5, 0.0, 0.0]
-    sigma_mps: [1.5, 1.5, 0.8]
-    tau_s: 10.0
+  # name or a path (relative to config/); "" or absent = calm. The gridded urban field: a 4-6 m/s westerly with
+  # a 14 m/s channel 20 deg north of east through (0, -4 km) (config/wind/urban_grid.yaml)
+  forecast: urban_grid
+  # what the aircraft fly (optional, default the forecast): the same grid with a forecast bias and
+  # Gauss-Markov gusts (its turbulence block: bias 0.5/-0.3/0 m/s, sigma 1.5/1.5/0.8 m/s, tau 10 s, seed 7;
+  # TurbulentWind, docs/wind.md "Turbulence"), each aircraft its own stream of the seed
+  truth: turbulent_urban
 route_planner: mdp   # the trajectory optimizer's lateral route planner: straight | mdp | ocp
 no_fly: ""           # no-fly zones for the planner: a config/airspace/<name>.yaml name or a path; "" = none
 airways:
-  - name: wingless_east     # flies west into the wind: a 10 m/s headwind
+  - name: wingless_east     # flies west into the westerly background: a 4-6 m/s headwind
     vehicle_type: ehang184  # config/vehicles/<vehicle_type>.yaml
     vehicle_class: wingless
     count: 5
@@ -39,7 +34,7 @@ airways:
     cruise_altitude_m: 500.0
     initial_soc_min: 0.8
     initial_soc_max: 0.95
-  - name: winged_north      # flies south across the wind
+  - name: winged_north      # flies south across the westerly and the channel
     vehicle_type: vahana
     vehicle_class: winged
     count: 5

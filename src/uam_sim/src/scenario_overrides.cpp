@@ -15,7 +15,9 @@ namespace {
 // Keys the loaders read (scenario.cpp) that a file may leave out.
 const std::set<std::string> kScenarioKeys = {"name",          "seed",           "scheduler_profile", "vertiport",
                                              "id_prefix",     "start_time_s",   "time_factor",       "max_duration_s",
-                                             "battery_spread", "battery_telemetry", "airways"};
+                                             "battery_spread", "battery_telemetry", "airways", "wind",
+                                             "route_planner", "no_fly"};
+const std::set<std::string> kWindKeys = {"forecast", "truth", "turbulence"};
 const std::set<std::string> kTelemetryKeys = {"rate_hz", "voltage_noise_std_V", "current_noise_std_A",
                                               "temperature_noise_std_K", "onboard_estimation", "initial_soc_std"};
 const std::set<std::string> kAirwayKeys = {"name",           "vehicle_type",     "vehicle_class",   "bearing_deg",
@@ -120,10 +122,16 @@ EffectiveScenario writeEffectiveScenario(const std::string& scenario_path, const
         YAML::Node block = scenario["battery_telemetry"];
         if (!block) scenario["battery_telemetry"] = YAML::Node(YAML::NodeType::Map);
         setKnown(scenario["battery_telemetry"], key.substr(18), value, kTelemetryKeys, key, "battery_telemetry");
+      } else if (prefixed(key, "wind.")) {
+        if (!scenario["wind"]) scenario["wind"] = YAML::Node(YAML::NodeType::Map);
+        if (key != "wind.turbulence" && value.empty())  // "" = calm (an empty YAML value would be null)
+          setKnown(scenario["wind"], key.substr(5), "\"\"", kWindKeys, key, "wind");
+        else
+          setKnown(scenario["wind"], key.substr(5), value, kWindKeys, key, "wind");
       } else if (key.find('.') == std::string::npos) {
         setKnown(scenario, key, value, kScenarioKeys, key, "scenario");
       } else {
-        std::string prefixes = "traffic., airways.N., battery_telemetry., vertiport., scheduler.num_pads";
+        std::string prefixes = "traffic., airways.N., battery_telemetry., wind., vertiport., scheduler.num_pads";
         for (const std::string& p : handled_prefixes) prefixes += ", " + p;
         throw ScenarioError("unknown key '" + key + "' (known prefixes: " + prefixes + ")");
       }

@@ -80,6 +80,23 @@ TEST(ScenarioOverrides, KeysReachScenarioAirwaysTrafficAndVertiport) {
   EXPECT_TRUE(std::filesystem::exists(e.config_dir + "/vehicles/ehang184.yaml"));  // linked
 }
 
+// The wind block and the route keys: a named field, "" = calm, the route planner and the no-fly file.
+TEST(ScenarioOverrides, WindAndRouteKeysReachTheScenario) {
+  const ScenarioConfig windy = loadWith({{"wind.forecast", "uniform_west_10"}, {"wind.truth", "sheared"},
+                                         {"route_planner", "mdp"}, {"no_fly", "no_fly_downtown"}},
+                                        "wind");
+  EXPECT_EQ(std::filesystem::path(windy.wind.forecast_file).filename(), "uniform_west_10.yaml");
+  EXPECT_EQ(std::filesystem::path(windy.wind.truth_file).filename(), "sheared.yaml");
+  ASSERT_TRUE(windy.wind.forecast);
+  EXPECT_NEAR(windy.wind.forecast->windAt(0.0, 0.0, 500.0, 0.0).x(), 10.0, 1e-9);  // a westerly blows east
+  EXPECT_EQ(windy.route_planner, "mdp");
+  EXPECT_EQ(std::filesystem::path(windy.no_fly_file).filename(), "no_fly_downtown.yaml");
+  const ScenarioConfig calm = loadWith({{"wind.forecast", ""}, {"wind.truth", ""}}, "calm");
+  EXPECT_TRUE(calm.wind.calm());
+  EXPECT_NE(errorOf({{"wind.direction", "270"}}).find("'wind.direction'"), std::string::npos);
+  EXPECT_NE(errorOf({{"route_planner", "dijkstra"}}).find("route_planner"), std::string::npos);
+}
+
 TEST(ScenarioOverrides, SchedulerNumPadsIsTheVertiportsPadCount) {
   // single_pad is a point layout: two pads is the vertiport loader's error
   const std::string why = errorOf({{"scheduler.num_pads", "2"}});

@@ -1,5 +1,7 @@
 // Battery feasibility of an arrival: planned power profiles (cached) through the pack's Monte Carlo.
 #include <uam_trajopt/arrival_assessment.h>
+#include <uam_trajopt/along_track_wind.h>
+#include <uam_trajopt/route_geometry.h>
 
 #include <uam_vehicle_models/feasibility.h>
 #include <uam_vehicle_models/vehicle.h>
@@ -215,7 +217,8 @@ TrajectoryRequest ArrivalAssessor::rounded(const TrajectoryRequest& request, con
     r.initial_altitude_m = defaults.cruise_altitude_m;
   if (r.final_altitude_m == 0.0)
     r.final_altitude_m = defaults.final_altitude_m;
-  r.distance_m = roundTo(r.distance_m, params_.distance_rounding_m);
+  if (r.route_m.empty())  // a route's length is its distance (validateRequest)
+    r.distance_m = roundTo(r.distance_m, params_.distance_rounding_m);
   r.initial_altitude_m = roundTo(r.initial_altitude_m, params_.altitude_rounding_m);
   r.final_altitude_m = roundTo(r.final_altitude_m, params_.altitude_rounding_m);
   r.initial_speed_mps = roundTo(r.initial_speed_mps, params_.speed_rounding_mps);
@@ -232,6 +235,13 @@ std::string ArrivalAssessor::geometryKey(const TrajectoryRequest& r) const
   key << r.vehicle_type << '|' << r.conop << '|' << r.fixed_pitch << '|' << r.cruise_mode << '|'
       << r.cruise_speed_mps << '|' << r.distance_m << '|' << r.initial_altitude_m << '|' << r.initial_speed_mps << '|'
       << r.final_altitude_m;
+  if (!r.route_m.empty())
+    key << '|' << routeKey(r.route_m);
+  if (r.wind)  // the tailwind profile along the track flown (along_track_wind.h)
+    key << '|'
+        << (r.route_m.empty() ? alongTrackWindOf(r.wind, r.approach_bearing_rad, r.distance_m)
+                              : alongTrackWindOfRoute(r.wind, r.route_m))
+               .key;
   return key.str();
 }
 

@@ -213,7 +213,9 @@ RouteArrivalResult routeRequest(TrajectoryRequest& request, const ArrivalRouteIn
     r.message = "route: distance_to_go and approach_bearing must be finite (distance_to_go >= 0)";
     return r;
   }
-  return planArrivalRoute(inputs.planner, requestStart_m(request, vehicle), inputs.wind, inputs.zones, vehicle, request);
+  const bool straight = inputs.straight_without_route_model && !vehicle.isMultirotor();
+  return planArrivalRoute(straight ? std::string("straight") : inputs.planner, requestStart_m(request, vehicle),
+                          inputs.wind, inputs.zones, vehicle, request);
 }
 
 RoutedPlan planRoutedArrival(const TrajectoryPlanner& planner, TrajectoryRequest& request,
@@ -237,6 +239,22 @@ RoutedPlan planRoutedArrival(const TrajectoryPlanner& planner, TrajectoryRequest
   p.result = planner.plan(request, warm_start);
   p.planned = true;
   return p;
+}
+
+ArrivalAssessment assessRoutedArrival(const ArrivalAssessor& assessor, AssessmentRequest request,
+                                      const ArrivalRouteInputs& inputs, const std::string& config_dir)
+{
+  const RouteArrivalResult route = routeRequest(request.trajectory, inputs, config_dir);
+  if (!route.ok())
+  {
+    ArrivalAssessment refused;
+    refused.status = route.status == PlanStatus::BadRequest       ? AssessmentStatus::BadRequest
+                     : route.status == PlanStatus::UnknownVehicle ? AssessmentStatus::UnknownVehicle
+                                                                  : AssessmentStatus::SolverFailed;
+    refused.message = "route: " + route.message;
+    return refused;
+  }
+  return assessor.assess(request);
 }
 
 std::string windFilePath(const std::string& name_or_path, const std::string& config_dir)

@@ -1,9 +1,11 @@
 // ArrivalAssessor: energy and P_success over the time-to-arrival grid of the EHang's default arrival, the
 // latest battery arrival, go / hold, the profile cache, the OptimizeTrajectory battery check and bad inputs.
 #include <uam_trajopt/arrival_assessment.h>
+#include <uam_trajopt/route_arrival.h>
 
 #include <uam_vehicle_models/feasibility.h>
 #include <uam_vehicle_models/vehicle.h>
+#include <uam_vehicle_models/wind_config.h>
 
 #include <gtest/gtest.h>
 
@@ -409,3 +411,50 @@ TEST(ArrivalAssessment, ParametersAreValidatedNamingTheField)
 }
 
 }  // namespace
+
+// assessRoutedArrival: the battery window in the forecast wind. Calm air on the straight route is the plain
+// assessment exactly; the default arrival from the east into a 2 m/s westerly (a headwind) arrives later, draws
+// more energy at its earliest time than the calm arrival at that time and has an earlier latest battery arrival
+// (at 5 m/s no arrival keeps P_success); a route the
+// planner refuses is answered with its reason.
+TEST(ArrivalAssessment, RoutedAssessmentFliesTheForecastWind)
+{
+  const ut::ArrivalAssessment& calm = fullPack();
+  ASSERT_EQ(calm.status, ut::AssessmentStatus::Ok) << calm.message;
+  const ut::ArrivalAssessment calm_routed =
+      ut::assessRoutedArrival(*shared().assessor, ehangRequest(0.95), ut::ArrivalRouteInputs());
+  ASSERT_EQ(calm_routed.status, ut::AssessmentStatus::Ok) << calm_routed.message;
+  EXPECT_EQ(calm_routed.time_to_arrival_grid_s, calm.time_to_arrival_grid_s);
+  EXPECT_EQ(calm_routed.energy_grid_J, calm.energy_grid_J);
+  EXPECT_EQ(calm_routed.latest_battery_arrival_s, calm.latest_battery_arrival_s);
+
+  ut::ArrivalRouteInputs headwind;
+  headwind.wind = uam_vehicle_models::windFromOptions("", "2,270");  // from the west: a headwind flying west
+  const ut::ArrivalAssessment a = ut::assessRoutedArrival(*shared().assessor, ehangRequest(0.95), headwind);
+  ASSERT_EQ(a.status, ut::AssessmentStatus::Ok) << a.message << " p_success " << a.p_success << " soc p05 "
+                                              << a.soc_landing_p05 << " earliest " << a.earliest_feasible_arrival_s;
+  EXPECT_GT(a.earliest_feasible_arrival_s, calm.earliest_feasible_arrival_s);
+  ASSERT_GE(calm.time_to_arrival_grid_s.size(), 2u);
+  const auto& t = calm.time_to_arrival_grid_s;
+  const double t0 = a.time_to_arrival_grid_s.front();
+  ASSERT_LE(t0, t.back());
+  const std::size_t k = std::upper_bound(t.begin(), t.end(), t0) - t.begin();
+  ASSERT_GT(k, 0u);
+  const double f = (t0 - t[k - 1]) / (t[k] - t[k - 1]);
+  const double calm_energy_at_t0 = calm.energy_grid_J[k - 1] + f * (calm.energy_grid_J[k] - calm.energy_grid_J[k - 1]);
+  EXPECT_GT(a.energy_grid_J.front(), calm_energy_at_t0);
+  ASSERT_TRUE(std::isfinite(calm.latest_battery_arrival_s));
+  ASSERT_TRUE(std::isfinite(a.latest_battery_arrival_s));
+  EXPECT_LT(a.latest_battery_arrival_s, calm.latest_battery_arrival_s);
+  headwind.wind = uam_vehicle_models::windFromOptions("", "5,270");  // 5 m/s: even the full pack cannot make it
+  EXPECT_EQ(ut::assessRoutedArrival(*shared().assessor, ehangRequest(0.95), headwind).status,
+            ut::AssessmentStatus::NoFeasibleArrival);
+
+  ut::AssessmentRequest vahana = ehangRequest(0.95);
+  vahana.trajectory.vehicle_type = "vahana";
+  ut::ArrivalRouteInputs mdp;
+  mdp.planner = "mdp";
+  const ut::ArrivalAssessment refused = ut::assessRoutedArrival(*shared().assessor, vahana, mdp);
+  EXPECT_EQ(refused.status, ut::AssessmentStatus::BadRequest);
+  EXPECT_NE(refused.message.find("route: "), std::string::npos) << refused.message;
+}

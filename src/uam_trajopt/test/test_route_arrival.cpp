@@ -226,7 +226,8 @@ void expectRoutedAroundTheZones(const std::string& planner_name)
 
 // The request's route is checked at the boundary: distance_to_go more than 1 m from its length, a non-finite point,
 // an end away from the vertiport, a route on a fixed-duration mission; the route planner refuses an unknown name
-// (listing the valid ones), a start inside a zone and a non-multirotor for mdp, never throwing.
+// (listing the valid ones), a start inside a zone and a non-multirotor for mdp (unless the inputs say a vehicle
+// without a route model flies straight), never throwing.
 TEST(RoutedArrival, BadRoutesAndPlannerInputsAreClearAnswers)
 {
   TrajectoryRequest r = ehang(1, 1500);
@@ -265,6 +266,15 @@ TEST(RoutedArrival, BadRoutesAndPlannerInputsAreClearAnswers)
   const RouteArrivalResult tiltwing = routeRequest(vahana, mdp);
   EXPECT_EQ(tiltwing.status, PlanStatus::BadRequest);
   expectContains(tiltwing.message, "multirotor");
+  ArrivalRouteInputs fleet = mdp;  // a fleet-wide setting: the tilt-wing flies the straight route
+  fleet.straight_without_route_model = true;
+  TrajectoryRequest vahana_fleet = vahana;
+  const RouteArrivalResult straight = routeRequest(vahana_fleet, fleet);
+  EXPECT_TRUE(straight.ok()) << straight.message;
+  EXPECT_EQ(straight.planner, RoutePlanner::Straight);
+  EXPECT_NEAR(straight.length_m, requestStart_m(vahana_fleet, um::loadVehicleConfig("vahana")).norm(), 1e-6);
+  TrajectoryRequest ehang_fleet = request;  // the multirotor still plans with mdp
+  EXPECT_EQ(routeRequest(ehang_fleet, fleet).planner, RoutePlanner::Mdp);
   TrajectoryRequest nobody = request;
   nobody.vehicle_type = "no_such_aircraft";
   EXPECT_EQ(routeRequest(nobody, mdp).status, PlanStatus::UnknownVehicle);

@@ -169,6 +169,7 @@ class HeadlessRun {
     route_.planner = scenario.route_planner;
     route_.wind = scenario.wind.forecast;
     route_.zones = uam_trajopt::requestNoFlyZones(scenario.no_fly_file);
+    route_.straight_without_route_model = true;
     uam_trajopt::ArrivalAssessorParams assessor;
     assessor.threads = 2;  // the trajopt node's default
     assessor_ = std::make_unique<uam_trajopt::ArrivalAssessor>(*planner_, assessor);
@@ -340,7 +341,8 @@ class HeadlessRun {
     const ros::Time now = safeRosTime(sim_->now());
     const ros::Time start_time = req.start_time.isZero() ? now : req.start_time;
     try {
-      const uam_trajopt::ArrivalAssessment a = assessor_->assess(uam_trajopt::requestFromService(req, now));
+      const uam_trajopt::ArrivalAssessment a = uam_trajopt::assessRoutedArrival(
+          *assessor_, uam_trajopt::requestFromService(req, now), route_, planner_->options().config_dir);
       uam_trajopt::fillResponse(a, start_time, res);
     } catch (const std::exception& e) {
       std::cerr << "[headless] battery assessment of " << msg.aircraft_id << " failed: " << e.what() << "\n";
@@ -427,6 +429,9 @@ class HeadlessRun {
       if (result.status != uam_trajopt::PlanStatus::Optimal) {
         ++solves_failed_;
         const ros::Time arrival = a.landing_time.isZero() ? a.rta : a.landing_time;
+        std::printf("[headless] t = %.1f s: no trajectory for %s (arrival in %.1f s): %s: %s\n",
+                    now - scenario_.start_time_s, a.aircraft_id.c_str(), arrival.toSec() - now,
+                    uam_trajopt::toString(result.status), result.message.c_str());
         memory_.release(a.aircraft_id, arrival.toSec());  // a later update (new state) may succeed
         continue;
       }

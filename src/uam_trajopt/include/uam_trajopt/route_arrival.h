@@ -5,6 +5,7 @@
 /// profile on the route. ROS-free; the node, the service and uam_trajopt_cli call these.
 #pragma once
 
+#include <uam_trajopt/arrival_assessment.h>
 #include <uam_trajopt/lateral_ocp.h>
 #include <uam_trajopt/route_geometry.h>
 #include <uam_trajopt/trajectory_planner.h>
@@ -81,6 +82,10 @@ struct ArrivalRouteInputs
   std::string planner = "straight";        ///< straight|mdp|ocp
   uam_vehicle_models::WindFieldPtr wind;   ///< null: calm
   NoFlyZones zones;                        ///< empty: none
+  /// A vehicle without a lateral route model (not a multirotor, docs/lateral_route.md) flies the straight route
+  /// when @c planner is mdp or ocp, instead of the request being refused (BAD_REQUEST): a fleet-wide planner
+  /// setting (the nodes' ~route_planner, a scenario's route_planner) applies to the multirotors only.
+  bool straight_without_route_model = false;
 };
 
 /// planArrivalRoute() of @p inputs from requestStart_m(), with the vehicle request.vehicle_type of @p config_dir
@@ -100,6 +105,13 @@ struct RoutedPlan
 /// the first stage that fails answers with its status and message.
 RoutedPlan planRoutedArrival(const TrajectoryPlanner& planner, TrajectoryRequest& request,
                              const ArrivalRouteInputs& inputs, const TrajectoryResult* warm_start = nullptr);
+
+/// ArrivalAssessor::assess() of @p request with its trajectory routed first (routeRequest() with @p inputs): the
+/// energy grid, the earliest arrival and the battery's latest arrival are those of the route's length in the forecast
+/// wind. A route that cannot be planned answers with its reason (BadRequest, UnknownVehicle or SolverFailed) and
+/// the message "route: ...". Nothing throws for bad input.
+ArrivalAssessment assessRoutedArrival(const ArrivalAssessor& assessor, AssessmentRequest request,
+                                      const ArrivalRouteInputs& inputs, const std::string& config_dir = "");
 
 /// A wind file argument: @p name_or_path if it names an existing file, else <config_dir>/wind/NAME.yaml
 /// (config_dir "" = the default config directory); "" stays "".

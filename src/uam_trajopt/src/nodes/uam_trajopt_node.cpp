@@ -197,6 +197,7 @@ private:
   ArrivalRouteInputs rtaRouteInputs() const
   {
     ArrivalRouteInputs inputs;
+    inputs.straight_without_route_model = true;  // ~route_planner applies to the multirotors of the fleet
     std::string wind_file, wind_uniform, no_fly_file;
     nh_private_.param("wind_file", wind_file, std::string());
     nh_private_.param("wind_uniform", wind_uniform, std::string());
@@ -359,7 +360,9 @@ private:
     const bool answered = guarded("assess_arrival", [&] {
       const ros::Time now = ros::Time::now();
       const ros::Time start = req.start_time.isZero() ? now : req.start_time;
-      const ArrivalAssessment a = assessor_->assess(requestFromService(req, now));
+      // in the route and wind of the /uam/rta-driven trajectories (~route_planner, ~wind_file, ~no_fly_file)
+      const ArrivalAssessment a =
+          assessRoutedArrival(*assessor_, requestFromService(req, now), rta_route_, planner_->options().config_dir);
       fillResponse(a, start, res);
       {
         std::lock_guard<std::mutex> lock(stats_mutex_);
