@@ -22,13 +22,16 @@ wind:
 route_planner: mdp   # the trajectory optimizer's lateral route planner: straight | mdp | ocp
 no_fly: ""           # no-fly zones for the planner: a config/airspace/<name>.yaml name or a path; "" = none
 airways:
-  - name: wingless_east     # flies west into the westerly background: a 4-6 m/s headwind
+  # from the west: flies east with the westerly background (a 4-6 m/s tailwind); the channel lies south of its
+  # straight track. From the east the EHang's pack cannot make the 20 km into the headwind with its reserve at
+  # P_success 0.95 (the battery-aware scheduler diverts every one: --set airways.0.bearing_deg=0)
+  - name: wingless_west
     vehicle_type: ehang184  # config/vehicles/<vehicle_type>.yaml
     vehicle_class: wingless
     count: 5
     window_start_s: 0.0
     window_end_s: 1800.0
-    bearing_deg: 0.0
+    bearing_deg: 180.0
     bearing_spread_deg: 15.0
     start_distance_m: 20000.0
     cruise_altitude_m: 500.0

@@ -88,6 +88,7 @@ TEST(NodeConversions, AssessRequestFromTheRequestState)
   msg.state.distance_to_go = 15000.0;
   msg.state.altitude = 300.0;
   msg.state.ground_speed = 30.0;
+  msg.state.approach_bearing = 3.0;
   msg.state.state_of_charge = 0.7;
   msg.state.state_of_charge_std = std::numeric_limits<double>::quiet_NaN();
   uam_msgs::AssessArrival::Request q = toAssessRequest(msg, uam_msgs::AssessArrival::Request::_conop_type(1));
@@ -95,6 +96,7 @@ TEST(NodeConversions, AssessRequestFromTheRequestState)
   EXPECT_EQ(q.aircraft_id, "b1");
   EXPECT_EQ(q.conop, 1u);
   EXPECT_EQ(q.distance_to_go, 15000.0);
+  EXPECT_EQ(q.approach_bearing, 3.0);  // the track the optimizer routes in the forecast wind
   EXPECT_EQ(q.initial_altitude, 300.0);
   EXPECT_EQ(q.initial_speed, 30.0);
   EXPECT_EQ(q.state_of_charge, 0.7);

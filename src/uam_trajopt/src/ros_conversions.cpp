@@ -223,6 +223,7 @@ AssessmentRequest requestFromService(const uam_msgs::AssessArrival::Request& req
 {
   AssessmentRequest a;
   a.trajectory = trajectoryFieldsOf(req, now);
+  a.trajectory.approach_bearing_rad = req.approach_bearing;
   a.state_of_charge = req.state_of_charge;
   a.state_of_charge_std = req.state_of_charge_std;
   a.initial_cell.mean.assign(req.cell_state.begin(), req.cell_state.end());

@@ -53,6 +53,20 @@ TEST(RosConversions, ServiceRequestCarriesBearingAndStartTime)
   EXPECT_TRUE(uam_trajopt::validateRequest(r).find("start_time") != std::string::npos);
 }
 
+// The assessment request carries the approach bearing too: its route and forecast wind depend on it.
+TEST(RosConversions, AssessRequestCarriesTheBearing)
+{
+  uam_msgs::AssessArrival::Request req;
+  req.vehicle_type = "ehang184";
+  req.distance_to_go = 15000.0;
+  req.approach_bearing = 3.0;
+  req.state_of_charge = 0.8;
+  const uam_trajopt::AssessmentRequest a = uam_trajopt::requestFromService(req, ros::Time(1765000000u, 0));
+  EXPECT_EQ(a.trajectory.approach_bearing_rad, 3.0);
+  EXPECT_EQ(a.trajectory.distance_m, 15000.0);
+  EXPECT_EQ(a.state_of_charge, 0.8);
+}
+
 namespace
 {
 /// A hand-made three-sample profile: along-track 0, 1000 and 5500 m at 20 m/s over the ground, descending at 1 m/s.

@@ -277,6 +277,7 @@ uam_msgs::AssessArrival::Request toAssessRequest(const uam_msgs::EtaRequest& msg
   q.vehicle_type = msg.vehicle_type;
   q.conop = conop;
   q.distance_to_go = s.distance_to_go;
+  q.approach_bearing = s.approach_bearing;
   q.initial_altitude = s.altitude;
   q.initial_speed = s.ground_speed;
   q.state_of_charge = s.state_of_charge;
