@@ -23,7 +23,7 @@ DEB_PACKAGES := \
   nlohmann-json3-dev libcli11-dev python3-diagnostic-msgs libsensor-msgs-dev python3-sensor-msgs \
   coinor-libipopt-dev libnlopt-cxx-dev coinor-libcbc-dev libeigen3-dev libyaml-cpp-dev \
   liblapack-dev libblas-dev pkg-config libgtest-dev googletest g++ cmake make \
-  python3-numpy python3-matplotlib python3-yaml
+  python3-numpy python3-matplotlib python3-yaml slurm-wlm munge
 
 CATKIN_ARGS := -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release
 

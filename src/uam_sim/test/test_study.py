@@ -185,7 +185,7 @@ class Validation(Tmp):
         self.assertLessEqual(len(self.ran()), 2)  # stopped after the first result (2 jobs)
 
     def test_configuration_refused_by_uam_headless(self):
-        self.assertRefused(SMALL.replace('x: [1, 2]', 'bad.key: [1, 2]'), "unknown key 'bad.key'", 't0000')
+        self.assertRefused(SMALL.replace('x: [1, 2]', 'bad.key: [1, 2]'), "unknown key 'bad.key'", 'refused its configuration')
 
     def test_unknown_base_scenario(self):
         self.assertRefused(SMALL.replace('test_short', 'no_such_scenario'), 'no_such_scenario', 'test_short')
