@@ -86,6 +86,8 @@ target_compile_options(uam_headless PRIVATE -Wall -Wextra)
 
 # ---- analysis (Python, rosbag API): rosrun uam_sim analyze_bag BAG ----
 catkin_install_python(PROGRAMS scripts/analyze_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# ---- parameter studies of headless runs (Python): rosrun uam_sim uam_study STUDY.yaml [--backend local|slurm] ----
+catkin_install_python(PROGRAMS scripts/uam_study DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test
@@ -112,6 +114,14 @@ if(CATKIN_ENABLE_TESTING)
   # The headless run (uam_headless, no master): emergent against make run's numbers, determinism, --set errors.
   catkin_run_tests_target("pyunit" "headless" "rosunit-headless.xml"
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_headless.py ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/uam_headless --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-headless.xml"
+    DEPENDENCIES uam_headless)
+  # uam_study: expansion, validation, resume, failures, merge statistics (fake uam_headless) and a tiny real study;
+  # the Slurm backend on a single-node Slurm the test starts on localhost (root, slurm-wlm and munge: make deps).
+  catkin_run_tests_target("pyunit" "study" "rosunit-study.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study.py ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/uam_headless --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-study.xml"
+    DEPENDENCIES uam_headless)
+  catkin_run_tests_target("pyunit" "study_slurm" "rosunit-study_slurm.xml"
+    COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_study_slurm.py ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/uam_headless --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-study_slurm.xml"
     DEPENDENCIES uam_headless)
   # The sim's recovery logic against a scripted scheduler (no scheduler, optimizer or recorder).
   add_rostest(test/sim_recovery.test DEPENDENCIES uam_sim_node)

@@ -26,6 +26,7 @@
   <depend>uam_trajopt</depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -156,6 +156,20 @@ class LocalSlurm(object):
         raise RuntimeError('timed out waiting for %s; %s:\n%s' % (what, log, self.tail(log.split('.')[0])))
 
     def stop(self):
+        """Cancels what is left in the queue, stops the daemons by PID, then any slurmstepd they left (the
+        processes whose environment names this cluster's slurm.conf)."""
+        if any(name == 'slurmctld' and p.poll() is None for name, p in self.procs):
+            q = subprocess.run(['squeue', '-h', '-o', '%A'], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                               universal_newlines=True, env=self.env)
+            jobs = q.stdout.split()
+            if jobs:
+                subprocess.run(['scancel'] + jobs, env=self.env)
+            deadline = time.time() + 30
+            while jobs and time.time() < deadline:
+                time.sleep(0.5)
+                q = subprocess.run(['squeue', '-h', '-o', '%A'], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                   universal_newlines=True, env=self.env)
+                jobs = q.stdout.split()
         for name, p in reversed(self.procs):
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
@@ -166,6 +180,25 @@ class LocalSlurm(object):
                 p.kill()
                 p.wait()
         self.procs = []
+        for pid in self.leftover_pids():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+    def leftover_pids(self):
+        mark = ('SLURM_CONF=' + self.env['SLURM_CONF']).encode()
+        pids = []
+        for entry in os.listdir('/proc'):
+            if not entry.isdigit() or int(entry) == os.getpid():
+                continue
+            try:
+                with open('/proc/%s/environ' % entry, 'rb') as f:
+                    if mark in f.read().split(b'\0'):
+                        pids.append(int(entry))
+            except OSError:
+                continue
+        return pids
 
 
 def read(path):
