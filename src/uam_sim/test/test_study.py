@@ -187,6 +187,18 @@ class Validation(Tmp):
     def test_configuration_refused_by_uam_headless(self):
         self.assertRefused(SMALL.replace('x: [1, 2]', 'bad.key: [1, 2]'), "unknown key 'bad.key'", 'refused its configuration')
 
+    def test_refused_task_runs_once_the_study_is_corrected(self):
+        out = os.path.join(self.tmp, 'out')
+        bad = SMALL.replace('x: [1, 2]', 'x:\n    values: [1, 2]\n    with:\n      2: {bad.key: 1}')
+        r = self.uam_study(self.study(bad), '--out', out, '--jobs', '1')
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("unknown key 'bad.key'", r.stderr)
+        self.assertEqual(sorted(self.ran()), ['x=1 seed=1', 'x=1 seed=2'])
+        os.remove(self.runs)
+        r = self.uam_study(self.study(), '--out', out)  # corrected: the x = 2 tasks run, x = 1 kept
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertEqual(sorted(self.ran()), ['x=2 seed=1', 'x=2 seed=2'])
+
     def test_unknown_base_scenario(self):
         self.assertRefused(SMALL.replace('test_short', 'no_such_scenario'), 'no_such_scenario', 'test_short')
 
@@ -195,7 +207,7 @@ class Validation(Tmp):
         self.assertEqual(self.uam_study(self.study(), '--out', out).returncode, 0)
         r = self.uam_study(self.study(SMALL.replace('[1, 2]\nseeds', '[1, 3]\nseeds')), '--out', out)
         self.assertEqual(r.returncode, 2)
-        self.assertIn('another study', r.stderr)
+        self.assertIn('holds results of other tasks (t0002 first)', r.stderr)
 
 
 class Resume(Tmp):
