@@ -14,4 +14,4 @@ grid:
   battery_blind: [false, true]
 seeds: [1, 2, 3]
 metrics: [makespan_s, landings_below_reserve, end_of_discharge, min_soc_landing, late, landed, diverted,
-          mean_delay_s, separation_violations]
+          mean_delay_s, landed_on_optimized_trajectory, separation_violations]
