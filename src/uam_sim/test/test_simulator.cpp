@@ -8,22 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "uam_sim/simulator.h"
+#include "sim_test_vehicle.h"
 
 using namespace uam_sim;
 
 namespace {
-VehiclePerformance ehang() {
-  VehiclePerformance v;
-  v.vehicle_type = "ehang184";
-  v.cruise_speed_mps = 25.0;
-  v.vmo_mps = 33.0;
-  v.min_speed_mps = 12.5;
-  v.descent_time_s = 160.0;
-  v.hover_power_W = 36000.0;
-  v.cruise_power_W = [](double) { return 40000.0; };
-  v.battery_capacity_J = 400e6;
-  return v;
-}
+VehiclePerformance ehang() { return uam_sim_test::simpleEhang(); }
 
 ScenarioConfig scenario() {
   ScenarioConfig s;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uam_sim/simulator.h"
+#include "sim_test_vehicle.h"
 
 using namespace uam_sim;
 namespace vm = uam_vehicle_models;
@@ -15,18 +16,7 @@ namespace vm = uam_vehicle_models;
 namespace {
 const std::string kConfig = UAM_SIM_TEST_CONFIG_DIR;
 
-VehiclePerformance ehang() {
-  VehiclePerformance v;
-  v.vehicle_type = "ehang184";
-  v.cruise_speed_mps = 25.0;
-  v.vmo_mps = 33.0;
-  v.min_speed_mps = 12.5;
-  v.descent_time_s = 160.0;
-  v.hover_power_W = 36000.0;
-  v.cruise_power_W = [](double) { return 40000.0; };
-  v.battery_capacity_J = 400e6;
-  return v;
-}
+VehiclePerformance ehang() { return uam_sim_test::simpleEhang(); }
 
 /// A uniform wind of @p speed_mps blowing from @p from_deg (90: from the east, a tailwind for the test aircraft,
 /// which fly west from the east).
