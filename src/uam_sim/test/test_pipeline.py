@@ -16,12 +16,15 @@ then checks:
     received and what the bag holds agree (analyze_bag also checks the bag has every seq 0..n-1 once);
   - analyze_bag on the bag finds zero separation violations, and agrees with the sim on the battery counts
     (pipeline_checks.check_battery);
-  - expect_late: the impossible demand reports LATE aircraft and still ends.
+  - expect_late: the impossible demand reports LATE aircraft and still ends;
+  - headless_scenario: uam_headless on the same scenario lands, diverts and reports LATE the same aircraft counts,
+    with no separation violation, its last landing within one landing slot of the ROS run's.
 Private params: ~bag (path the recorder writes), ~with_scheduler (false: the sim-only checks),
 ~traffic_file (the replayed traffic CSV, compared with the one analyze_bag writes), ~timeout_s (wall), ~expect_late (bool),
 ~expect_trajectories (bool: at least one optimized trajectory must be flown), ~with_trajopt (bool: the optimizer
 runs, so the sim must have stopped it at the end), ~emergent (bool: check the
-emergent pair rule on RTAs).
+emergent pair rule on RTAs), ~headless_scenario (a scenario name: uam_headless runs it too and must agree,
+check_headless_agrees).
 """
 import os
 import sys
@@ -49,6 +52,7 @@ class PipelineTest(unittest.TestCase):
         self.with_trajopt = rospy.get_param('~with_trajopt', False)
         self.emergent = rospy.get_param('~emergent', True)
         self.with_scheduler = rospy.get_param('~with_scheduler', True)
+        self.headless_scenario = rospy.get_param('~headless_scenario', '')
 
     def wait_summary(self):
         self.summary = self.listener.wait_summary(self, self.timeout_s)
@@ -150,6 +154,28 @@ class PipelineTest(unittest.TestCase):
             self.assertGreater(s['late'], 0, 'impossible demand but no LATE aircraft: %s' % s)
         else:
             self.assertEqual(s['diverted'], 0, s)
+        if self.headless_scenario:
+            self.check_headless_agrees(a)
+
+    def check_headless_agrees(self, ros):
+        """uam_headless on the same scenario: the same aircraft land, divert and are LATE, with no separation
+        violation either way, and the last landing within one landing slot (the shortest emergent separation,
+        151 s) of the ROS run's: the ROS pipeline answers each request one scheduler batch later and flies each
+        trajectory 1-5 s wall after its RTA, the headless run does both at once (src/uam_sim/README.md
+        "Headless runs"), so the sequence is the same and the times move by less than a slot."""
+        import json
+        import subprocess
+        import tempfile
+        with tempfile.TemporaryDirectory(prefix='uam_pipeline_headless_') as out:
+            run = subprocess.run(['rosrun', 'uam_sim', 'uam_headless', '--scenario', self.headless_scenario,
+                                  '--out', out, '--name', 'headless'],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True,
+                                 timeout=300)
+            self.assertEqual(run.returncode, 0, run.stderr[-2000:])
+            h = json.loads(run.stdout.strip().splitlines()[-1])
+        for key in ('aircraft', 'landed', 'diverted', 'late', 'separation_violations'):
+            self.assertEqual(h[key], ros[key], '%s: headless %s, ROS pipeline %s' % (key, h[key], ros[key]))
+        self.assertLessEqual(abs(h['makespan_s'] - ros['makespan_s']), 151.0, (h['makespan_s'], ros['makespan_s']))
 
     def check_without_scheduler(self):
         """Sim alone: nobody answers, so every aircraft holds at MF1 and diverts after the timeout."""
