@@ -69,8 +69,11 @@ double TrafficSimulator::etaGroundSpeed_mps(const AircraftRecord& rec, double x,
     if (d <= end) return airspeed;  // inside the metering gate the ETA is the transition time alone
   }
   const double f = d > 0.0 ? end / d : 0.0;
+  const VehiclePerformance& veh = vehicles_.at(rec.arrival.vehicle_type);
+  const double max_ground = veh.vehicle_class == AircraftClass::Wingless ? veh.vmo_mps  // the optimizer's bound
+                                                                         : std::numeric_limits<double>::infinity();
   return forecastGroundSpeed_mps(scenario_.wind.forecast.get(), x, y, f * x, f * y, rec.arrival.altitude_m, time_s,
-                                 airspeed, rec.arrival.id);
+                                 airspeed, rec.arrival.id, max_ground);
 }
 
 double TrafficSimulator::predictedEta(const AircraftRecord& rec, bool at_vmo) const {

@@ -36,7 +36,7 @@ double progressRate(const FlightProfile& plan, double tau_s, double t_s, const v
 }  // namespace
 
 double forecastGroundSpeed_mps(const vm::WindField* forecast, double x0, double y0, double x1, double y1, double h,
-                               double t, double airspeed, const std::string& aircraft_id) {
+                               double t, double airspeed, const std::string& aircraft_id, double max_ground) {
   const double length = std::hypot(x1 - x0, y1 - y0);
   if (!forecast || length <= 0.0) return airspeed;
   const double bearing = std::atan2(y1 - y0, x1 - x0);
@@ -48,7 +48,7 @@ double forecastGroundSpeed_mps(const vm::WindField* forecast, double x0, double 
     const double f = (i + 0.5) / pieces;
     const double x = x0 + f * (x1 - x0), y = y0 + f * (y1 - y0);
     const double tailwind = vm::alongTrack_mps(*forecast, x, y, h, t, bearing);
-    const double ground = airspeed + tailwind;
+    const double ground = std::min(airspeed + tailwind, max_ground);
     if (!(ground > kMinGroundSpeed_mps)) {
       std::ostringstream msg;
       msg << "aircraft " << aircraft_id << ": ground speed " << ground << " m/s <= " << kMinGroundSpeed_mps
@@ -56,7 +56,7 @@ double forecastGroundSpeed_mps(const vm::WindField* forecast, double x0, double 
           << " m/s, tailwind " << tailwind << " m/s): it cannot reach the vertiport";
       throw ScenarioError(msg.str());
     }
-    windy = windy || tailwind != 0.0;
+    windy = windy || ground != airspeed;
     time += piece / ground;
   }
   return windy ? length / time : airspeed;

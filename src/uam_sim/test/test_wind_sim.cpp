@@ -155,7 +155,9 @@ TEST(WindSim, TrueTailwindStrongerThanTheForecastArrivesEarlyAHeadwindLate) {
   }
 }
 
-// The ETA in a forecast tailwind W is D / (V + W) after the entry, the earliest time D / (VMO + W).
+// The ETA in a forecast tailwind W is D / (V + W) after the entry; the multirotor's earliest time D / min(VMO + W,
+// VMO) = D / VMO (its ground speed is bounded by VMO, as in the trajectory optimizer), a winged aircraft's
+// D / (VMO + W) (its VMO is an airspeed).
 TEST(WindSim, EtaWithAForecastTailwindIsDistanceOverAirspeedPlusTailwind) {
   const double w = 6.0, d = 10000.0;
   TrafficSimulator sim(scenario(uniform(w, 90.0), nullptr), {arrival("a", d)}, {{"ehang184", ehang()}}, {});
@@ -176,10 +178,37 @@ TEST(WindSim, EtaWithAForecastTailwindIsDistanceOverAirspeedPlusTailwind) {
   ASSERT_TRUE(sim.assign("a", as, &none, nullptr));
   const std::vector<SimEvent> re = sim.reannounce(1010.0);
   ASSERT_EQ(re.size(), 1u);
-  EXPECT_NEAR(re[0].earliest_s, 1010.0 + to_go / (33.0 + w), 1e-9);
+  EXPECT_NEAR(re[0].earliest_s, 1010.0 + to_go / 33.0, 1e-9);
+  VehiclePerformance winged = ehang();
+  winged.vehicle_type = "vahana";
+  winged.vehicle_class = AircraftClass::Winged;
+  Arrival a_winged = arrival("w", d);
+  a_winged.vehicle_type = "vahana";
+  a_winged.vehicle_class = AircraftClass::Winged;
+  TrafficSimulator wing(scenario(uniform(w, 90.0), nullptr), {a_winged}, {{"vahana", winged}}, {});
+  ASSERT_EQ(wing.advance(1000.0).size(), 1u);
+  EXPECT_TRUE(wing.advance(1010.0).empty());
+  std::vector<SimEvent> none_w;
+  ASSERT_TRUE(wing.assign("w", as, &none_w, nullptr));
+  const std::vector<SimEvent> re_w = wing.reannounce(1010.0);
+  ASSERT_EQ(re_w.size(), 1u);
+  EXPECT_NEAR(re_w[0].earliest_s, 1010.0 + to_go / (33.0 + w), 1e-9);
   // calm: today's numbers exactly
   TrafficSimulator calm(scenario(nullptr, nullptr), {arrival("a", d)}, {{"ehang184", ehang()}}, {});
   EXPECT_EQ(calm.advance(1000.0)[0].eta_s, 1000.0 + d / 25.0);
+}
+
+// A tailwind that would carry the multirotor's nominal cruise above VMO: it flies at VMO over the ground (the
+// trajectory optimizer refuses a start above its ground-speed bound).
+TEST(WindSim, MultirotorCruiseOverTheGroundIsAtMostVmo) {
+  const double w = 12.0, d = 10000.0;  // 25 + 12 > 33
+  TrafficSimulator sim(scenario(uniform(w, 90.0), nullptr), {arrival("a", d)}, {{"ehang184", ehang()}}, {});
+  const std::vector<SimEvent> ev = sim.advance(1000.0);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_NEAR(ev[0].eta_s, 1000.0 + d / 33.0, 1e-9);
+  EXPECT_TRUE(sim.advance(1010.0).empty());
+  ASSERT_EQ(sim.flyingSnapshots().size(), 1u);
+  EXPECT_NEAR(sim.flyingSnapshots()[0].ground_speed_mps, 33.0, 1e-9);
 }
 
 TEST(WindSim, GroundSpeedAtOrBelowOneMeterPerSecondIsAnErrorNamingTheAircraft) {

@@ -33,11 +33,14 @@ constexpr double kWindFlightStep_s = 1.0;
 /// Mean ground speed [m/s] of a straight cruise at @p airspeed_mps [m/s] from (@p x0_m, @p y0_m) to
 /// (@p x1_m, @p y1_m) at altitude @p altitude_m in @p forecast at time @p time_s: the length divided by the
 /// flight time, the time the sum over pieces of at most 500 m of piece / (airspeed + tailwind at its middle).
-/// Null field, a zero-length track, or no wind along it: exactly @p airspeed_mps.
+/// Null field, a zero-length track, or no wind along it: exactly @p airspeed_mps. Each piece's ground speed is at
+/// most @p max_ground_speed_mps [m/s] (the multirotor's VMO: the trajectory optimizer bounds its ground speed,
+/// docs/conops.md "Wind").
 /// @throws ScenarioError naming @p aircraft_id when a piece's ground speed is <= kMinGroundSpeed_mps.
 double forecastGroundSpeed_mps(const uam_vehicle_models::WindField* forecast, double x0_m, double y0_m, double x1_m,
                                double y1_m, double altitude_m, double time_s, double airspeed_mps,
-                               const std::string& aircraft_id);
+                               const std::string& aircraft_id,
+                               double max_ground_speed_mps = std::numeric_limits<double>::infinity());
 
 /// The turbulence one aircraft flies: uam_vehicle_models::TurbulentWind's gust sampled on a fixed grid of
 /// kWindFlightStep_s from @p start_s and interpolated linearly, so that the gust at a time does not depend
