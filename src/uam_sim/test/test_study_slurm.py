@@ -121,6 +121,11 @@ class LocalSlurm(object):
             ''])
         with open(self.env['SLURM_CONF'], 'w') as f:
             f.write(conf)
+        # Slurm 22.05's slurmd loads a cgroup plugin whatever the proctrack and task plugins; without a cgroup.conf
+        # it autodetects the version from /sys/fs/cgroup, which a chroot or container may not have mounted. The v1
+        # plugin is named so that nothing is detected: with linuxproc and task/none nothing creates a cgroup.
+        with open(os.path.join(os.path.dirname(self.env['SLURM_CONF']), 'cgroup.conf'), 'w') as f:
+            f.write('CgroupPlugin=cgroup/v1\n')
         self.spawn('slurmctld', ['slurmctld', '-D', '-i', '-f', self.env['SLURM_CONF']])
         self.spawn('slurmd', ['slurmd', '-D', '-N', 'localhost', '-f', self.env['SLURM_CONF']])
         self.wait_for(self.node_idle, 'the node localhost idle in sinfo', 'slurmd.log', timeout=90)
