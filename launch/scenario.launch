@@ -10,7 +10,7 @@
      `make run SCENARIO=<name>` runs this file with scenario:=<name>. A new scenario is one new YAML file.
      Args (all optional): scenario (emergent), time_factor (0 = the scenario's), use_trajopt, use_scheduler,
      traffic_file (replay a traffic CSV), record, bag (output path), summary_file, divert_late, divert_battery_late (true), rviz,
-     num_trajopt_workers (1), respawn_trajopt (true), battery_aware (true). See src/uam_sim/launch/pipeline.launch. -->
+     num_trajopt_workers (1), respawn_trajopt (true), battery_aware (true), assess_max_wait_s (the profile's). See src/uam_sim/launch/pipeline.launch. -->
 <launch>
   <arg name="scenario" default="emergent" doc="config/scenarios/NAME.yaml"/>
   <arg name="time_factor" default="0"/>
@@ -30,6 +30,12 @@
        (latest = ETA + U), the baseline of a comparison -->
   <arg name="battery_aware" default="true"/>
   <param name="/uam_scheduler/battery_aware" value="$(arg battery_aware)"/>
+  <!-- wall time [s] an aircraft's first request waits for its battery assessment before the scheduler submits it on
+       the nominal latest time; "" = the scheduler profile's (2 s). Assessments in wind take longer (SCENARIO=windy:
+       3-6 s wall per EHang), so there: assess_max_wait_s:=8 -->
+  <arg name="assess_max_wait_s" default=""/>
+  <param if="$(eval str(arg('assess_max_wait_s')) != '')" name="/uam_scheduler/assess_max_wait_s" type="double"
+         value="$(arg assess_max_wait_s)"/>
   <include file="$(find uam_sim)/launch/pipeline.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="time_factor" value="$(arg time_factor)"/>

@@ -9,7 +9,8 @@ scheduler_profile: emergent   # config/scheduler/<name>.yaml: operations, method
 vertiport: single_pad          # config/vertiports/<name>.yaml: pads (the pad count), metering gates
 start_time_s: 1000.0        # ROS time of the scenario start (the sim's /clock begins here) [s]
 time_factor: 20.0           # simulated seconds per wall second (launch arg time_factor overrides): the battery
-                            # assessments in wind take 2-8 s wall each, 40-160 s simulated at this factor
+                            # assessments in wind take 3-6 s wall each, 60-120 s simulated at this factor; the
+                            # scheduler waits for them with `make run SCENARIO=windy LAUNCH_ARGS="assess_max_wait_s:=8"`
 max_duration_s: 7200.0      # hard stop [s]
 wind:
   # what the ETAs, the earliest times and the trajectory optimizer (its wind_file) use: a config/wind/<name>.yaml
