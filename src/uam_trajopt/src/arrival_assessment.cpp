@@ -78,6 +78,13 @@ const char* toString(AssessmentStatus status)
   return "UNKNOWN";
 }
 
+AssessmentStatus assessmentStatusOf(PlanStatus plan_status)
+{
+  return plan_status == PlanStatus::BadRequest       ? AssessmentStatus::BadRequest
+         : plan_status == PlanStatus::UnknownVehicle ? AssessmentStatus::UnknownVehicle
+                                                     : AssessmentStatus::SolverFailed;
+}
+
 void ArrivalAssessorParams::validate() const
 {
   require(positiveFinite(grid_step_s), "grid_step_s", "positive and finite", grid_step_s);
@@ -373,10 +380,7 @@ ArrivalAssessment ArrivalAssessor::run(const AssessmentRequest& request, bool ev
   out.optimizer_calls = context.optimizer_calls;
   if (!std::isfinite(w.earliest_s))
   {
-    const AssessmentStatus status = w.status == PlanStatus::BadRequest       ? AssessmentStatus::BadRequest
-                                    : w.status == PlanStatus::UnknownVehicle ? AssessmentStatus::UnknownVehicle
-                                                                             : AssessmentStatus::SolverFailed;
-    return finish(status, "feasible window: " + w.message);
+    return finish(assessmentStatusOf(w.status), "feasible window: " + w.message);
   }
   out.earliest_feasible_arrival_s = w.earliest_s;
   out.latest_feasible_arrival_s = w.latest_s;

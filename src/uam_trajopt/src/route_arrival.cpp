@@ -248,9 +248,7 @@ ArrivalAssessment assessRoutedArrival(const ArrivalAssessor& assessor, Assessmen
   if (!route.ok())
   {
     ArrivalAssessment refused;
-    refused.status = route.status == PlanStatus::BadRequest       ? AssessmentStatus::BadRequest
-                     : route.status == PlanStatus::UnknownVehicle ? AssessmentStatus::UnknownVehicle
-                                                                  : AssessmentStatus::SolverFailed;
+    refused.status = assessmentStatusOf(route.status);
     refused.message = "route: " + route.message;
     return refused;
   }

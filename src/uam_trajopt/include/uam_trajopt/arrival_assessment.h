@@ -34,6 +34,9 @@ enum class AssessmentStatus : std::uint8_t
   NoPack = 5              ///< the vehicle file has no pack_* block
 };
 const char* toString(AssessmentStatus status);
+/// The assessment's answer to a planner failure @p plan_status: BadRequest and UnknownVehicle as themselves, every
+/// other failure SolverFailed.
+AssessmentStatus assessmentStatusOf(PlanStatus plan_status);
 
 /// Parameters of ArrivalAssessor (defaults documented per field); validate() throws naming the field.
 struct ArrivalAssessorParams
