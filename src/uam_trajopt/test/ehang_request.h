@@ -16,6 +16,13 @@
 
 namespace uam_trajopt_test
 {
+/// A planner with the default PlannerOptions, built once for a test binary (its caches make later tests cheap).
+inline const uam_trajopt::TrajectoryPlanner& defaultPlanner()
+{
+  static const uam_trajopt::TrajectoryPlanner p{ uam_trajopt::PlannerOptions() };
+  return p;
+}
+
 /// EHang 184 request for `conop` with time to arrival `rta_s` [s]; every other field default.
 inline uam_trajopt::TrajectoryRequest ehang(int conop, double rta_s)
 {

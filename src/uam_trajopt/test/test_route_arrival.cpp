@@ -28,11 +28,7 @@ using namespace uam_trajopt;
 namespace um = uam_vehicle_models;
 using uam_trajopt_test::ehang;
 
-const TrajectoryPlanner& planner()
-{
-  static const TrajectoryPlanner p{ PlannerOptions() };
-  return p;
-}
+const TrajectoryPlanner& planner() { return uam_trajopt_test::defaultPlanner(); }
 
 const um::VehicleConfig& ehangConfig()
 {
